@@ -1,0 +1,27 @@
+# Two commands do all the set-up on a fresh machine: `make demo` and `make test` (README).
+VENV    := .venv
+PY      := $(VENV)/bin/python
+NP      ?= 2
+
+.PHONY: setup demo test test-serial test-mpi validate lint clean
+
+$(VENV)/.stamp: pyproject.toml scripts/setup_env.sh
+	bash scripts/setup_env.sh
+	touch $@
+
+setup: $(VENV)/.stamp
+
+demo: setup
+	bash scripts/demo.sh
+
+test: setup
+	bash scripts/run_tests.sh
+
+validate: setup
+	. scripts/mpi-env.sh && NUMBA_NUM_THREADS=1 mpiexec.openmpi -n $(NP) $(VENV)/bin/sphve validate
+
+lint: setup
+	$(VENV)/bin/ruff check sphve decomposition tests
+
+clean:
+	rm -rf demo-out build *.egg-info

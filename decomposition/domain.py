@@ -1,0 +1,131 @@
+"""Cartesian domain decomposition: process grid, subdomain boxes, periodic wrapping, ownership, images."""
+
+import numpy as np
+from mpi4py import MPI
+
+from . import reduce
+from .layout import AXES, DecompositionError, check_dims, choose_dims
+
+__all__ = ["Decomposition", "DecompositionError"]
+
+
+def _vec3(name, value):
+    """A length-3 float64 array from a sequence, or DecompositionError."""
+    a = np.array(value, dtype=np.float64).reshape(-1)
+    if a.shape != (3,):
+        raise DecompositionError(f"{name} must have 3 entries, got {a.shape[0]}")
+    return a
+
+
+class Decomposition:
+    """Cartesian decomposition of a global box [lo, hi) over an explicit communicator."""
+
+    def __init__(self, comm, lo, hi, periodic, ghost_width, layout="auto", dims=None):
+        self.lo = _vec3("lo", lo)
+        self.hi = _vec3("hi", hi)
+        if len(periodic) != 3:
+            raise DecompositionError(f"periodic must have 3 entries, got {len(periodic)}")
+        self.periodic = tuple(bool(p) for p in periodic)
+        self.length = self.hi - self.lo
+        for i in range(3):
+            if not self.length[i] > 0:
+                raise DecompositionError(
+                    f"direction {AXES[i]}: hi {self.hi[i]:g} must exceed lo {self.lo[i]:g}")
+        self.ghost_width = float(ghost_width)
+        if not self.ghost_width > 0:
+            raise DecompositionError(f"ghost_width must be positive, got {ghost_width}")
+        grid = choose_dims(comm.Get_size(), self.length, self.ghost_width, layout, dims)
+        check_dims(grid, self.length, self.periodic, self.ghost_width)
+
+        self.comm = comm.Create_cart(grid, periods=list(self.periodic), reorder=False)
+        self.dims = tuple(int(d) for d in grid)
+        self.rank = self.comm.Get_rank()
+        self.size = self.comm.Get_size()
+        self.coords = tuple(int(c) for c in self.comm.Get_coords(self.rank))
+        # Subdomain edges per direction; the outer edges are lo and hi exactly so ownership never leaks.
+        self.edges = []
+        for i in range(3):
+            e = self.lo[i] + self.length[i] * (np.arange(self.dims[i] + 1) / self.dims[i])
+            e[0], e[-1] = self.lo[i], self.hi[i]
+            self.edges.append(e)
+        self.sub_lo = np.array([self.edges[i][self.coords[i]] for i in range(3)])
+        self.sub_hi = np.array([self.edges[i][self.coords[i] + 1] for i in range(3)])
+        self._rank_of = np.empty(self.dims, dtype=np.int64)
+        for c in np.ndindex(*self.dims):
+            self._rank_of[c] = self.comm.Get_cart_rank(list(c))
+
+    def __repr__(self):
+        return (f"Decomposition(dims={self.dims}, coords={self.coords}, sub_lo={self.sub_lo.tolist()}, "
+                f"sub_hi={self.sub_hi.tolist()}, periodic={self.periodic}, ghost_width={self.ghost_width:g})")
+
+    # --- geometry -------------------------------------------------------------------------------------------
+
+    def _wrap_column(self, col, i):
+        """Wrap one periodic coordinate column into [lo_i, hi_i) in place, touching only rows outside."""
+        lo, hi, length = self.lo[i], self.hi[i], self.length[i]
+        out = (col < lo) | (col >= hi)
+        if out.any():
+            y = lo + np.mod(col[out] - lo, length)
+            y[y >= hi] = lo  # round-off: mod can return exactly L, or lo + (L - tiny) can round up to hi
+            col[out] = y
+
+    def wrap(self, x):
+        """Wrap the periodic coordinates of an (N, 3) float64 array into [lo, hi), in place; returns x."""
+        if x.ndim != 2 or x.shape[1] != 3:
+            raise DecompositionError(f"positions must be (N, 3), got {x.shape}")
+        for i in range(3):
+            if self.periodic[i]:
+                self._wrap_column(x[:, i], i)
+        return x
+
+    def owner(self, x):
+        """Cart rank owning each position; periodic coordinates are wrapped, others clamped to edge ranks."""
+        x = np.asarray(x, dtype=np.float64)
+        cell = []
+        for i in range(3):
+            col = x[:, i]
+            if self.periodic[i] and ((col < self.lo[i]) | (col >= self.hi[i])).any():
+                col = col.copy()
+                self._wrap_column(col, i)
+            c = np.searchsorted(self.edges[i], col, side="right") - 1
+            np.clip(c, 0, self.dims[i] - 1, out=c)
+            cell.append(c)
+        return self._rank_of[cell[0], cell[1], cell[2]]
+
+    def image_shift(self, direction, sign):
+        """(position_shift, velocity_shift) of an image crossing the periodic boundary of ``direction``.
+
+        sign=+1 places the copy at x + L e_d, sign=-1 at x - L e_d. This is the single hook for Lees-Edwards.
+        """
+        if sign not in (1, -1):
+            raise DecompositionError(f"sign must be +1 or -1, got {sign}")
+        position_shift = np.zeros(3)
+        position_shift[direction] = sign * self.length[direction]
+        velocity_shift = np.zeros(3)
+        return position_shift, velocity_shift
+
+    # --- reductions and gathers ---------------------------------------------------------------------------
+
+    def sum(self, buf):
+        """Element-wise Allreduce SUM of a numpy array of any shape; returns a new array."""
+        return reduce.allreduce_sum(self.comm, buf)
+
+    def min(self, value):
+        """Global minimum of a float."""
+        return float(reduce.allreduce_scalar(self.comm, value, MPI.MIN))
+
+    def max(self, value):
+        """Global maximum of a float."""
+        return float(reduce.allreduce_scalar(self.comm, value, MPI.MAX))
+
+    def sum_int(self, value):
+        """Global sum of an integer, in int64."""
+        return int(reduce.allreduce_scalar(self.comm, value, MPI.SUM, dtype=np.int64))
+
+    def offsets(self, n_local):
+        """(offset of this rank's first row, global row count) for rank-ordered output."""
+        return reduce.offsets(self.comm, n_local)
+
+    def gather_rows(self, arr, root=0):
+        """Every rank's (n_local, ...) rows concatenated in rank order on ``root``; None elsewhere."""
+        return reduce.gather_rows(self.comm, arr, root)

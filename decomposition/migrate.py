@@ -1,0 +1,73 @@
+"""Particle migration: send every row of a set of field arrays to the rank that owns its position."""
+
+import numpy as np
+from mpi4py import MPI
+
+from ._buffers import pack_rows, row_bytes, unpack_rows
+from .layout import DecompositionError
+
+
+def _check_fields(fields, position_key):
+    """The non-None fields as C-contiguous arrays, all with the first dimension of the positions."""
+    if fields.get(position_key) is None:
+        raise DecompositionError(f"fields has no position array {position_key!r}")
+    n = np.shape(fields[position_key])[0]
+    arrays = {}
+    for key, value in fields.items():
+        if value is None:
+            continue
+        a = np.ascontiguousarray(value)
+        if a.ndim == 0 or a.shape[0] != n:
+            raise DecompositionError(
+                f"field {key!r} has shape {a.shape}, expected {n} rows like {position_key!r}")
+        arrays[key] = a
+    return n, arrays
+
+
+def migrate(decomp, fields, position_key="x"):
+    """Wrap positions and move each row of every field to its owner rank; returns a new dict of arrays.
+
+    Rows kept on this rank come first in their original order, then received rows ordered by source rank.
+    One Alltoall of counts and one Alltoallv of a packed byte buffer; the input arrays are not modified.
+    Every rank must pass the same keys with the same dtypes and trailing shapes (packed in sorted key order).
+    """
+    n, arrays = _check_fields(fields, position_key)
+    x = decomp.wrap(np.array(arrays[position_key], dtype=np.float64, copy=True))
+    arrays[position_key] = x
+    keys = sorted(arrays)
+    values = [arrays[k] for k in keys]
+
+    if decomp.size == 1:
+        moved = [a.copy() if a is not x else x for a in values]
+    else:
+        moved = _exchange(decomp.comm, decomp.rank, decomp.size, decomp.owner(x), values)
+
+    out = dict(zip(keys, moved, strict=True))
+    return {k: (None if v is None else out[k]) for k, v in fields.items()}
+
+
+def _exchange(comm, rank, size, dest, values):
+    """Alltoall the per-destination row counts, then Alltoallv all leaving rows packed in one byte matrix."""
+    keep = np.flatnonzero(dest == rank)
+    leave = np.flatnonzero(dest != rank)
+    leave = leave[np.argsort(dest[leave], kind="stable")]
+    send_counts = np.bincount(dest[leave], minlength=size).astype(np.int64)
+    recv_counts = np.empty(size, dtype=np.int64)
+    comm.Alltoall(send_counts, recv_counts)
+
+    rb = sum(row_bytes(a) for a in values)
+    send = pack_rows(values, leave, rb)
+    recv = np.empty((int(recv_counts.sum()), rb), dtype=np.uint8)
+    s_bytes, r_bytes = send_counts * rb, recv_counts * rb
+    s_displ = np.concatenate(([0], np.cumsum(s_bytes)[:-1]))
+    r_displ = np.concatenate(([0], np.cumsum(r_bytes)[:-1]))
+    comm.Alltoallv([send, s_bytes, s_displ, MPI.BYTE], [recv, r_bytes, r_displ, MPI.BYTE])
+
+    n_keep = keep.shape[0]
+    moved = []
+    for a in values:
+        b = np.empty((n_keep + recv.shape[0],) + a.shape[1:], dtype=a.dtype)
+        b[:n_keep] = a[keep]
+        moved.append(b)
+    unpack_rows(recv, moved, n_keep)
+    return moved

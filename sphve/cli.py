@@ -1,0 +1,145 @@
+"""Command line: `sphve run | scenes | info | validate`. Runs unchanged under `mpiexec -n N`."""
+
+import argparse
+import json
+import os
+import sys
+
+
+def _comm():
+    from mpi4py import MPI
+
+    return MPI.COMM_WORLD
+
+
+def _fail(comm, msg, code=2):
+    """Report a user error on rank 0 as one line and exit with `code` on every rank."""
+    if comm.Get_rank() == 0:
+        print(f"sphve: error: {msg}", file=sys.stderr, flush=True)
+    sys.exit(code)
+
+
+def cmd_run(args, comm):
+    """Run a scene file or built-in."""
+    from .runner import run_scene
+    from .scene import load_scene
+
+    overrides = list(args.set or [])
+    if args.t_end is not None:
+        overrides.append(f"time.t_end={args.t_end}")
+    scene = load_scene(args.scene, overrides)
+    run_scene(scene, comm, out_dir=args.out, max_steps=args.max_steps)
+    return 0
+
+
+def cmd_scenes(args, comm):
+    """List the built-in scenes, one line each."""
+    from .scene import builtin_scenes
+
+    if comm.Get_rank() == 0:
+        scenes = builtin_scenes()
+        width = max(len(n) for n in scenes)
+        for name, desc in sorted(scenes.items()):
+            print(f"{name:<{width}}  {desc}")
+    return 0
+
+
+def cmd_info(args, comm):
+    """Print versions, MPI vendor and size, parallel-HDF5 support and numba threads."""
+    import h5py
+    import mpi4py
+    import numba
+    import numpy
+    from mpi4py import MPI
+
+    from . import __version__
+
+    if comm.Get_rank() == 0:
+        lib = MPI.Get_library_version().replace("\x00", "").splitlines()[0]
+        print(f"sphve {__version__}")
+        print(f"python {sys.version.split()[0]}, numpy {numpy.__version__}, numba {numba.__version__}, "
+              f"mpi4py {mpi4py.__version__}, h5py {h5py.__version__} (HDF5 {h5py.version.hdf5_version})")
+        print(f"MPI: {lib}; vendor {MPI.get_vendor()}; size {comm.Get_size()}")
+        print(f"h5py MPI (parallel HDF5): {bool(h5py.get_config().mpi)}")
+        print(f"numba threads: {numba.get_num_threads()} (layer {numba.config.THREADING_LAYER}, "
+              f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', 'unset')})")
+    return 0
+
+
+def cmd_validate(args, comm):
+    """Run validation cases; exit 0 iff all passed."""
+    from .validation.cases import CASES, run_case
+
+    names = args.cases or list(CASES)
+    unknown = [n for n in names if n not in CASES]
+    if unknown:
+        _fail(comm, f"unknown validation case {unknown[0]!r}; cases: {', '.join(CASES)}")
+    ok = True
+    for name in names:
+        res = run_case(name, comm, quick=args.quick, log=not args.json)
+        ok &= bool(res["passed"])
+        if comm.Get_rank() == 0:
+            if args.json:
+                print(json.dumps(res), flush=True)
+            else:
+                print(f"{res['case']}: {res['quantity']} error {res['error']:.3%} (tolerance "
+                      f"{res['tolerance']:.1%}) -> {'PASS' if res['passed'] else 'FAIL'}  "
+                      f"[{res['n_particles']} particles, {res['ranks']} ranks, {res['steps']} steps, "
+                      f"{res['wall_s']:.1f} s]", flush=True)
+    return 0 if ok else 1
+
+
+def cmd_profile(args, comm):
+    """Plot the channel velocity profile of an output file against the analytic solution."""
+    from .post import profile_plot
+
+    if comm.Get_rank() == 0:
+        worst = profile_plot(args.file, args.png)
+        print(f"wrote {args.png}; max |u - u_exact| over the plotted snapshots = {worst:.4g}")
+    return 0
+
+
+def build_parser():
+    """The argparse tree of all sub-commands."""
+    ap = argparse.ArgumentParser(prog="sphve", description=__doc__)
+    sub = ap.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a scene (TOML file or built-in name)")
+    r.add_argument("scene")
+    r.add_argument("--out", default=".", help="output directory (default: .)")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key, e.g. fluid.beta=0.5")
+    r.add_argument("--t-end", type=float, help="override time.t_end")
+    r.add_argument("--max-steps", type=int, help="stop after this many steps")
+    r.set_defaults(func=cmd_run)
+    s = sub.add_parser("scenes", help="list built-in scenes")
+    s.set_defaults(func=cmd_scenes)
+    i = sub.add_parser("info", help="versions, MPI, parallel HDF5, numba threads")
+    i.set_defaults(func=cmd_info)
+    v = sub.add_parser("validate", help="run analytic validation cases")
+    v.add_argument("cases", nargs="*", help="case names (default: all)")
+    v.add_argument("--quick", action="store_true", help="short, coarse forms (as in the test suite)")
+    v.add_argument("--json", action="store_true", help="one JSON object per case and line")
+    v.set_defaults(func=cmd_validate)
+    pr = sub.add_parser("profile", help="plot u_x(z) of a channel run against the analytic solution")
+    pr.add_argument("file", help="H5MD file written by `sphve run`")
+    pr.add_argument("--png", default="profile.png", help="output image (default: profile.png)")
+    pr.set_defaults(func=cmd_profile)
+    return ap
+
+
+def main(argv=None):
+    """Entry point of the `sphve` script."""
+    args = build_parser().parse_args(argv)
+    comm = _comm()
+    from decomposition import DecompositionError
+
+    from .scene import SceneError
+    from .timestep import TimeStepError
+
+    try:
+        return args.func(args, comm)
+    except (SceneError, TimeStepError, DecompositionError) as exc:
+        _fail(comm, str(exc))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Output writers (H5MD particle trajectories)."""

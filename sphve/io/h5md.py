@@ -1,0 +1,121 @@
+"""H5MD trajectory writer: /h5md metadata and /particles/all/<element>/{value,step,time}.
+
+With an MPI-enabled h5py and several ranks, every rank writes its own rows through the `mpio`
+driver; otherwise rows are gathered to rank 0, which writes alone. Row order is arbitrary across
+snapshots and rank counts; the `id` element gives each row's global particle id.
+"""
+
+import json
+
+import h5py
+import numpy as np
+
+from .. import __version__
+
+H5MD_VERSION = (1, 1)
+
+
+def parallel_hdf5_available():
+    """True when h5py was built against parallel HDF5 (the `mpio` driver works)."""
+    return bool(h5py.get_config().mpi)
+
+
+class H5MDWriter:
+    """Appends snapshots of the owned particles of every rank to one H5MD file."""
+
+    # element name -> (state key, trailing shape, dtype)
+    ELEMENTS = {
+        "position": ("x", (3,), np.float64),
+        "velocity": ("v", (3,), np.float64),
+        "id": ("gid", (), np.int64),
+        "species": ("kind", (), np.int8),
+        "body": ("body", (), np.int32),
+        "density": ("rho", (), np.float64),
+        "conformation": ("c", (6,), np.float64),
+    }
+
+    def __init__(self, path, decomp, n_total, box_lo, box_hi, periodic, scene_dict, polymer):
+        self.decomp = decomp
+        self.n_total = n_total
+        self.parallel = parallel_hdf5_available() and decomp.size > 1
+        self.root = decomp.rank == 0
+        self.names = [k for k in self.ELEMENTS if polymer or k != "conformation"]
+        self.file = None
+        if self.parallel:
+            self.file = h5py.File(path, "w", driver="mpio", comm=decomp.comm)
+        elif self.root:
+            self.file = h5py.File(path, "w")
+        if self.file is not None:
+            self._create(box_lo, box_hi, periodic, scene_dict)
+        self.frames = 0
+
+    def _create(self, lo, hi, periodic, scene_dict):
+        f = self.file
+        h = f.create_group("h5md")
+        h.attrs["version"] = np.array(H5MD_VERSION, dtype=np.int32)
+        h.create_group("author").attrs["name"] = "sphve user"
+        cr = h.create_group("creator")
+        cr.attrs["name"] = "sphve"
+        cr.attrs["version"] = __version__
+        part = f.create_group("particles/all")
+        box = part.create_group("box")
+        box.attrs["dimension"] = 3
+        box.attrs["boundary"] = np.array(["periodic" if p else "none" for p in periodic], dtype="S8")
+        box.create_dataset("edges", data=np.asarray(hi) - np.asarray(lo))
+        box.create_dataset("offset", data=np.asarray(lo))
+        for name in self.names:
+            _, shape, dtype = self.ELEMENTS[name]
+            g = part.create_group(name)
+            g.create_dataset("value", shape=(0, self.n_total) + shape, maxshape=(None, self.n_total) + shape,
+                             dtype=dtype, chunks=(1, min(self.n_total, 65536)) + shape)
+            g.create_dataset("step", shape=(0,), maxshape=(None,), dtype=np.int64)
+            g.create_dataset("time", shape=(0,), maxshape=(None,), dtype=np.float64)
+        par = f.create_group("parameters")
+        par.attrs["scene_json"] = json.dumps(scene_dict)
+
+    def write(self, step, time, fields):
+        """Append one snapshot; `fields` maps state keys to this rank's owned arrays (collective)."""
+        order = np.argsort(fields["gid"], kind="stable")
+        rows = {name: np.ascontiguousarray(fields[self.ELEMENTS[name][0]][order]) for name in self.names}
+        k = self.frames
+        if self.parallel:
+            off, total = self.decomp.offsets(len(order))
+            for name in self.names:
+                g = self.file["particles/all"][name]
+                for ds in ("value", "step", "time"):
+                    g[ds].resize(k + 1, axis=0)
+                g["value"][k, off:off + len(order)] = rows[name]
+                if self.root:
+                    g["step"][k] = step
+                    g["time"][k] = time
+        else:
+            full = {name: self.decomp.gather_rows(rows[name]) for name in self.names}
+            if self.root:
+                for name in self.names:
+                    g = self.file["particles/all"][name]
+                    for ds in ("value", "step", "time"):
+                        g[ds].resize(k + 1, axis=0)
+                    g["value"][k] = full[name]
+                    g["step"][k] = step
+                    g["time"][k] = time
+        self.frames += 1
+
+    def close(self):
+        """Close the file (collective in parallel mode)."""
+        if self.file is not None:
+            self.file.close()
+            self.file = None
+
+
+def read_frame(path, frame=-1, elements=("position", "velocity", "id", "species")):
+    """Read one snapshot of an H5MD file written by sphve, rows sorted by particle id (for post-processing)."""
+    with h5py.File(path, "r") as f:
+        part = f["particles/all"]
+        out = {name: part[name]["value"][frame] for name in elements if name in part}
+        out["time"] = float(part["position"]["time"][frame])
+        out["step"] = int(part["position"]["step"][frame])
+    order = np.argsort(out["id"])
+    for name in elements:
+        if name in out:
+            out[name] = out[name][order]
+    return out

@@ -1,0 +1,109 @@
+"""Initial particle set: a simple cubic lattice of fluid particles at (i + 1/2) dx and wall layers.
+
+Each rank creates only the lattice sites whose unperturbed position it owns, and the optional
+jitter is a hash of the global id, so the initial state does not depend on the number of ranks.
+"""
+
+import numpy as np
+
+FLUID, WALL, SPHERE = 0, 1, 2
+
+_M1 = np.uint64(0x9E3779B97F4A7C15)
+_M2 = np.uint64(0xBF58476D1CE4E5B9)
+_M3 = np.uint64(0x94D049BB133111EB)
+
+
+def splitmix_uniform(keys, seed):
+    """Uniform numbers in [-1, 1) from a splitmix64 hash of integer keys (counter-based, reproducible)."""
+    with np.errstate(over="ignore"):
+        z = keys.astype(np.uint64) + np.uint64(seed) * _M2 + _M1
+        z = (z ^ (z >> np.uint64(30))) * _M2
+        z = (z ^ (z >> np.uint64(27))) * _M3
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) * (2.0 / 9007199254740992.0) - 1.0
+
+
+def wall_layers(scene):
+    """Number of boundary-particle layers per wall (the loader fills the default ceil(1.05 r_cut/dx))."""
+    return 0 if scene.walls is None else scene.walls.layers
+
+
+def normal_axis(scene):
+    """Index of the wall-normal direction (or -1 without walls)."""
+    return -1 if scene.walls is None else "xyz".index(scene.walls.normal)
+
+
+def global_box(scene):
+    """(lo, hi) of the whole simulated box: the fluid region plus the wall layers along the normal."""
+    size = np.asarray(scene.domain.size, dtype=np.float64)
+    lo = np.zeros(3)
+    hi = size.copy()
+    ax = normal_axis(scene)
+    if ax >= 0:
+        thick = wall_layers(scene) * scene.domain.dx
+        lo[ax] -= thick
+        hi[ax] += thick
+    return lo, hi
+
+
+def lattice_counts(scene):
+    """Number of lattice sites per direction in the fluid region."""
+    size = np.asarray(scene.domain.size, dtype=np.float64)
+    return np.rint(size / scene.domain.dx).astype(np.int64)
+
+
+def build_particles(scene, sub_lo, sub_hi):
+    """Owned particles of the subdomain [sub_lo, sub_hi) as a dict of arrays (positions, kinds, ids, ...)."""
+    dx = scene.domain.dx
+    n = lattice_counts(scene)
+    ax = normal_axis(scene)
+    layers = wall_layers(scene)
+    ext = n.copy()
+    first = np.zeros(3, dtype=np.int64)
+    if ax >= 0:
+        ext[ax] += 2 * layers
+        first[ax] = -layers
+    idx = []
+    for d in range(3):
+        k = np.arange(first[d], first[d] + ext[d])
+        pos = (k + 0.5) * dx
+        keep = (pos >= sub_lo[d]) & (pos < sub_hi[d])
+        idx.append(k[keep])
+    ii, jj, kk = np.meshgrid(idx[0], idx[1], idx[2], indexing="ij")
+    lat = np.stack([ii.ravel(), jj.ravel(), kk.ravel()], axis=1)
+    x = (lat + 0.5) * dx
+    shifted = lat - first
+    gid = (shifted[:, 0] * ext[1] + shifted[:, 1]) * ext[2] + shifted[:, 2]
+    kind = np.full(len(x), FLUID, dtype=np.int8)
+    body = np.full(len(x), -1, dtype=np.int32)
+    v = np.zeros_like(x)
+    if ax >= 0:
+        low = lat[:, ax] < 0
+        high = lat[:, ax] >= n[ax]
+        kind[low | high] = WALL
+        body[low] = 0
+        body[high] = 1
+        v[low] = scene.walls.velocity_low
+        v[high] = scene.walls.velocity_high
+    amp = scene.domain.jitter * dx
+    if amp > 0:
+        fluid = kind == FLUID
+        for d in range(3):
+            x[fluid, d] += amp * splitmix_uniform(gid[fluid] * 3 + d, scene.domain.seed)
+    order = np.argsort(gid, kind="stable")
+    out = {"x": x, "v": v, "kind": kind, "body": body, "gid": gid.astype(np.int64)}
+    return {k: a[order] for k, a in out.items()}
+
+
+def wall_table(scene):
+    """Per-wall plane point, unit normal into the fluid and velocity, as (2, 3) arrays (low, high)."""
+    if scene.walls is None:
+        return None, None, None
+    ax = normal_axis(scene)
+    point = np.zeros((2, 3))
+    point[1, ax] = scene.domain.size[ax]
+    normal = np.zeros((2, 3))
+    normal[0, ax] = 1.0
+    normal[1, ax] = -1.0
+    vel = np.array([scene.walls.velocity_low, scene.walls.velocity_high], dtype=np.float64)
+    return point, normal, vel

@@ -1,0 +1,74 @@
+"""`sphve run`: step a scene to its end time, log progress on rank 0 and write the H5MD trajectory."""
+
+import math
+import os
+import sys
+import time
+
+from . import lattice
+from .io.h5md import H5MDWriter, parallel_hdf5_available
+from .scene import scene_to_dict
+from .simulation import Simulation
+
+
+def rank0_print(comm, *args):
+    """Print on rank 0 only (the only output sphve makes outside the decomposition layer)."""
+    if comm.Get_rank() == 0:
+        print(*args, flush=True)
+
+
+def snapshot_fields(sim):
+    """The per-particle arrays the writer stores, for this rank's owned particles."""
+    p = sim.p
+    fields = {"x": p["x"], "v": p["v"], "gid": p["gid"], "kind": p["kind"], "body": p["body"],
+              "rho": sim.mass * p["d"]}
+    if sim.polymer:
+        fields["c"] = p["c"]
+    return fields
+
+
+def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
+    """Run `scene` on `comm` and write `<out_dir>/<output.file>`; returns (simulation, path)."""
+    sim = Simulation(scene, comm)
+    t_end = scene.time.t_end if t_end is None else t_end
+    max_steps = max_steps if max_steps is not None else (scene.time.max_steps or None)
+    nsteps = math.ceil(t_end / sim.dt - 1e-9)
+    if max_steps is not None:
+        nsteps = min(nsteps, max_steps)
+    n_total = sim.n_total()
+    if log:
+        d = sim.decomp
+        rank0_print(comm, f"sphve {scene.name}: {n_total} particles on {d.size} rank(s), dims {d.dims}, "
+                    f"polymer={'yes' if sim.polymer else 'no'}, walls={'yes' if scene.walls else 'no'}, "
+                    f"parallel HDF5={'yes' if parallel_hdf5_available() else 'no'}")
+        rank0_print(comm, sim.timestep.describe())
+    if comm.Get_rank() == 0:
+        os.makedirs(out_dir, exist_ok=True)
+    comm.Barrier()
+    path = os.path.join(out_dir, scene.output.file)
+    lo, hi = lattice.global_box(scene)
+    writer = H5MDWriter(path, sim.decomp, n_total, lo, hi, scene.periodic, scene_to_dict(scene), sim.polymer)
+    every = scene.output.every
+    next_out = 0.0
+    t0 = time.perf_counter()
+    try:
+        sim.evaluate_rates()
+        for k in range(nsteps + 1):
+            if sim.t >= next_out - 1e-9 * sim.dt or k == nsteps:
+                writer.write(sim.step_count, sim.t, snapshot_fields(sim))
+                while next_out <= sim.t + 1e-9 * sim.dt:
+                    next_out += every
+            if k == nsteps:
+                break
+            sim.step()
+            if log and (sim.step_count % scene.output.log_every == 0 or sim.step_count == nsteps):
+                wall = time.perf_counter() - t0
+                eta = wall / sim.step_count * (nsteps - sim.step_count)
+                rank0_print(comm, f"step {sim.step_count:7d}/{nsteps}  t={sim.t:.5g}  dt={sim.dt:.3e}  "
+                            f"wall={wall:8.1f}s  eta={eta:8.1f}s")
+    finally:
+        writer.close()
+    if log:
+        rank0_print(comm, f"wrote {path} ({writer.frames} snapshots)")
+    sys.stdout.flush()
+    return sim, path

@@ -1,0 +1,314 @@
+"""Read a scene from a TOML file, a built-in name or a dict, apply ``--set`` overrides, and validate it.
+
+Keys and types are checked here against the dataclass fields of :mod:`sphve.scene.schema` (the single source
+of keys and defaults); value ranges are checked by the dataclasses themselves.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import difflib
+import math
+import os
+from collections.abc import Mapping, Sequence
+from importlib import resources
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from .schema import (
+    Domain,
+    Fluid,
+    Output,
+    Scene,
+    SceneError,
+    Time,
+    Walls,
+    auto_wall_layers,
+    format_value,
+)
+
+if TYPE_CHECKING:
+    from importlib.resources.abc import Traversable
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+# Tables in file order, their dataclass, and whether the table must be present.
+_TABLES: dict[str, tuple[type, bool]] = {
+    "domain": (Domain, True),
+    "fluid": (Fluid, True),
+    "walls": (Walls, False),
+    "time": (Time, True),
+    "output": (Output, False),
+}
+_TOP_SCALARS = ("name", "description")
+# Dataclass fields that are required in code but optional in the file (the loader derives them).
+_DERIVED = {("fluid", "rho0"), ("output", "every"), ("walls", "layers")}
+# Field annotation (as written in schema.py) -> value kind in the file.
+_KINDS = {
+    "float": "float",
+    "int": "int",
+    "bool": "bool",
+    "str": "str",
+    "Vec3": "vec3",
+    "IVec3 | None": "ivec3",
+}
+
+
+def _type_name(value: Any) -> str:
+    """Name a parsed TOML value's type the way a scene author thinks of it."""
+    if isinstance(value, Mapping):
+        return "table"
+    if isinstance(value, (list, tuple)):
+        return "list"
+    return type(value).__name__
+
+
+def _is_number(value: Any) -> bool:
+    """True for ints and floats but not bools (TOML ``true`` is not a number)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _finite(key: str, value: Any) -> float:
+    """Convert a number to a finite float, rejecting nan/inf (TOML allows them; no scene parameter does)."""
+    try:
+        result = float(value)
+    except OverflowError:
+        result = math.inf
+    if not math.isfinite(result):
+        raise SceneError(f"{key} = {format_value(value)} is not a finite number", key)
+    return result
+
+
+def _convert(key: str, value: Any, kind: str) -> Any:
+    """Type-check one file value for ``key`` and return it in the dataclass's representation."""
+
+    def wrong(expected: str) -> SceneError:
+        return SceneError(
+            f"{key} = {format_value(value)} has type {_type_name(value)}; expected {expected}", key
+        )
+
+    if kind == "float":
+        if not _is_number(value):
+            raise wrong("a number")
+        return _finite(key, value)
+    if kind == "int":
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise wrong("an integer")
+        return value
+    if kind == "bool":
+        if not isinstance(value, bool):
+            raise wrong("a boolean (true or false)")
+        return value
+    if kind == "str":
+        if not isinstance(value, str):
+            raise wrong("a string")
+        return value
+    if kind == "vec3":
+        if not isinstance(value, (list, tuple)) or len(value) != 3 or not all(map(_is_number, value)):
+            raise SceneError(f"{key} = {format_value(value)} must be a list of 3 numbers", key)
+        return tuple(_finite(key, v) for v in value)
+    if kind == "ivec3":
+        if (
+            not isinstance(value, (list, tuple))
+            or len(value) != 3
+            or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+        ):
+            raise SceneError(f"{key} = {format_value(value)} must be a list of 3 integers", key)
+        return tuple(value)
+    raise AssertionError(f"no loader for field kind {kind!r} ({key})")
+
+
+def _check_keys(raw: Mapping[str, Any], valid: Sequence[str], prefix: str) -> None:
+    """Reject keys not in ``valid``, suggesting the closest valid one."""
+    for key in raw:
+        if key in valid:
+            continue
+        full = f"{prefix}{key}"
+        close = difflib.get_close_matches(str(key), valid, n=1)
+        if close:
+            raise SceneError(f"unknown key {full!r}; did you mean {prefix + close[0]!r}?", full)
+        raise SceneError(f"unknown key {full!r}; valid keys: {', '.join(valid)}", full)
+
+
+def _read_table(table: str, raw: Any, cls: type) -> dict[str, Any]:
+    """Check one table's keys and value types; return the present values keyed by field name."""
+    if not isinstance(raw, Mapping):
+        raise SceneError(f"{table} = {format_value(raw)} has type {_type_name(raw)}; expected a table", table)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    _check_keys(raw, list(fields), f"{table}.")
+    values: dict[str, Any] = {}
+    for name, field in fields.items():
+        key = f"{table}.{name}"
+        if name in raw:
+            if field.type not in _KINDS:
+                raise TypeError(
+                    f"schema field {key} has annotation {field.type!r}; the loader knows {list(_KINDS)}"
+                )
+            values[name] = _convert(key, raw[name], _KINDS[field.type])
+        elif field.default is dataclasses.MISSING and (table, name) not in _DERIVED:
+            raise SceneError(f"missing required key {key!r}", key)
+    return values
+
+
+def _default(cls: type, name: str) -> Any:
+    """The dataclass default of field ``name`` (used to derive dependent defaults)."""
+    return next(f.default for f in dataclasses.fields(cls) if f.name == name)
+
+
+def _build(data: Mapping[str, Any], default_name: str) -> Scene:
+    """Validate a parsed scene mapping and turn it into a :class:`Scene`."""
+    _check_keys(data, [*_TOP_SCALARS, *_TABLES], "")
+    tables: dict[str, dict[str, Any]] = {}
+    for table, (cls, required) in _TABLES.items():
+        if table in data:
+            tables[table] = _read_table(table, data[table], cls)
+        elif required:
+            raise SceneError(f"missing required table [{table}]", table)
+    domain = Domain(**tables["domain"])
+    fluid_values = tables["fluid"]
+    fluid_values.setdefault("rho0", 0.9 * fluid_values.get("rho", _default(Fluid, "rho")))
+    fluid = Fluid(**fluid_values)
+    walls = None
+    if "walls" in tables:
+        wall_values = tables["walls"]
+        if wall_values.get("layers", 0) == 0:
+            wall_values["layers"] = auto_wall_layers(domain.r_cut)
+        walls = Walls(**wall_values)
+    time = Time(**tables["time"])
+    output_values = tables.get("output", {})
+    output_values.setdefault("every", time.t_end / 10)
+    output = Output(**output_values)
+    name = _convert("name", data.get("name", default_name), "str")
+    description = _convert("description", data.get("description", ""), "str")
+    return Scene(
+        name=name, description=description, domain=domain, fluid=fluid, walls=walls, time=time, output=output
+    )
+
+
+def _scenes_dir() -> Traversable:
+    """The built-in scene directory shipped as package data (``sphve/scenes``)."""
+    return resources.files("sphve") / "scenes"
+
+
+def _builtin_files() -> dict[str, Traversable]:
+    """Built-in scene name (file stem) -> resource, sorted by name."""
+    root = _scenes_dir()
+    if not root.is_dir():
+        return {}
+    entries = [e for e in root.iterdir() if e.name.endswith(".toml") and e.is_file()]
+    return {e.name.removesuffix(".toml"): e for e in sorted(entries, key=lambda e: e.name)}
+
+
+def _parse_toml(text: str, label: str) -> dict[str, Any]:
+    """Parse TOML text, reporting syntax errors against ``label`` (the file as the user named it)."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SceneError(f"scene file {label!r}: invalid TOML: {exc}") from None
+
+
+def _read_resource(resource: Traversable | Path, label: str) -> dict[str, Any]:
+    """Read and parse one scene file, turning I/O and encoding failures into a :class:`SceneError`."""
+    try:
+        text = resource.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneError(f"scene file {label!r}: invalid TOML: not UTF-8 ({exc.reason})") from None
+    except OSError as exc:
+        raise SceneError(f"scene file {label!r}: cannot read: {exc.strerror or exc}") from None
+    return _parse_toml(text, label)
+
+
+def _read_source(source: str | os.PathLike[str] | Mapping[str, Any]) -> tuple[dict[str, Any], str]:
+    """Return the raw scene mapping (a private copy) and the name to use when the scene gives none."""
+    if isinstance(source, Mapping):
+        return copy.deepcopy(dict(source)), "scene"
+    if not isinstance(source, (str, os.PathLike)):
+        raise TypeError(
+            f"scene source must be a path, a built-in name or a dict, not {type(source).__name__}"
+        )
+    label = os.fspath(source)
+    path = Path(label)
+    if path.is_file():
+        return _read_resource(path, label), path.stem
+    builtins = _builtin_files()
+    if isinstance(source, str) and label in builtins:
+        return _read_resource(builtins[label], f"{label}.toml"), label
+    names = ", ".join(builtins) or "(none)"
+    raise SceneError(f"no scene file or built-in scene named {label!r}; built-ins: {names}")
+
+
+def _parse_override_value(text: str) -> Any:
+    """Parse a --set value as TOML (numbers, lists, booleans, quoted strings), else keep the raw string."""
+    if "\n" in text:
+        return text
+    try:
+        parsed = tomllib.loads(f"v = {text}")
+    except tomllib.TOMLDecodeError:
+        return text
+    return parsed["v"] if len(parsed) == 1 else text
+
+
+def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> None:
+    """Apply ``dotted.key=value`` strings to a raw scene mapping in place, creating tables as needed."""
+    if isinstance(overrides, str):  # a lone string would otherwise be applied character by character
+        overrides = (overrides,)
+    for item in overrides:
+        dotted, sep, text = item.partition("=")
+        parts = [p.strip() for p in dotted.split(".")]
+        if not sep or not all(parts):
+            raise SceneError(
+                f"invalid override {item!r}: expected 'dotted.key=value'", dotted.strip() or None
+            )
+        node = data
+        for depth, part in enumerate(parts[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                where = ".".join(parts[: depth + 1])
+                raise SceneError(f"invalid override {item!r}: {where!r} is not a table", where)
+            node = child
+        node[parts[-1]] = _parse_override_value(text.strip())
+
+
+def load_scene(source: str | os.PathLike[str] | Mapping[str, Any], overrides: Sequence[str] = ()) -> Scene:
+    """Load and validate a scene from a TOML path, a built-in scene name or a parsed dict, plus overrides.
+
+    Raises :class:`SceneError` (one line, naming the dotted key and value) for any problem in the input.
+    """
+    data, default_name = _read_source(source)
+    apply_overrides(data, overrides)
+    return _build(data, default_name)
+
+
+def builtin_scenes() -> dict[str, str]:
+    """Built-in scene name -> first line of its description, for listings such as ``sphve run --list``."""
+    result = {}
+    for name, resource in _builtin_files().items():
+        description = _read_resource(resource, f"{name}.toml").get("description", "")
+        lines = str(description).strip().splitlines()
+        result[name] = lines[0] if lines else ""
+    return result
+
+
+def _plain(value: Any) -> Any:
+    """Turn a dataclass field value into a TOML/JSON/HDF5-friendly one (tuples become lists)."""
+    return list(value) if isinstance(value, tuple) else value
+
+
+def _table(obj: Any) -> dict[str, Any]:
+    """One dataclass as a flat dict, leaving out unset optional (None) fields."""
+    values = ((f.name, getattr(obj, f.name)) for f in dataclasses.fields(obj))
+    return {name: _plain(value) for name, value in values if value is not None}
+
+
+def scene_to_dict(scene: Scene) -> dict[str, Any]:
+    """The scene as a plain nested dict with every default resolved; ``load_scene`` of it gives it back."""
+    out: dict[str, Any] = {"name": scene.name, "description": scene.description}
+    for table in _TABLES:
+        obj = getattr(scene, table)
+        if obj is not None:
+            out[table] = _table(obj)
+    return out

@@ -1,0 +1,267 @@
+"""Frozen dataclasses describing one simulation scene, with the range checks that need no file context.
+
+The loader (:mod:`sphve.scene.load`) checks keys and types; the checks here run on every construction, so a
+scene built in code is held to the same rules as one read from TOML.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+AXES = ("x", "y", "z")
+LAYOUTS = ("auto", "slab", "box")
+MULTIPLE_RTOL = 1e-9  # relative tolerance for "size is an integer multiple of dx"
+
+# Vector aliases; the loader maps these annotation names to "list of 3 numbers/integers" in the file.
+Vec3 = tuple[float, float, float]
+IVec3 = tuple[int, int, int]
+ZERO3: Vec3 = (0.0, 0.0, 0.0)
+
+
+class SceneError(ValueError):
+    """An invalid scene; ``str()`` is a single line naming the offending dotted key and its value.
+
+    ``key`` holds that dotted key (None for errors about the whole file) so callers can point at it.
+    """
+
+    def __init__(self, message: str, key: str | None = None) -> None:
+        super().__init__(" ".join(message.splitlines()))
+        self.key = key
+
+
+def format_value(value: Any, limit: int = 80) -> str:
+    """Render a scene value roughly as TOML writes it (tuples as lists), truncated to ``limit`` characters."""
+    if isinstance(value, (list, tuple)):
+        text = "[" + ", ".join(format_value(v, limit) for v in value) + "]"
+    else:
+        text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def out_of_range(key: str, value: Any, rule: str) -> SceneError:
+    """Build the standard one-line range error for ``key``."""
+    return SceneError(f"{key} = {format_value(value)} is out of range: must be {rule}", key)
+
+
+def auto_wall_layers(r_cut: float) -> int:
+    """Boundary-particle layers used for ``walls.layers = 0``: ceil(1.05 r_cut), with r_cut in units of dx."""
+    return math.ceil(1.05 * r_cut - 1e-9)
+
+
+def _tuple3(obj: object, attr: str, key: str, kind: type = float) -> None:
+    """Normalise a vector field to a tuple of three ``kind`` values so equality and hashing behave."""
+    value = getattr(obj, attr)
+    allowed = (int, float) if kind is float else (int,)
+    if (
+        not isinstance(value, (list, tuple))
+        or len(value) != 3
+        or not all(isinstance(v, allowed) and not isinstance(v, bool) for v in value)
+    ):
+        what = "numbers" if kind is float else "integers"
+        raise SceneError(f"{key} = {format_value(value)} must be a list of 3 {what}", key)
+    object.__setattr__(obj, attr, tuple(kind(v) for v in value))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Domain:
+    """Fluid region extent, lattice spacing and decomposition hints; walls (if any) sit outside ``size``."""
+
+    size: Vec3
+    dx: float
+    r_cut: float = 4.0
+    jitter: float = 0.0
+    seed: int = 12345
+    layout: str = "auto"
+    dims: IVec3 | None = None
+
+    def __post_init__(self) -> None:
+        _tuple3(self, "size", "domain.size")
+        if self.dims is not None:
+            _tuple3(self, "dims", "domain.dims", int)
+            if not all(d >= 0 for d in self.dims):
+                raise out_of_range("domain.dims", self.dims, "3 integers >= 0 (0 = let MPI choose)")
+        if not all(s > 0 for s in self.size):
+            raise out_of_range("domain.size", self.size, "3 positive numbers")
+        if not self.dx > 0:
+            raise out_of_range("domain.dx", self.dx, "> 0")
+        if not self.r_cut >= 2:
+            raise out_of_range("domain.r_cut", self.r_cut, ">= 2 (in units of dx)")
+        if not 0 <= self.jitter < 0.5:
+            raise out_of_range("domain.jitter", self.jitter, "in [0, 0.5) (fraction of dx)")
+        if not self.seed >= 0:
+            raise out_of_range("domain.seed", self.seed, ">= 0")
+        if self.layout not in LAYOUTS:
+            raise out_of_range("domain.layout", self.layout, "one of " + ", ".join(map(repr, LAYOUTS)))
+        for axis, length in zip(AXES, self.size, strict=True):
+            n = round(length / self.dx)
+            if n < 1 or abs(length - n * self.dx) > MULTIPLE_RTOL * length:
+                raise SceneError(
+                    f"domain.size = {format_value(self.size)} is not a multiple of domain.dx: "
+                    f"{axis} extent {length!r} / dx {self.dx!r} = {length / self.dx:.6g} is not an integer",
+                    "domain.size",
+                )
+
+    @property
+    def cells(self) -> IVec3:
+        """Number of lattice spacings along each axis (exact, since size is a multiple of dx)."""
+        return tuple(round(s / self.dx) for s in self.size)  # type: ignore[return-value]
+
+    @property
+    def cutoff(self) -> float:
+        """Cut-off radius in length units (``r_cut * dx``)."""
+        return self.r_cut * self.dx
+
+
+@dataclass(frozen=True, kw_only=True)
+class Fluid:
+    """Oldroyd-B matrix: total viscosity ``eta`` split by polymer fraction ``beta``, and a linear EOS."""
+
+    rho: float = 1.0
+    eta: float
+    beta: float = 0.0
+    relaxation_time: float = 0.0
+    c_s: float
+    rho0: float  # the loader defaults it to 0.9 * rho (background pressure)
+    body_force: Vec3 = ZERO3
+
+    def __post_init__(self) -> None:
+        _tuple3(self, "body_force", "fluid.body_force")
+        if not self.rho > 0:
+            raise out_of_range("fluid.rho", self.rho, "> 0")
+        if not self.eta > 0:
+            raise out_of_range("fluid.eta", self.eta, "> 0")
+        if not 0 <= self.beta < 1:
+            raise out_of_range("fluid.beta", self.beta, "in [0, 1)")
+        if not self.relaxation_time >= 0:
+            raise out_of_range("fluid.relaxation_time", self.relaxation_time, ">= 0")
+        if self.beta > 0 and not self.relaxation_time > 0:
+            raise out_of_range(
+                "fluid.relaxation_time",
+                self.relaxation_time,
+                f"> 0 when fluid.beta > 0 (beta = {self.beta!r})",
+            )
+        if not self.c_s > 0:
+            raise out_of_range("fluid.c_s", self.c_s, "> 0")
+        if not 0 < self.rho0 <= self.rho:
+            raise out_of_range("fluid.rho0", self.rho0, f"in (0, fluid.rho] = (0, {self.rho!r}]")
+
+    @property
+    def eta_s(self) -> float:
+        """Solvent viscosity ``(1 - beta) eta``."""
+        return (1.0 - self.beta) * self.eta
+
+    @property
+    def eta_p(self) -> float:
+        """Polymer viscosity ``beta eta``."""
+        return self.beta * self.eta
+
+    @property
+    def polymer(self) -> bool:
+        """Whether the polymer stress is evolved at all (``beta > 0``)."""
+        return self.beta > 0
+
+
+@dataclass(frozen=True, kw_only=True)
+class Walls:
+    """Two planar walls at 0 and ``size[normal]`` along ``normal``, each moving tangentially."""
+
+    normal: str = "z"
+    velocity_low: Vec3 = ZERO3
+    velocity_high: Vec3 = ZERO3
+    layers: int  # boundary-particle layers per wall; the loader resolves 0 to auto_wall_layers(r_cut)
+
+    def __post_init__(self) -> None:
+        _tuple3(self, "velocity_low", "walls.velocity_low")
+        _tuple3(self, "velocity_high", "walls.velocity_high")
+        if self.normal not in AXES:
+            raise out_of_range("walls.normal", self.normal, "one of " + ", ".join(map(repr, AXES)))
+        for key in ("velocity_low", "velocity_high"):
+            velocity = getattr(self, key)
+            if velocity[self.axis] != 0:
+                raise SceneError(
+                    f"walls.{key} = {format_value(velocity)} has a component along the wall normal "
+                    f"{self.normal!r}; walls may only move tangentially",
+                    f"walls.{key}",
+                )
+        if not self.layers >= 1:
+            raise out_of_range("walls.layers", self.layers, ">= 1")
+
+    @property
+    def axis(self) -> int:
+        """Index (0, 1, 2) of the wall-normal direction."""
+        return AXES.index(self.normal)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Time:
+    """Run length and step control; ``dt = 0`` means choose it from the stability limits."""
+
+    t_end: float
+    dt: float = 0.0
+    force_dt: bool = False
+    max_steps: int = 0
+
+    def __post_init__(self) -> None:
+        if not self.t_end > 0:
+            raise out_of_range("time.t_end", self.t_end, "> 0")
+        if not self.dt >= 0:
+            raise out_of_range("time.dt", self.dt, ">= 0 (0 = automatic)")
+        if not self.max_steps >= 0:
+            raise out_of_range("time.max_steps", self.max_steps, ">= 0 (0 = unlimited)")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Output:
+    """Snapshot cadence (simulated time), progress-line cadence (steps) and the HDF5 file name."""
+
+    every: float  # the loader defaults it to time.t_end / 10
+    log_every: int = 100
+    file: str = "sphve.h5"
+
+    def __post_init__(self) -> None:
+        if not self.every > 0:
+            raise out_of_range("output.every", self.every, "> 0")
+        if not self.log_every > 0:
+            raise out_of_range("output.log_every", self.log_every, "> 0")
+        if not self.file:
+            raise out_of_range("output.file", self.file, "a non-empty file name")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scene:
+    """A complete, validated scene; ``walls = None`` means a fully periodic box."""
+
+    name: str
+    description: str = ""
+    domain: Domain
+    fluid: Fluid
+    walls: Walls | None = None
+    time: Time
+    output: Output
+
+    def __post_init__(self) -> None:
+        walls, domain = self.walls, self.domain
+        if walls is None:
+            return
+        if walls.layers < domain.r_cut:
+            raise out_of_range(
+                "walls.layers",
+                walls.layers,
+                f">= domain.r_cut = {domain.r_cut!r} (wall thinner than the cut-off)",
+            )
+        width = domain.size[walls.axis]
+        if domain.cells[walls.axis] < 2 * domain.r_cut * (1 - MULTIPLE_RTOL):
+            raise SceneError(
+                f"domain.size = {format_value(domain.size)} is too small along the wall normal "
+                f"{walls.normal!r}: channel width {width!r} is narrower than two cut-offs "
+                f"(2 * r_cut * dx = {2 * domain.cutoff:.6g})",
+                "domain.size",
+            )
+
+    @property
+    def periodic(self) -> tuple[bool, bool, bool]:
+        """Periodicity per axis: everything periodic except the wall normal, if there are walls."""
+        wall_axis = None if self.walls is None else self.walls.axis
+        return tuple(axis != wall_axis for axis in range(3))  # type: ignore[return-value]

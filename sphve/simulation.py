@@ -1,0 +1,123 @@
+"""A running simulation: scene -> particles -> repeated steps, on the ranks of one communicator.
+
+The step is the modified velocity Verlet of Groot & Warren with lambda = 1/2 (physics.md 7.1):
+  v~ = v + dt/2 a,  c~ = c + dt/2 cdot,  r += dt v~,  [rates at (r, v~, c~)],  v = v~ + dt/2 a,
+  c = c~ + dt/2 cdot.
+All parallel work goes through `decomposition`: migrate, ghost halo (get) and reductions.
+"""
+
+import numpy as np
+
+from decomposition import Decomposition, Halo, migrate
+
+from . import lattice
+from .kernel import kernel_constants
+from .neighbours import CellGrid
+from .physics.density import number_density, polymer_stress_factors, pressure_factors
+from .physics.rates import fluid_rates
+from .timers import PhaseTimers
+from .timestep import choose_dt
+
+
+class Simulation:
+    """Owns the decomposition, the particle arrays of this rank and the clock."""
+
+    def __init__(self, scene, comm):
+        self.scene = scene
+        dom, fl = scene.domain, scene.fluid
+        self.dx = dom.dx
+        self.r_cut = dom.r_cut * dom.dx
+        self.h, self.hinv, self.w_norm, self.dw_norm = kernel_constants(self.r_cut)
+        self.mass = fl.rho * dom.dx**3
+        self.polymer = fl.polymer
+        self.modulus = fl.eta_p / fl.relaxation_time if fl.polymer else 0.0
+        self.inv_lam = 1.0 / fl.relaxation_time if fl.polymer else 0.0
+        self.body_force = np.asarray(fl.body_force, dtype=np.float64)
+        lo, hi = lattice.global_box(scene)
+        self.decomp = Decomposition(comm, lo, hi, scene.periodic, ghost_width=self.r_cut,
+                                    layout=dom.layout, dims=dom.dims)
+        self.wall_point, self.wall_normal, self.wall_vel = lattice.wall_table(scene)
+        wall_speed = 0.0 if self.wall_vel is None else float(np.abs(self.wall_vel).max())
+        self.timestep = choose_dt(scene, max_speed=wall_speed)
+        self.dt = self.timestep.dt
+        self.grid = CellGrid(self.decomp.sub_lo - self.r_cut, self.decomp.sub_hi + self.r_cut, self.r_cut)
+        self.timers = PhaseTimers()
+        p = lattice.build_particles(scene, self.decomp.sub_lo, self.decomp.sub_hi)
+        n = len(p["x"])
+        p["a"] = np.zeros((n, 3))
+        p["d"] = np.zeros(n)
+        if self.polymer:
+            p["c"] = np.tile(np.array([1.0, 0.0, 0.0, 1.0, 0.0, 1.0]), (n, 1))
+            p["cdot"] = np.zeros((n, 6))
+        self.p = p
+        self.t = 0.0
+        self.step_count = 0
+        self._have_rates = False
+
+    @property
+    def n_owned(self):
+        """Number of particles this rank owns."""
+        return len(self.p["x"])
+
+    def n_total(self):
+        """Number of particles on all ranks (a collective call)."""
+        return self.decomp.sum_int(self.n_owned)
+
+    def evaluate_rates(self):
+        """Migrate, build ghosts and cells, then density and the fused force/conformation pass."""
+        p = self.p
+        with self.timers("migration"):
+            p = migrate(self.decomp, p)
+            self.p = p
+        n = len(p["x"])
+        with self.timers("ghost exchange"):
+            halo = Halo(self.decomp, p["x"])
+            x = halo.x
+            floats = [p["v"]] + ([p["c"]] if self.polymer else [])
+            ext = halo.get_many(floats, ["velocity"] + (["scalar"] if self.polymer else []))
+            v = ext[0]
+            c = ext[1] if self.polymer else None
+            kind = halo.get(p["kind"])
+            body = halo.get(p["body"])
+        with self.timers("neighbour search"):
+            start, order, cell = self.grid.build(x)
+        with self.timers("density"):
+            d = number_density(n, x, start, order, cell, self.grid.ncell, self.r_cut, self.hinv, self.w_norm)
+        with self.timers("ghost exchange"):
+            d_ext = halo.get(d)
+        with self.timers("forces"):
+            fl = self.scene.fluid
+            pd2, inv_d = pressure_factors(d_ext, self.mass, fl.c_s**2, fl.rho0)
+            taud2 = polymer_stress_factors(c, inv_d, self.modulus) if self.polymer else None
+            acc, cdot = fluid_rates(n, x, v, kind, body, pd2, inv_d, taud2, c, start, order, cell,
+                                    self.grid.ncell, self.r_cut, self.hinv, self.dw_norm, 1.0 / self.mass,
+                                    fl.eta_s, self.inv_lam, self.body_force,
+                                    self.wall_point, self.wall_normal, self.wall_vel)
+        p["a"] = acc
+        p["d"] = d
+        if self.polymer:
+            p["cdot"] = cdot
+        self._have_rates = True
+
+    def step(self):
+        """Advance one time step (modified velocity Verlet, physics.md 7.1)."""
+        if not self._have_rates:
+            self.evaluate_rates()
+        p, dt = self.p, self.dt
+        with self.timers("integrate"):
+            p["v"] += 0.5 * dt * p["a"]
+            if self.polymer:
+                p["c"] += 0.5 * dt * p["cdot"]
+            p["x"] += dt * p["v"]
+        self.t += dt
+        self.step_count += 1
+        self.evaluate_rates()
+        p = self.p
+        with self.timers("integrate"):
+            p["v"] += 0.5 * dt * p["a"]
+            if self.polymer:
+                p["c"] += 0.5 * dt * p["cdot"]
+
+    def fluid_mask(self):
+        """Boolean mask of this rank's fluid particles."""
+        return self.p["kind"] == lattice.FLUID

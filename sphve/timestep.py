@@ -1,0 +1,67 @@
+"""Time-step limits (physics.md 7.2) and the choice of dt, with the name of the limit that binds."""
+
+import math
+from dataclasses import dataclass
+
+
+class TimeStepError(ValueError):
+    """A fixed time step above the stability limits, without time.force_dt."""
+
+
+@dataclass(frozen=True)
+class TimeStep:
+    """The chosen dt, every limit that was considered, and which one set dt."""
+
+    dt: float
+    limits: dict
+    binding: str
+    forced: bool = False
+
+    def describe(self):
+        """One line for the run log: dt, the binding limit and the others."""
+        others = ", ".join(f"{k}={v:.3e}" for k, v in sorted(self.limits.items(), key=lambda kv: kv[1]))
+        how = "fixed (forced above the limits)" if self.forced else ("fixed" if self.binding == "fixed"
+                                                                    else f"set by the {self.binding} limit")
+        return f"dt = {self.dt:.4e} {how}; limits: {others}"
+
+
+def stability_limits(scene, max_speed=0.0):
+    """Every dt limit of the scene: sound CFL, viscous, polymer, relaxation and body-force acceleration."""
+    fl = scene.fluid
+    h = scene.domain.r_cut * scene.domain.dx / 3.0
+    lim = {
+        "sound": 0.25 * h / (fl.c_s + max_speed),  # Morris 1997 CFL
+        "viscous": 0.125 * h * h * fl.rho / fl.eta_s,  # Morris 1997 viscous diffusion (solvent)
+    }
+    if fl.polymer:
+        # Polymer modes: overdamped ones diffuse with eta_p, underdamped ones are elastic shear waves of
+        # speed c_e = sqrt(eta_p/(rho lambda)); the physical limit is the looser of the two.
+        c_e = math.sqrt(fl.eta_p / (fl.rho * fl.relaxation_time))
+        lim["polymer"] = max(0.125 * h * h * fl.rho / fl.eta_p, 0.25 * h / c_e)
+        lim["relaxation"] = 0.1 * fl.relaxation_time  # explicit relaxation term: dt << lambda
+    g = math.sqrt(sum(b * b for b in fl.body_force))
+    if g > 0:
+        lim["acceleration"] = 0.25 * math.sqrt(h / g)
+    return lim
+
+
+def choose_dt(scene, max_speed=0.0):
+    """dt from the scene: the tightest limit (rounded down so t_end is a whole number of steps) or time.dt.
+
+    A fixed time.dt above the tightest limit is refused unless time.force_dt is true.
+    """
+    lim = stability_limits(scene, max_speed)
+    binding = min(lim, key=lim.get)
+    dt_max = lim[binding]
+    t_end = scene.time.t_end
+    if scene.time.dt > 0:
+        dt = scene.time.dt
+        if dt > dt_max * (1 + 1e-12):
+            if not scene.time.force_dt:
+                raise TimeStepError(
+                    f"time.dt = {dt:g} exceeds the stability limit {dt_max:.4e} set by the {binding} limit; "
+                    "set time.force_dt = true to run anyway")
+            return TimeStep(dt, lim, binding, forced=True)
+        return TimeStep(dt, lim, "fixed")
+    nsteps = max(1, math.ceil(t_end / dt_max - 1e-9))
+    return TimeStep(t_end / nsteps, lim, binding)

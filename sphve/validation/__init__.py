@@ -1,0 +1,1 @@
+"""Analytic references and the validation cases of `sphve validate`."""

@@ -1,0 +1,396 @@
+"""Unit tests for the scene layer: schema, defaults, one-line error messages, overrides and round trip."""
+
+import dataclasses
+
+import pytest
+
+from sphve.scene import (
+    Domain,
+    Fluid,
+    Output,
+    Scene,
+    SceneError,
+    Time,
+    Walls,
+    builtin_scenes,
+    load_scene,
+    scene_to_dict,
+)
+
+
+def minimal() -> dict:
+    """A small valid fully periodic scene as a raw dict, for tests to perturb."""
+    return {
+        "domain": {"size": [0.4, 0.4, 0.4], "dx": 0.05},
+        "fluid": {"eta": 1.0, "c_s": 10.0},
+        "time": {"t_end": 1.0},
+    }
+
+
+def with_walls(**walls) -> dict:
+    """``minimal()`` with a [walls] table holding ``walls``."""
+    data = minimal()
+    data["walls"] = walls
+    return data
+
+
+def error(source, overrides=()) -> str:
+    """Load ``source`` expecting a SceneError; return its message after checking it is one line."""
+    with pytest.raises(SceneError) as info:
+        load_scene(source, overrides)
+    message = str(info.value)
+    assert "\n" not in message
+    return message
+
+
+# --- the built-in example -------------------------------------------------------------------------------
+
+
+def test_couette_builtin_values():
+    scene = load_scene("couette-startup")
+    assert scene.name == "couette-startup"
+    assert scene.description.startswith("Impulsively started plane Couette flow")
+    assert scene.domain.size == (0.4, 0.4, 1.0) and scene.domain.dx == 0.05
+    assert scene.domain.r_cut == 4.0 and scene.domain.jitter == 0.0 and scene.domain.seed == 12345
+    assert scene.domain.layout == "auto" and scene.domain.dims is None
+    assert scene.domain.cells == (8, 8, 20)
+    fluid = scene.fluid
+    assert (fluid.rho, fluid.eta, fluid.beta, fluid.relaxation_time, fluid.c_s) == (1.0, 1.0, 0.9, 0.5, 10.0)
+    assert fluid.eta_s == pytest.approx(0.1) and fluid.eta_p == pytest.approx(0.9) and fluid.polymer
+    assert fluid.rho0 == pytest.approx(0.9) and fluid.body_force == (0.0, 0.0, 0.0)
+    assert scene.walls == Walls(
+        normal="z", velocity_low=(-1.0, 0.0, 0.0), velocity_high=(1.0, 0.0, 0.0), layers=5
+    )
+    assert scene.periodic == (True, True, False)
+    assert scene.time == Time(t_end=2.0)
+    assert scene.output == Output(every=0.2)
+
+
+def test_builtin_listing_has_description_first_line():
+    scenes = builtin_scenes()
+    assert scenes["couette-startup"].startswith("Impulsively started")
+    assert all("\n" not in text for text in scenes.values())
+
+
+@pytest.mark.parametrize("name", sorted(builtin_scenes()))
+def test_every_builtin_loads_and_round_trips(name):
+    scene = load_scene(name)
+    assert load_scene(scene_to_dict(scene)) == scene
+
+
+def test_builtin_scene_file_by_path_uses_stem_as_default_name(tmp_path):
+    path = tmp_path / "my-run.toml"
+    path.write_text(
+        "[domain]\nsize = [0.4, 0.4, 0.4]\ndx = 0.05\n[fluid]\neta = 2\nc_s = 5\n[time]\nt_end = 3\n"
+    )
+    scene = load_scene(path)
+    assert scene.name == "my-run" and scene.description == ""
+    assert load_scene(str(path)) == scene
+
+
+def test_defaults_of_minimal_scene():
+    scene = load_scene(minimal())
+    assert scene.walls is None and scene.periodic == (True, True, True)
+    assert scene.fluid.beta == 0.0 and not scene.fluid.polymer and scene.fluid.eta_s == 1.0
+    assert scene.fluid.rho0 == pytest.approx(0.9)
+    assert scene.output.every == pytest.approx(0.1) and scene.output.log_every == 100
+    assert scene.output.file == "sphve.h5"
+    assert scene.time.dt == 0.0 and scene.time.force_dt is False and scene.time.max_steps == 0
+    assert isinstance(scene.domain.size, tuple) and isinstance(scene.fluid.eta, float)
+
+
+def test_input_dict_is_not_mutated_by_overrides():
+    data = minimal()
+    load_scene(data, ["fluid.eta=3", "walls.normal=z"])
+    assert data == minimal()
+
+
+# --- error messages -------------------------------------------------------------------------------------
+
+
+def test_unknown_key_suggests_close_match():
+    data = minimal()
+    data["fluid"]["bta"] = 0.5
+    assert error(data) == "unknown key 'fluid.bta'; did you mean 'fluid.beta'?"
+
+
+def test_unknown_table_suggests_close_match():
+    data = minimal()
+    data["fluids"] = {}
+    assert error(data) == "unknown key 'fluids'; did you mean 'fluid'?"
+
+
+def test_unknown_key_without_close_match_lists_valid_keys():
+    data = minimal()
+    data["time"]["zzzzzz"] = 1
+    message = error(data)
+    assert message.startswith("unknown key 'time.zzzzzz'; valid keys:") and "t_end" in message
+
+
+def test_missing_required_key():
+    data = minimal()
+    del data["domain"]["dx"]
+    assert error(data) == "missing required key 'domain.dx'"
+
+
+def test_missing_required_table():
+    data = minimal()
+    del data["time"]
+    assert "time" in error(data)
+
+
+@pytest.mark.parametrize(
+    ("table", "key", "value", "expected"),
+    [
+        ("fluid", "rho", "abc", "fluid.rho = 'abc' has type str; expected a number"),
+        ("fluid", "eta", True, "fluid.eta = True has type bool; expected a number"),
+        ("domain", "seed", 1.0, "domain.seed = 1.0 has type float; expected an integer"),
+        ("time", "force_dt", 1, "time.force_dt = 1 has type int; expected a boolean"),
+        ("domain", "layout", 3, "domain.layout = 3 has type int; expected a string"),
+        ("domain", "size", [1.0, 2.0], "domain.size = [1.0, 2.0] must be a list of 3 numbers"),
+        ("domain", "size", 1.0, "domain.size = 1.0 must be a list of 3 numbers"),
+        ("fluid", "body_force", [1, "a", 0], "fluid.body_force = [1, 'a', 0] must be a list of 3 numbers"),
+        ("domain", "dims", [1, 2.0, 1], "domain.dims = [1, 2.0, 1] must be a list of 3 integers"),
+        ("fluid", "c_s", float("inf"), "fluid.c_s = inf is not a finite number"),
+    ],
+)
+def test_wrong_type(table, key, value, expected):
+    data = minimal()
+    data[table][key] = value
+    assert error(data).startswith(expected)
+
+
+def test_int_accepted_for_float():
+    data = minimal()
+    data["fluid"]["eta"] = 2
+    fluid = load_scene(data).fluid
+    assert fluid.eta == 2.0 and isinstance(fluid.eta, float)
+
+
+def test_table_of_wrong_type():
+    data = minimal()
+    data["fluid"] = 3
+    assert error(data) == "fluid = 3 has type int; expected a table"
+
+
+@pytest.mark.parametrize(
+    ("table", "key", "value", "expected"),
+    [
+        ("fluid", "beta", 1.2, "fluid.beta = 1.2 is out of range: must be in [0, 1)"),
+        ("fluid", "beta", 1.0, "fluid.beta = 1.0 is out of range: must be in [0, 1)"),
+        ("fluid", "eta", -1.0, "fluid.eta = -1.0 is out of range: must be > 0"),
+        ("fluid", "rho", 0, "fluid.rho = 0.0 is out of range: must be > 0"),
+        ("fluid", "c_s", 0, "fluid.c_s = 0.0 is out of range"),
+        ("fluid", "rho0", 1.5, "fluid.rho0 = 1.5 is out of range"),
+        ("fluid", "rho0", 0.0, "fluid.rho0 = 0.0 is out of range"),
+        ("domain", "r_cut", 1.5, "domain.r_cut = 1.5 is out of range: must be >= 2 (in units of dx)"),
+        ("domain", "jitter", 0.5, "domain.jitter = 0.5 is out of range"),
+        ("domain", "seed", -1, "domain.seed = -1 is out of range"),
+        ("domain", "layout", "cube", "domain.layout = 'cube' is out of range: must be one of 'auto', 'slab'"),
+        ("domain", "dims", [2, -1, 0], "domain.dims = [2, -1, 0] is out of range"),
+        ("domain", "dx", 0.0, "domain.dx = 0.0 is out of range"),
+        ("domain", "size", [0.4, -0.4, 0.4], "domain.size = [0.4, -0.4, 0.4] is out of range"),
+        ("time", "t_end", 0, "time.t_end = 0.0 is out of range"),
+        ("time", "dt", -1e-3, "time.dt = -0.001 is out of range"),
+        ("time", "max_steps", -5, "time.max_steps = -5 is out of range"),
+    ],
+)
+def test_out_of_range(table, key, value, expected):
+    data = minimal()
+    data[table][key] = value
+    assert error(data).startswith(expected)
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "expected"),
+    [
+        ("every", 0.0, "output.every = 0.0 is out of range"),
+        ("log_every", 0, "output.log_every = 0 is out of range"),
+        ("file", "", "output.file = '' is out of range"),
+    ],
+)
+def test_output_out_of_range(key, value, expected):
+    data = minimal()
+    data["output"] = {key: value}
+    assert error(data).startswith(expected)
+
+
+def test_polymer_needs_relaxation_time():
+    data = minimal()
+    data["fluid"]["beta"] = 0.5
+    message = error(data)
+    assert message.startswith("fluid.relaxation_time = 0.0 is out of range: must be > 0 when fluid.beta > 0")
+
+
+def test_size_not_multiple_of_dx_names_component_and_dx():
+    data = minimal()
+    data["domain"]["size"] = [0.4, 0.43, 0.4]
+    message = error(data)
+    assert message.startswith("domain.size = [0.4, 0.43, 0.4] is not a multiple of domain.dx")
+    assert "0.43" in message and "0.05" in message and "y extent" in message
+
+
+def test_size_multiple_of_dx_within_float_tolerance():
+    data = minimal()
+    data["domain"].update(size=[0.3, 0.7, 1.1], dx=0.1)  # 0.3 / 0.1 = 2.9999999999999996 in floating point
+    assert load_scene(data).domain.cells == (3, 7, 11)
+
+
+def test_size_smaller_than_dx_rejected():
+    data = minimal()
+    data["domain"]["size"] = [0.4, 0.01, 0.4]
+    assert error(data).startswith("domain.size = [0.4, 0.01, 0.4] is not a multiple of domain.dx")
+
+
+# --- walls ----------------------------------------------------------------------------------------------
+
+
+def test_walls_defaults_and_auto_layers():
+    scene = load_scene(with_walls())
+    assert scene.walls == Walls(normal="z", layers=5)
+    assert scene.periodic == (True, True, False)
+    data = with_walls(normal="x", layers=0)
+    data["domain"]["r_cut"] = 3.0
+    scene = load_scene(data)
+    assert scene.walls.layers == 4 and scene.walls.axis == 0 and scene.periodic == (False, True, True)
+
+
+def test_walls_layers_below_r_cut_rejected():
+    message = error(with_walls(layers=3))
+    assert message.startswith("walls.layers = 3 is out of range: must be >= domain.r_cut = 4.0")
+
+
+def test_walls_layers_equal_r_cut_accepted():
+    assert load_scene(with_walls(layers=4)).walls.layers == 4
+
+
+def test_wall_velocity_along_normal_rejected():
+    message = error(with_walls(normal="y", velocity_high=[1.0, 0.5, 0.0]))
+    assert message.startswith("walls.velocity_high = [1.0, 0.5, 0.0] has a component along the wall normal")
+    assert "'y'" in message
+
+
+def test_wall_normal_must_be_axis():
+    assert error(with_walls(normal="w")).startswith("walls.normal = 'w' is out of range: must be one of 'x'")
+
+
+def test_channel_narrower_than_two_cutoffs_rejected():
+    data = with_walls(normal="z")
+    data["domain"]["size"] = [0.4, 0.4, 0.35]
+    message = error(data)
+    assert message.startswith("domain.size = [0.4, 0.4, 0.35] is too small along the wall normal 'z'")
+    assert "two cut-offs" in message
+
+
+def test_channel_of_exactly_two_cutoffs_accepted():
+    data = with_walls(normal="z")
+    data["domain"]["size"] = [0.4, 0.4, 0.4]
+    assert load_scene(data).domain.size[2] == 0.4
+
+
+# --- files and sources ----------------------------------------------------------------------------------
+
+
+def test_invalid_toml(tmp_path):
+    path = tmp_path / "x.toml"
+    path.write_text("[domain\nsize = 1\n")
+    message = error(path)
+    assert message.startswith(f"scene file {str(path)!r}: invalid TOML: ")
+
+
+def test_unknown_source_lists_builtins():
+    message = error("foo")
+    assert message.startswith("no scene file or built-in scene named 'foo'; built-ins: ")
+    assert "couette-startup" in message
+
+
+def test_source_of_wrong_type():
+    with pytest.raises(TypeError):
+        load_scene(42)  # type: ignore[arg-type]
+
+
+# --- overrides ------------------------------------------------------------------------------------------
+
+
+def test_overrides_numbers_lists_and_bare_strings():
+    scene = load_scene(
+        "couette-startup",
+        [
+            "fluid.beta=0.5",
+            "fluid.body_force=[1,0,0]",
+            "walls.normal = y",
+            "walls.velocity_low=[0, 0, -1]",
+            "walls.velocity_high=[0,0,1]",
+            "output.file=run1.h5",
+            "time.force_dt=true",
+            'name="renamed"',
+        ],
+    )
+    assert scene.fluid.beta == 0.5 and scene.fluid.body_force == (1.0, 0.0, 0.0)
+    assert scene.walls.normal == "y" and scene.walls.velocity_low == (0.0, 0.0, -1.0)
+    assert scene.output.file == "run1.h5" and scene.time.force_dt is True and scene.name == "renamed"
+
+
+def test_override_creates_table():
+    scene = load_scene(minimal(), ["walls.normal=z"])
+    assert scene.walls is not None and scene.walls.normal == "z" and scene.periodic == (True, True, False)
+
+
+def test_override_unknown_key_suggests():
+    assert error(minimal(), ["fluid.bta=0.5"]) == "unknown key 'fluid.bta'; did you mean 'fluid.beta'?"
+    assert error(minimal(), ["wals.normal=z"]) == "unknown key 'wals'; did you mean 'walls'?"
+
+
+def test_override_values_are_type_checked():
+    assert error(minimal(), ["fluid.rho=abc"]) == "fluid.rho = 'abc' has type str; expected a number"
+
+
+@pytest.mark.parametrize("item", ["fluid.beta", "=3", "fluid..beta=1", ".beta=1"])
+def test_override_syntax_errors(item):
+    message = error(minimal(), [item])
+    assert message.startswith(f"invalid override {item!r}")
+
+
+def test_override_through_non_table():
+    assert "'domain.dx' is not a table" in error(minimal(), ["domain.dx.x=1"])
+
+
+# --- round trip and immutability ------------------------------------------------------------------------
+
+
+def test_scene_to_dict_round_trip():
+    data = with_walls(normal="x", velocity_high=[0.0, 2.0, 0.0])
+    data["domain"].update(dims=[2, 0, 1], jitter=0.1, layout="slab")
+    data["fluid"].update(beta=0.3, relaxation_time=0.2, body_force=[0.0, 0.0, -1.0])
+    scene = load_scene(data)
+    plain = scene_to_dict(scene)
+    assert plain["domain"]["dims"] == [2, 0, 1] and plain["walls"]["layers"] == 5
+    assert isinstance(plain["domain"]["size"], list)
+    assert load_scene(plain) == scene
+    assert "walls" not in scene_to_dict(load_scene(minimal()))
+
+
+def test_dataclasses_are_frozen():
+    scene = load_scene("couette-startup")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        scene.name = "other"  # type: ignore[misc]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        scene.fluid.beta = 0.0  # type: ignore[misc]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        scene.domain.dx = 1.0  # type: ignore[misc]
+
+
+def test_direct_construction_is_validated():
+    domain = Domain(size=[0.4, 0.4, 0.4], dx=0.05)
+    assert domain.size == (0.4, 0.4, 0.4)
+    with pytest.raises(SceneError, match=r"^fluid\.beta = 1\.0 is out of range"):
+        Fluid(eta=1.0, c_s=1.0, rho0=0.9, beta=1.0)
+    with pytest.raises(SceneError, match=r"^walls\.layers = 2 is out of range"):
+        Scene(
+            name="s",
+            domain=domain,
+            fluid=Fluid(eta=1.0, c_s=1.0, rho0=0.9),
+            walls=Walls(layers=2),
+            time=Time(t_end=1.0),
+            output=Output(every=0.1),
+        )
