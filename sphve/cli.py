@@ -99,6 +99,19 @@ def cmd_profile(args, comm):
     return 0
 
 
+def cmd_bench(args, comm):
+    """Benchmark standard workloads on several layouts (each in its own mpiexec)."""
+    from .bench import WORKLOADS, launch
+
+    layouts = [tuple(int(v) for v in lay.split("x")) for lay in args.layouts.split(",")]
+    workloads = args.workloads.split(",") if args.workloads else list(WORKLOADS)
+    for w in workloads:
+        if w not in WORKLOADS:
+            _fail(comm, f"unknown bench workload {w!r}; workloads: {', '.join(WORKLOADS)}")
+    launch(layouts, workloads, args.n, args.steps, args.json)
+    return 0
+
+
 def build_parser():
     """The argparse tree of all sub-commands."""
     ap = argparse.ArgumentParser(prog="sphve", description=__doc__)
@@ -119,6 +132,13 @@ def build_parser():
     v.add_argument("--quick", action="store_true", help="short, coarse forms (as in the test suite)")
     v.add_argument("--json", action="store_true", help="one JSON object per case and line")
     v.set_defaults(func=cmd_validate)
+    b = sub.add_parser("bench", help="throughput and phase breakdown of standard workloads")
+    b.add_argument("--n", type=int, default=46, help="particles per side of the periodic box (default 46)")
+    b.add_argument("--steps", type=int, default=5, help="timed steps after the warm-up step (default 5)")
+    b.add_argument("--layouts", default="1x1,2x1,1x2", help="ranks x threads list (default 1x1,2x1,1x2)")
+    b.add_argument("--workloads", help="comma-separated workloads (default: all)")
+    b.add_argument("--json", action="store_true", help="one JSON object per workload and layout")
+    b.set_defaults(func=cmd_bench)
     pr = sub.add_parser("profile", help="plot u_x(z) of a channel run against the analytic solution")
     pr.add_argument("file", help="H5MD file written by `sphve run`")
     pr.add_argument("--png", default="profile.png", help="output image (default: profile.png)")

@@ -47,3 +47,22 @@ def build_cells(x, lo, size, ncell):
         order[fill[f]] = i
         fill[f] += 1
     return count, order, cell
+
+
+@njit(cache=True)
+def count_pairs(n_owned, x, start, order, cell, ncell, r_cut):
+    """Number of ordered pairs (i owned, j != i) closer than r_cut: the work of one pair pass."""
+    rc2 = r_cut * r_cut
+    nx, ny, nz = ncell[0], ncell[1], ncell[2]
+    total = 0
+    for i in range(n_owned):
+        for cx in range(max(cell[i, 0] - 1, 0), min(cell[i, 0] + 2, nx)):
+            for cy in range(max(cell[i, 1] - 1, 0), min(cell[i, 1] + 2, ny)):
+                for cz in range(max(cell[i, 2] - 1, 0), min(cell[i, 2] + 2, nz)):
+                    f = (cx * ny + cy) * nz + cz
+                    for k in range(start[f], start[f + 1]):
+                        j = order[k]
+                        r2 = (x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2 + (x[i, 2] - x[j, 2]) ** 2
+                        if r2 < rc2 and j != i:
+                            total += 1
+    return total

@@ -37,6 +37,7 @@ class Simulation:
         self.decomp = Decomposition(comm, lo, hi, scene.periodic, ghost_width=self.r_cut,
                                     layout=dom.layout, dims=dom.dims)
         self.wall_point, self.wall_normal, self.wall_vel = lattice.wall_table(scene)
+        self.ratio_cap = scene.walls.ratio_cap if scene.walls else 0.5
         wall_speed = 0.0 if self.wall_vel is None else float(np.abs(self.wall_vel).max())
         self.timestep = choose_dt(scene, max_speed=wall_speed)
         self.dt = self.timestep.dt
@@ -92,7 +93,7 @@ class Simulation:
             acc, cdot = fluid_rates(n, x, v, kind, body, pd2, inv_d, taud2, c, start, order, cell,
                                     self.grid.ncell, self.r_cut, self.hinv, self.dw_norm, 1.0 / self.mass,
                                     fl.eta_s, self.inv_lam, self.body_force,
-                                    self.wall_point, self.wall_normal, self.wall_vel)
+                                    self.wall_point, self.wall_normal, self.wall_vel, self.ratio_cap)
         p["a"] = acc
         p["d"] = d
         if self.polymer:

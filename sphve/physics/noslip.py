@@ -2,22 +2,18 @@
 
 from numba import njit
 
-#: Cap on d_B/d_A (beta_max = 1 + 0.5 = 1.5, Morris 1997; physics.md 3.1).
-RATIO_CAP = 0.5
-
-
 @njit(inline="always", cache=True)
-def wall_relative_velocity(xi, xj, vi, point, normal, vw):
-    """v_A - v_B = beta (v_A - v_w), beta = min(1.5, 1 + d_B/d_A); beta = 1 if A is inside the wall (Sec. II.B)."""
+def wall_relative_velocity(xi, xj, vi, point, normal, vw, cap):
+    """v_A - v_B = beta (v_A - v_w), beta = 1 + min(cap, d_B/d_A) (cap 0.5 in Morris); beta = 1 if A is inside the wall (Sec. II.B)."""
     da = (xi[0] - point[0]) * normal[0] + (xi[1] - point[1]) * normal[1] + (xi[2] - point[2]) * normal[2]
     if da <= 0.0:
         beta = 1.0
     else:
         db = (point[0] - xj[0]) * normal[0] + (point[1] - xj[1]) * normal[1] + (point[2] - xj[2]) * normal[2]
         ratio = db / da
-        if ratio > RATIO_CAP:
-            ratio = RATIO_CAP
-        elif ratio < -RATIO_CAP:
-            ratio = -RATIO_CAP
+        if ratio > cap:
+            ratio = cap
+        elif ratio < -cap:
+            ratio = -cap
         beta = 1.0 + ratio
     return beta * (vi[0] - vw[0]), beta * (vi[1] - vw[1]), beta * (vi[2] - vw[2])

@@ -18,7 +18,7 @@ DIM = 3.0  # D in the (D+2) factor of the Hu-Adams viscous term
 @njit(cache=True)
 def fluid_rates(n_owned, x, v, kind, body, pd2, inv_d, taud2, c, start, order, cell, ncell,
                 r_cut, hinv, dw_norm, inv_mass, eta_s, inv_lam, body_force,
-                wall_point, wall_normal, wall_vel):
+                wall_point, wall_normal, wall_vel, ratio_cap):
     """Acceleration of every owned fluid particle and, with a polymer, dc/dt (Eq. 1, 5, 6).
 
     Boundary neighbours take the fluid particle's d and stress (Neumann variant, physics.md 3.3) and
@@ -65,7 +65,7 @@ def fluid_rates(n_owned, x, v, kind, body, pd2, inv_d, taud2, c, start, order, c
                             # Morris no-slip; boundary particle takes d_i and the stress of i.
                             b = body[j]
                             ux, uy, uz = wall_relative_velocity(xi, x[j], vi, wall_point[b],
-                                                                wall_normal[b], wall_vel[b])
+                                                                wall_normal[b], wall_vel[b], ratio_cap)
                             pj = pi_
                             id2j = id2i
                             idj = inv_d[i]

@@ -171,8 +171,12 @@ class Walls:
     velocity_low: Vec3 = ZERO3
     velocity_high: Vec3 = ZERO3
     layers: int  # boundary-particle layers per wall; the loader resolves 0 to auto_wall_layers(r_cut)
+    # Morris (1997) cap on d_B/d_A in the artificial velocity (beta_max = 1 + cap = 1.5 there and in MCF).
+    ratio_cap: float = 0.5
 
     def __post_init__(self) -> None:
+        if not self.ratio_cap > 0:
+            raise out_of_range("walls.ratio_cap", self.ratio_cap, "> 0")
         _tuple3(self, "velocity_low", "walls.velocity_low")
         _tuple3(self, "velocity_high", "walls.velocity_high")
         if self.normal not in AXES:

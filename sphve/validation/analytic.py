@@ -22,11 +22,10 @@ __all__ = [
 
 _TOL = 1e-10  # default truncation tolerance, relative to the velocity scale (U0 or U)
 _N_START = 256  # first number of modes probed by the adaptive truncation
-_N_CAP = 2**18  # hard cap on the number of modes (reached only for t -> 0+ or beta_s -> 0)
+_N_CAP = 2**18  # cap on the number of modes, reached only for t -> 0+ or eta_s -> 0 (UCM shear waves)
 _EPS = float(np.finfo(float).eps)
 _CHUNK = 2**22  # elements of the (positions x modes) sine matrix evaluated at once
 _TAYLOR_TERMS = 12  # terms of the cosh/sinhc series used when |g T/2| < 1
-
 
 
 def _pois_s0(Y):
@@ -164,6 +163,7 @@ def poiseuille_startup(y, t: float, L: float, rho: float, eta_s: float, eta_p: f
 
     Waters & King (1970) series, or the Newtonian series of Morris et al. (1997) for lam = 0 or eta_p = 0;
     truncated adaptively to an error below tol*U0 (U0 = rho g L^2/(8 eta_0)), or to nmax terms if given.
+    For eta_s = 0 (UCM) the terms only fall like 1/n^2 and the sum runs to the 2**18-term cap (slow).
     """
     _check(L, rho, eta_s, eta_p, lam, t)
     Y = np.asarray(y, dtype=float) / L
@@ -198,6 +198,7 @@ def couette_startup(y, t: float, L: float, rho: float, eta_s: float, eta_p: floa
 
     Oldroyd-B mode series (Newtonian heat-equation series for lam = 0 or eta_p = 0), truncated adaptively
     to an error below tol*U away from the moving wall at t -> 0+ (Gibbs), or to nmax terms if given.
+    For eta_s = 0 (UCM) the velocity jumps across shear-wave fronts and the capped sum is only ~1e-4 U there.
     """
     _check(L, rho, eta_s, eta_p, lam, t)
     Y = np.asarray(y, dtype=float) / L

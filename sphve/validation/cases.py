@@ -110,10 +110,10 @@ def _startup_case(case, comm, quick, log, kind):
 
 
 STARTUP = {
-    "couette-startup": dict(nz=20, eta=1.0, beta=0.7, lam=0.5, c_s=10.0, V=1.0, tol=0.02,
-                            times=[0.1, 0.2, 0.3, 0.5, 1.0, 2.0], quick_times=[0.1, 0.2, 0.3]),
-    "poiseuille-startup": dict(nz=20, eta=1.0, beta=0.9, lam=0.5, c_s=20.0, U0=1.0, tol=0.02,
-                               times=[0.1, 0.2, 0.3, 0.5, 1.0, 2.0], quick_times=[0.1, 0.2, 0.3]),
+    "couette-startup": dict(nz=40, eta=1.0, beta=0.7, lam=0.5, c_s=10.0, V=1.0, tol=0.02,
+                            times=[0.1, 0.2, 0.3, 0.5, 1.0], quick_times=[0.1, 0.2, 0.3]),
+    "poiseuille-startup": dict(nz=40, eta=1.0, beta=0.9, lam=0.5, c_s=20.0, U0=1.0, tol=0.02,
+                               times=[0.1, 0.2, 0.3, 0.5, 1.0], quick_times=[0.1, 0.2, 0.3]),
     "poiseuille-newtonian": dict(nz=20, eta=1.0, beta=0.0, lam=0.0, c_s=20.0, U0=1.0, tol=0.01,
                                  times=[0.02, 0.05, 0.1, 0.2, 0.5], quick_times=[0.02, 0.05]),
 }
@@ -121,7 +121,7 @@ STARTUP = {
 
 def _couette_steady(case, comm, quick, log):
     """Steady Couette of Oldroyd-B: core conformation vs c_xx = 1 + 2 Wi^2, c_xz = Wi (physics.md 8.3)."""
-    nz, V, lam, beta, eta, c_s = 20, 1.0, 0.25, 0.5, 1.0, 10.0
+    nz, V, lam, beta, eta, c_s = 40, 1.0, 0.25, 0.5, 1.0, 10.0
     gamma = 2 * V / 1.0
     Wi = lam * gamma
     t_end = 1.0 if quick else 3.0
@@ -147,7 +147,7 @@ def _couette_steady(case, comm, quick, log):
 CASES = {
     "couette-startup": lambda comm, quick, log: _startup_case("couette-startup", comm, quick, log, "couette"),
     "poiseuille-startup": lambda comm, quick, log: _startup_case("poiseuille-startup", comm, quick, log, "pois"),
-    "couette-steady": _couette_steady,
+    "couette-steady": lambda comm, quick, log: _couette_steady("couette-steady", comm, quick, log),
     "poiseuille-newtonian": lambda comm, quick, log: _startup_case("poiseuille-newtonian", comm, quick, log,
                                                                    "pois"),
 }

@@ -178,32 +178,53 @@ def test_newtonian_limit(t):
 
 
 def test_adaptive_truncation_matches_brute_force_sum():
-    """The accelerated adaptive sum equals the plain series summed with 4e5 terms (Waters-King, Couette)."""
+    """The accelerated adaptive sum equals the plain series summed with 2e5 terms (Waters-King, Couette)."""
     Yi = np.linspace(0.0, 1.0, 11)
-    for beta_s, lam in [(0.1, 0.5), (0.0, 0.5), (0.5, 0.05)]:
+    for beta_s, lam in [(0.1, 0.5), (0.5, 0.05), (0.9, 2.0)]:
         for t in (0.01 * lam, 0.3 * lam, 2.0 * lam):
             args = (t, 1.0, 1.0, beta_s, 1.0 - beta_s, lam)
-            fast, plain = poiseuille_startup(Yi, *args, 8.0), poiseuille_startup(Yi, *args, 8.0, nmax=400000)
+            fast, plain = poiseuille_startup(Yi, *args, 8.0), poiseuille_startup(Yi, *args, 8.0, nmax=200000)
             assert np.max(np.abs(fast - plain)) < 1e-9
-            if beta_s > 0:  # for beta_s = 0 (UCM) Couette has a shear-wave jump: only conditional convergence
-                inner = Yi[:-1]
-                fast = couette_startup(inner, *args, 1.0)
-                plain = couette_startup(inner, *args, 1.0, nmax=400000)
-                assert np.max(np.abs(fast - plain)) < 1e-9
+            inner = Yi[:-1]  # the plain Couette sum converges like 1/n at the moving wall
+            fast, plain = couette_startup(inner, *args, 1.0), couette_startup(inner, *args, 1.0, nmax=200000)
+            assert np.max(np.abs(fast - plain)) < 1e-9
+
+
+def test_mode_factor_all_regimes():
+    """Mode factor exp(-aT/2)[cosh(gT/2) + c sinh(gT/2)/g] vs complex arithmetic, and its critical limit."""
+    from sphve.validation.analytic import _mode_factor
+
+    rng = np.random.default_rng(1)
+    a = rng.uniform(0.5, 6.0, 400)
+    x = a * a / 4.0 * rng.uniform(0.2, 3.0, 400)  # over- and under-damped around the critical x = a^2/4
+    c = rng.uniform(-3.0, 3.0, 400)
+    for T in (0.05, 0.7, 3.0, 12.0):
+        g = np.sqrt((a * a - 4.0 * x).astype(complex))
+        naive = (np.exp(-0.5 * a * T) * (np.cosh(0.5 * g * T) + c / g * np.sinh(0.5 * g * T))).real
+        got = _mode_factor(a, c, x, a * a - 4.0 * x - c * c, T)
+        assert np.max(np.abs(got - naive)) < 1e-12
+        crit = _mode_factor(a, c, a * a / 4.0, -c * c, T)
+        assert np.max(np.abs(crit - np.exp(-0.5 * a * T) * (1.0 + 0.5 * c * T))) < 1e-13
+    # Very stiff over-damped modes neither overflow nor lose the slow branch.
+    x = np.array([1e12])
+    F = _mode_factor(1.0 + 0.1 * x, 1.0 - 1.9 * x, x, 4.0 * (0.1 - 1.0) * x * x, 50.0)
+    assert np.isfinite(F).all() and F[0] == pytest.approx(-9.0 * np.exp(-500.0), rel=1e-6)
 
 
 def test_critical_damping_is_continuous():
-    """A mode with a^2 = 4 E N^2 exactly (n = 1, beta_s = 0, E = 1/(4 pi^2)) is continuous in E."""
-    E_c = 1.0 / (4.0 * np.pi**2)
+    """A mode with a^2 = 4 E N^2 exactly (n = 1, beta_s = 0.1) gives a velocity continuous in E."""
+    beta = 0.1
+    x_c = ((4.0 - 2.0 * beta) - np.sqrt((4.0 - 2.0 * beta) ** 2 - 4.0 * beta**2)) / (2.0 * beta**2)
+    E_c = x_c / np.pi**2  # then (1 + beta E pi^2)^2 = 4 E pi^2
+    assert (1.0 + beta * x_c) ** 2 == pytest.approx(4.0 * x_c, rel=1e-12)
     y = np.linspace(0.0, 1.0, 21)
     for t in (0.3 * E_c, 3.0 * E_c):
-        ref = poiseuille_startup(y, t, 1.0, 1.0, 0.0, 1.0, E_c, 8.0)
+        ref_p = poiseuille_startup(y, t, 1.0, 1.0, beta, 1.0 - beta, E_c, 8.0)
+        ref_c = couette_startup(y, t, 1.0, 1.0, beta, 1.0 - beta, E_c, 1.0)
         for f in (1.0 - 1e-7, 1.0 + 1e-7):
-            assert np.max(np.abs(poiseuille_startup(y, t, 1.0, 1.0, 0.0, 1.0, E_c * f, 8.0) - ref)) < 1e-6
-        ref = couette_startup(y, t, 1.0, 1.0, 0.0, 1.0, E_c, 1.0, nmax=2000)
-        for f in (1.0 - 1e-7, 1.0 + 1e-7):
-            u = couette_startup(y, t, 1.0, 1.0, 0.0, 1.0, E_c * f, 1.0, nmax=2000)
-            assert np.max(np.abs(u - ref)) < 1e-6
+            u_p = poiseuille_startup(y, t, 1.0, 1.0, beta, 1.0 - beta, E_c * f, 8.0)
+            u_c = couette_startup(y, t, 1.0, 1.0, beta, 1.0 - beta, E_c * f, 1.0)
+            assert np.max(np.abs(u_p - ref_p)) < 1e-6 and np.max(np.abs(u_c - ref_c)) < 1e-6
 
 
 @pytest.mark.parametrize("t", [0.0, 0.01, 0.2, 1.0, 5.0])

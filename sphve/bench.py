@@ -1,0 +1,124 @@
+"""`sphve bench`: step-time, throughput and phase breakdown of standard workloads on given layouts.
+
+Run plainly, it launches one `mpiexec -n R` worker per layout (ranks x numba threads) and prints
+their results; each worker measures the step loop only, after a warm-up step that compiles (or loads
+from cache) every kernel. Compare figures only within one run: the machines are shared and noisy.
+"""
+
+import json
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+WORKLOADS = {
+    # name -> scene overrides on top of the periodic Oldroyd-B box (size set from --n)
+    "oldroyd-b-box": [],
+    "newtonian-box": ["fluid.beta=0.0"],
+}
+
+
+def _scene(workload, n):
+    from .scene import load_scene
+
+    dx = 1.0 / n
+    over = [f"domain.dx={dx!r}", "domain.size=[1.0, 1.0, 1.0]"] + WORKLOADS[workload]
+    return load_scene("periodic-box-oldroyd-b", over)
+
+
+def _count_pairs(sim):
+    """Ordered pairs (i owned, j) within r_cut evaluated by one pass (collective sum)."""
+    from decomposition import Halo
+
+    from .neighbours import count_pairs
+
+    halo = Halo(sim.decomp, sim.p["x"])
+    start, order, cell = sim.grid.build(halo.x)
+    pairs = count_pairs(sim.n_owned, halo.x, start, order, cell, sim.grid.ncell, sim.r_cut)
+    return sim.decomp.sum_int(pairs)
+
+
+def worker(workload, n, steps):
+    """Measure one workload on COMM_WORLD; returns the result dict (rank 0) or None."""
+    from mpi4py import MPI
+
+    import numba
+
+    from .simulation import Simulation
+
+    comm = MPI.COMM_WORLD
+    sim = Simulation(_scene(workload, n), comm)
+    t0 = time.perf_counter()
+    sim.step()
+    compile_s = comm.allreduce(time.perf_counter() - t0, op=MPI.MAX)
+    sim.timers.reset()
+    comm.Barrier()
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        sim.step()
+    comm.Barrier()
+    wall = time.perf_counter() - t0
+    phases = {k: comm.allreduce(v, op=MPI.MAX) for k, v in sorted(sim.timers.total.items())}
+    n_total = sim.n_total()
+    pairs = _count_pairs(sim)
+    rss = comm.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024, op=MPI.SUM)
+    if comm.rank != 0:
+        return None
+    ranks, threads = comm.size, numba.get_num_threads()
+    return {
+        "workload": workload, "n_particles": int(n_total), "ranks": ranks, "threads": threads,
+        "steps": steps, "s_per_step": wall / steps,
+        "particle_steps_per_s": n_total * steps / wall,
+        "particle_steps_per_s_per_core": n_total * steps / wall / (ranks * threads),
+        "pair_evals_per_s": 2 * pairs * steps / wall,  # density pass + force pass
+        "phase_share": {k: v / wall for k, v in phases.items()},
+        "bytes_per_particle": rss / n_total,  # peak RSS of all ranks (includes the Python runtime)
+        "compile_s": compile_s,
+    }
+
+
+def launch(layouts, workloads, n, steps, as_json):
+    """Run each (workload, ranks, threads) in its own mpiexec and print the results."""
+    mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
+    results = []
+    for workload in workloads:
+        for ranks, threads in layouts:
+            env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), OMPI_ALLOW_RUN_AS_ROOT="1",
+                       OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+            cmd = [mpiexec, "-n", str(ranks)] + (["--bind-to", "none"] if threads > 1 else []) + [
+                sys.executable, "-m", "sphve.bench", workload, str(n), str(steps)]
+            out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
+            lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
+            if out.returncode != 0 or not lines:
+                raise RuntimeError(f"bench worker failed: {' '.join(cmd)}\n{out.stderr[-2000:]}")
+            res = json.loads(lines[-1])
+            results.append(res)
+            if as_json:
+                print(json.dumps(res), flush=True)
+            else:
+                share = ", ".join(f"{k} {v:.0%}" for k, v in res["phase_share"].items())
+                print(f"{workload:15s} N={res['n_particles']:7d} {ranks}x{threads}: "
+                      f"{res['s_per_step']:.3f} s/step, {res['particle_steps_per_s']:.3e} particle-steps/s, "
+                      f"{res['pair_evals_per_s']:.2e} pairs/s, {res['bytes_per_particle']:.0f} B/particle, "
+                      f"compile {res['compile_s']:.1f} s | {share}", flush=True)
+    base = {(r["workload"]): r for r in results if r["ranks"] == 1 and r["threads"] == 1}
+    for r in results:
+        b = base.get(r["workload"])
+        if b and (r["ranks"], r["threads"]) != (1, 1):
+            eff = b["s_per_step"] / (r["ranks"] * r["threads"] * r["s_per_step"])
+            msg = {"workload": r["workload"], "ranks": r["ranks"], "threads": r["threads"],
+                   "parallel_efficiency": eff}
+            print(json.dumps(msg) if as_json else
+                  f"{r['workload']}: parallel efficiency {r['ranks']}x{r['threads']} vs 1x1 = {eff:.3f}",
+                  flush=True)
+    return results
+
+
+if __name__ == "__main__":
+    res = worker(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))
+    if res is not None:
+        print(json.dumps(res), flush=True)
