@@ -18,7 +18,8 @@ test: setup
 	bash scripts/run_tests.sh
 
 validate: setup
-	. scripts/mpi-env.sh && NUMBA_NUM_THREADS=1 mpiexec.openmpi -n $(NP) $(VENV)/bin/sphve validate
+	. scripts/mpi-env.sh && NUMBA_NUM_THREADS=1 mpiexec.openmpi -n $(NP) $(VENV)/bin/sphve validate --json \
+		| tee docs/validation.jsonl; $(PY) scripts/validation_table.py docs/validation.jsonl
 
 lint: setup
 	$(VENV)/bin/ruff check sphve decomposition tests

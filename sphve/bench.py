@@ -13,8 +13,6 @@ import subprocess
 import sys
 import time
 
-import numpy as np
-
 WORKLOADS = {
     # name -> scene overrides on top of the periodic Oldroyd-B box (size set from --n)
     "oldroyd-b-box": [],
@@ -44,9 +42,8 @@ def _count_pairs(sim):
 
 def worker(workload, n, steps):
     """Measure one workload on COMM_WORLD; returns the result dict (rank 0) or None."""
-    from mpi4py import MPI
-
     import numba
+    from mpi4py import MPI
 
     from .simulation import Simulation
 

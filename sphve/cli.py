@@ -119,7 +119,8 @@ def build_parser():
     r = sub.add_parser("run", help="run a scene (TOML file or built-in name)")
     r.add_argument("scene")
     r.add_argument("--out", default=".", help="output directory (default: .)")
-    r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key, e.g. fluid.beta=0.5")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scene key, e.g. fluid.beta=0.5")
     r.add_argument("--t-end", type=float, help="override time.t_end")
     r.add_argument("--max-steps", type=int, help="stop after this many steps")
     r.set_defaults(func=cmd_run)

@@ -14,6 +14,11 @@ class CellGrid:
         self.lo = lo
         self.size = (hi - lo) / self.ncell
 
+    def cell_index(self, x):
+        """Flat cell index of each position (clamped to the grid), for cell-ordered storage."""
+        c = np.clip(np.floor((x - self.lo) / self.size).astype(np.int64), 0, self.ncell - 1)
+        return (c[:, 0] * self.ncell[1] + c[:, 1]) * self.ncell[2] + c[:, 2]
+
     def build(self, x):
         """Sort particle indices by cell; returns (start, order, cell) arrays for the pair kernels."""
         return build_cells(x, self.lo, self.size, self.ncell)

@@ -69,6 +69,9 @@ class Simulation:
         p = self.p
         with self.timers("migration"):
             p = migrate(self.decomp, p)
+            # cell-ordered storage: neighbours are then close in memory in every pair pass
+            order = np.argsort(self.grid.cell_index(p["x"]), kind="stable")
+            p = {k: a[order] for k, a in p.items()}
             self.p = p
         n = len(p["x"])
         with self.timers("ghost exchange"):

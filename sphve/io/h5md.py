@@ -108,7 +108,7 @@ class H5MDWriter:
 
 
 def read_frame(path, frame=-1, elements=("position", "velocity", "id", "species")):
-    """Read one snapshot of an H5MD file written by sphve, rows sorted by particle id (for post-processing)."""
+    """One snapshot of an H5MD file written by sphve, rows sorted by particle id (for post-processing)."""
     with h5py.File(path, "r") as f:
         part = f["particles/all"]
         out = {name: part[name]["value"][frame] for name in elements if name in part}

@@ -2,9 +2,13 @@
 
 from numba import njit
 
+
 @njit(inline="always", cache=True)
 def wall_relative_velocity(xi, xj, vi, point, normal, vw, cap):
-    """v_A - v_B = beta (v_A - v_w), beta = 1 + min(cap, d_B/d_A) (cap 0.5 in Morris); beta = 1 if A is inside the wall (Sec. II.B)."""
+    """v_A - v_B = beta (v_A - v_w), beta = 1 + min(cap, d_B/d_A) (cap 0.5 in Morris 1997; Sec. II.B).
+
+    beta = 1 if A has entered the wall (d_A <= 0).
+    """
     da = (xi[0] - point[0]) * normal[0] + (xi[1] - point[1]) * normal[1] + (xi[2] - point[2]) * normal[2]
     if da <= 0.0:
         beta = 1.0

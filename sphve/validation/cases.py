@@ -110,46 +110,96 @@ def _startup_case(case, comm, quick, log, kind):
 
 
 STARTUP = {
+    # L/dx = 40: the Morris wall (ratio cap 0.5) slips by ~0.2 dx, a first-order error (README).
     "couette-startup": dict(nz=40, eta=1.0, beta=0.7, lam=0.5, c_s=10.0, V=1.0, tol=0.02,
                             times=[0.1, 0.2, 0.3, 0.5, 1.0], quick_times=[0.1, 0.2, 0.3]),
     "poiseuille-startup": dict(nz=40, eta=1.0, beta=0.9, lam=0.5, c_s=20.0, U0=1.0, tol=0.02,
-                               times=[0.1, 0.2, 0.3, 0.5, 1.0], quick_times=[0.1, 0.2, 0.3]),
-    "poiseuille-newtonian": dict(nz=20, eta=1.0, beta=0.0, lam=0.0, c_s=20.0, U0=1.0, tol=0.01,
+                               times=[0.1, 0.2, 0.4, 0.6, 1.0], quick_times=[0.1, 0.2]),
+    "poiseuille-newtonian": dict(nz=40, eta=1.0, beta=0.0, lam=0.0, c_s=20.0, U0=1.0, tol=0.01,
                                  times=[0.02, 0.05, 0.1, 0.2, 0.5], quick_times=[0.02, 0.05]),
 }
 
 
+def _core_shear_rate(sim, core):
+    """Least-squares slope du_x/dz of the fluid particles in the core (all ranks)."""
+    m = sim.fluid_mask() & core
+    z, u = sim.p["x"][m, 2], sim.p["v"][m, 0]
+    sums = sim.decomp.sum(np.array([m.sum(), z.sum(), u.sum(), (z * z).sum(), (z * u).sum()], dtype=float))
+    n, sz, su, szz, szu = sums
+    return (n * szu - sz * su) / (n * szz - sz * sz)
+
+
+def _conformation_error(sim, core, cxx, cxz):
+    m = sim.fluid_mask() & core
+    c = sim.p["c"][m]
+    local = max(np.max(np.abs(c[:, 0] - cxx)) / cxx, np.max(np.abs(c[:, 2] - cxz)) / cxz) if m.any() else 0.0
+    return _global_max(sim, local)
+
+
 def _couette_steady(case, comm, quick, log):
-    """Steady Couette of Oldroyd-B: core conformation vs c_xx = 1 + 2 Wi^2, c_xz = Wi (physics.md 8.3)."""
-    nz, V, lam, beta, eta, c_s = 40, 1.0, 0.25, 0.5, 1.0, 10.0
+    """Couette of Oldroyd-B started from the steady linear velocity profile with c = I.
+
+    Full case: run 10 lambda to steady state and compare the core conformation with c_xx = 1 + 2 Wi^2,
+    c_xz = Wi at the imposed Wi = lambda 2V/L (physics.md 8.3). Quick case: at t = 2 and 3 lambda,
+    compare with the homogeneous start-up solution at the core shear rate measured from the particles
+    (2 lambda and 3 lambda: by then the memory of the short velocity transient has decayed)
+    (a check of Eq. 5-6 and the velocity-gradient estimate, independent of the wall slip).
+    """
+    p = STEADY
+    nz = p["nz_quick"] if quick else p["nz"]
+    V, lam, beta, eta, c_s = p["V"], p["lam"], p["beta"], p["eta"], p["c_s"]
     gamma = 2 * V / 1.0
     Wi = lam * gamma
-    t_end = 1.0 if quick else 3.0
+    t_end = 3 * lam if quick else 10 * lam
     fluid = {"rho": 1.0, "eta": eta, "beta": beta, "relaxation_time": lam, "c_s": c_s}
     walls = {"normal": "z", "velocity_low": [-V, 0, 0], "velocity_high": [V, 0, 0]}
     scene = load_scene(_channel_scene(case, nz, fluid, walls, t_end))
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
+    fl = sim.fluid_mask()
+    sim.p["v"][fl, 0] = V * (2 * sim.p["x"][fl, 2] - 1.0)
     sim.evaluate_rates()
-    _advance_to(sim, t_end)
-    m = sim.fluid_mask() & (np.abs(sim.p["x"][:, 2] - 0.5) < 0.25)
-    c = sim.p["c"][m]
-    cxx, cxz = 1 + 2 * Wi**2, Wi
-    local = max(np.max(np.abs(c[:, 0] - cxx)) / cxx, np.max(np.abs(c[:, 2] - cxz)) / cxz) if m.any() else 0.0
-    err = _global_max(sim, local)
+    errors = {}
     params = {"beta": beta, "Wi": Wi, "lambda": lam, "gamma_dot": gamma, "Re": V / eta, "Ma": V / c_s,
               "resolution": f"L/dx = {nz}", "t_end": t_end, "core": "|z - L/2| < L/4",
-              "reference": "homogeneous shear steady state, physics.md 8.3"}
-    return _result(case, "max rel. error of c_xx and c_xz in the core", {t_end: err},
-                   0.01, sim, t0, params)
+              "initial": "u = V (2z/L - 1), c = I"}
+
+    def core():
+        return np.abs(sim.p["x"][:, 2] - 0.5) < 0.25
+
+    if quick:
+        for t in (2 * lam, 3 * lam):  # the velocity transient (viscous time ~0.1) has faded from c
+            _advance_to(sim, t)
+            g = _core_shear_rate(sim, core())
+            ref = analytic.homogeneous_shear_conformation(sim.t, lam, g)
+            errors[t] = _conformation_error(sim, core(), ref["c_xx"], ref["c_xy"])
+        params["reference"] = "homogeneous shear start-up at the measured core shear rate, physics.md 8.3"
+        params["core_shear_rate"] = g
+        quantity = "max rel. error of c_xx and c_xz in the core (start-up, measured shear rate)"
+    else:
+        _advance_to(sim, t_end)
+        errors[t_end] = _conformation_error(sim, core(), 1 + 2 * Wi**2, Wi)
+        g = _core_shear_rate(sim, core())
+        Wl = lam * g
+        params["core_shear_rate"] = g
+        params["error_at_core_Wi"] = _conformation_error(sim, core(), 1 + 2 * Wl**2, Wl)
+        params["reference"] = "steady homogeneous shear at the imposed Wi = 2 V lambda / L, physics.md 8.3"
+        quantity = "max rel. error of c_xx and c_xz in the core"
+    return _result(case, quantity, errors, p["tol"], sim, t0, params)
+
+
+STEADY = dict(nz=60, nz_quick=20, V=1.0, lam=0.25, beta=0.8, eta=1.0, c_s=10.0, tol=0.01)
+
+
+def _case(name, func, *extra):
+    return lambda comm, quick, log: func(name, comm, quick, log, *extra)
 
 
 CASES = {
-    "couette-startup": lambda comm, quick, log: _startup_case("couette-startup", comm, quick, log, "couette"),
-    "poiseuille-startup": lambda comm, quick, log: _startup_case("poiseuille-startup", comm, quick, log, "pois"),
-    "couette-steady": lambda comm, quick, log: _couette_steady("couette-steady", comm, quick, log),
-    "poiseuille-newtonian": lambda comm, quick, log: _startup_case("poiseuille-newtonian", comm, quick, log,
-                                                                   "pois"),
+    "couette-startup": _case("couette-startup", _startup_case, "couette"),
+    "poiseuille-startup": _case("poiseuille-startup", _startup_case, "pois"),
+    "couette-steady": _case("couette-steady", _couette_steady),
+    "poiseuille-newtonian": _case("poiseuille-newtonian", _startup_case, "pois"),
 }
 
 

@@ -1,4 +1,4 @@
-"""Total momentum of a fully periodic Oldroyd-B box is conserved to round-off (pairwise antisymmetric forces)."""
+"""Total momentum of a periodic Oldroyd-B box is conserved to round-off (antisymmetric pair forces)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Time-step limits: the binding limit is named and a fixed dt above the limits is refused (physics.md 7.2)."""
+"""Time-step limits: the binding limit is named; a fixed dt above the limits is refused (physics.md 7.2)."""
 
 import pytest
 

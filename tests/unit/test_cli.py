@@ -1,0 +1,74 @@
+"""Command line: one-line errors with exit status 2, built-in list, info, and a short run's H5MD file."""
+
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+from sphve.cli import main
+from sphve.io.h5md import read_frame
+
+
+def _sphve(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "sphve.cli", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=600)
+
+
+def test_unknown_key_exits_2_with_suggestion():
+    out = _sphve("run", "couette-startup", "--set", "fluid.bta=0.5")
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert "fluid.bta" in lines[0] and "did you mean 'fluid.beta'" in lines[0]
+
+
+@pytest.mark.parametrize("override,fragment", [
+    ("fluid.beta=1.0", "fluid.beta = 1.0 is out of range"),
+    ("fluid.eta=-1", "fluid.eta = -1"),
+    ("domain.r_cut=1.5", "domain.r_cut = 1.5"),
+    ("time.dt=1.0", "time.dt = 1 exceeds the stability limit"),
+])
+def test_bad_values_exit_2(override, fragment):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "couette-startup", "--set", override, "--out", "/nonexistent-never-written"])
+    assert exc.value.code == 2
+
+
+def test_missing_scene_file_exit_2(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "no-such-scene"])
+    assert exc.value.code == 2
+    assert "no-such-scene" in capsys.readouterr().err
+
+
+def test_scenes_and_info(capsys):
+    assert main(["scenes"]) == 0
+    listed = capsys.readouterr().out
+    for name in ("couette-startup", "poiseuille-startup", "couette-steady", "poiseuille-newtonian"):
+        assert name in listed
+    assert main(["info"]) == 0
+    info = capsys.readouterr().out
+    assert "h5py MPI" in info and "numba threads" in info and "size 1" in info
+
+
+def test_run_writes_h5md(tmp_path, capsys):
+    assert main(["run", "couette-startup", "--out", str(tmp_path), "--max-steps", "6",
+                 "--set", "output.every=0.003", "--set", "output.log_every=3"]) == 0
+    log = capsys.readouterr().out
+    assert "set by the" in log and "step       6/6" in log
+    path = tmp_path / "sphve.h5"
+    with h5py.File(path, "r") as f:
+        assert tuple(f["h5md"].attrs["version"]) == (1, 1)
+        pos = f["particles/all/position"]
+        n_frames, n = pos["value"].shape[:2]
+        assert n_frames >= 3 and pos["step"].shape == (n_frames,) and pos["time"].shape == (n_frames,)
+        ids = f["particles/all/id/value"][-1]
+        assert len(np.unique(ids)) == n
+        assert f["particles/all/conformation/value"].shape == (n_frames, n, 6)
+        assert "scene_json" in f["parameters"].attrs
+    fr = read_frame(path, -1)
+    assert fr["step"] == 6
+    walls = fr["species"] == 1
+    assert np.allclose(np.abs(fr["velocity"][walls, 0]), 1.0)
