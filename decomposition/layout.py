@@ -10,14 +10,23 @@ class DecompositionError(ValueError):
     """Raised when a box, a process grid or a ghost width cannot give a valid decomposition."""
 
 
+#: Relative round-off allowed when a subdomain is exactly as wide as the ghost layer (1.2 / 3 vs 0.4).
+_ROUND_OFF = 1e-12
+
+
+def _at_least(width, ghost_width):
+    """width >= ghost_width up to round-off."""
+    return width >= ghost_width * (1.0 - _ROUND_OFF)
+
+
 def _fits(length, dims, ghost_width):
     """True where splitting each direction into ``dims`` parts keeps subdomains at least ghost_width wide."""
-    return [d == 1 or length[i] / d >= ghost_width for i, d in enumerate(dims)]
+    return [d == 1 or _at_least(length[i] / d, ghost_width) for i, d in enumerate(dims)]
 
 
 def slab_dims(size, length, ghost_width):
     """All ranks along the longest direction that can hold them (x first on ties), else the longest one."""
-    can = [length[i] / size >= ghost_width for i in range(3)]
+    can = [_at_least(length[i] / size, ghost_width) for i in range(3)]
     cand = [i for i in range(3) if can[i]] or [0, 1, 2]
     best = max(cand, key=lambda i: (length[i], -i))
     dims = [1, 1, 1]
@@ -35,7 +44,7 @@ def auto_dims(size, length, ghost_width):
 
     Directions too thin to be cut in two are pinned to 1; if the result is still too thin, use a slab.
     """
-    fixed = [0 if length[i] / 2 >= ghost_width else 1 for i in range(3)]
+    fixed = [0 if _at_least(length[i] / 2, ghost_width) else 1 for i in range(3)]
     free = [i for i in range(3) if fixed[i] == 0]
     if free:
         factors = sorted(MPI.Compute_dims(size, len(free)), reverse=True)
@@ -80,12 +89,12 @@ def choose_dims(size, length, ghost_width, layout="auto", dims=None):
 def check_dims(dims, length, periodic, ghost_width):
     """Raise DecompositionError if a subdomain (or a periodic box length) is thinner than ghost_width."""
     for i in range(3):
-        if dims[i] > 1 and length[i] / dims[i] < ghost_width:
+        if dims[i] > 1 and not _at_least(length[i] / dims[i], ghost_width):
             raise DecompositionError(
                 f"direction {AXES[i]}: {dims[i]} ranks over length {length[i]:g} give subdomains "
                 f"{length[i] / dims[i]:g} wide, thinner than ghost_width {ghost_width:g}"
             )
-        if dims[i] == 1 and periodic[i] and length[i] < ghost_width:
+        if dims[i] == 1 and periodic[i] and not _at_least(length[i], ghost_width):
             raise DecompositionError(
                 f"direction {AXES[i]}: periodic box length {length[i]:g} is smaller than "
                 f"ghost_width {ghost_width:g}"
