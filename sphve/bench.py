@@ -29,14 +29,14 @@ def _scene(workload, n):
 
 
 def _count_pairs(sim):
-    """Ordered pairs (i owned, j) within r_cut evaluated by one pass (collective sum)."""
+    """Unordered pairs within r_cut (at least one owned) evaluated by one pass (collective sum)."""
     from decomposition import Halo
 
     from .neighbours import count_pairs
 
     halo = Halo(sim.decomp, sim.p["x"])
-    start, order, cell = sim.grid.build(halo.x)
-    pairs = count_pairs(sim.n_owned, halo.x, start, order, cell, sim.grid.ncell, sim.r_cut)
+    start, order, _ = sim.grid.build(halo.x)
+    pairs = count_pairs(sim.n_owned, halo.x, start, order, sim.grid.ncell, sim.grid.stencil, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 
 

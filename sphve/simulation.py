@@ -6,6 +6,7 @@ The step is the modified velocity Verlet of Groot & Warren with lambda = 1/2 (ph
 All parallel work goes through `decomposition`: migrate, ghost halo (get) and reductions.
 """
 
+import numba
 import numpy as np
 
 from decomposition import Decomposition, Halo, migrate
@@ -43,6 +44,7 @@ class Simulation:
         self.dt = self.timestep.dt
         self.grid = CellGrid(self.decomp.sub_lo - self.r_cut, self.decomp.sub_hi + self.r_cut, self.r_cut)
         self.timers = PhaseTimers()
+        self.threads = numba.get_num_threads()  # private accumulators per thread in the pair kernels
         p = lattice.build_particles(scene, self.decomp.sub_lo, self.decomp.sub_hi)
         n = len(p["x"])
         p["a"] = np.zeros((n, 3))
@@ -86,17 +88,19 @@ class Simulation:
         with self.timers("neighbour search"):
             start, order, cell = self.grid.build(x)
         with self.timers("density"):
-            d = number_density(n, x, start, order, cell, self.grid.ncell, self.r_cut, self.hinv, self.w_norm)
+            d = number_density(n, x, start, order, self.grid.ncell, self.grid.stencil, self.r_cut, self.hinv,
+                               self.w_norm, self.threads)
         with self.timers("ghost exchange"):
             d_ext = halo.get(d)
         with self.timers("forces"):
             fl = self.scene.fluid
             pd2, inv_d = pressure_factors(d_ext, self.mass, fl.c_s**2, fl.rho0)
             taud2 = polymer_stress_factors(c, inv_d, self.modulus) if self.polymer else None
-            acc, cdot = fluid_rates(n, x, v, kind, body, pd2, inv_d, taud2, c, start, order, cell,
-                                    self.grid.ncell, self.r_cut, self.hinv, self.dw_norm, 1.0 / self.mass,
-                                    fl.eta_s, self.inv_lam, self.body_force,
-                                    self.wall_point, self.wall_normal, self.wall_vel, self.ratio_cap)
+            acc, cdot = fluid_rates(n, x, v, kind, body, pd2, inv_d, taud2, c, start, order,
+                                    self.grid.ncell, self.grid.stencil, self.r_cut, self.hinv, self.dw_norm,
+                                    1.0 / self.mass, fl.eta_s, self.inv_lam, self.body_force,
+                                    self.wall_point, self.wall_normal, self.wall_vel, self.ratio_cap,
+                                    self.threads)
         p["a"] = acc
         p["d"] = d
         if self.polymer:

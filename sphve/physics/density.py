@@ -1,31 +1,50 @@
 """Summation density and the per-particle stress factors derived from it (paper Eq. 2-4, 6)."""
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ..kernel import w_quintic
+from ..neighbours import neighbour_cell
 
 
-@njit(cache=True)
-def number_density(n_owned, x, start, order, cell, ncell, r_cut, hinv, w_norm):
-    """Number density d_i = sum_j W_ij over all neighbours, self included (paper Eq. 2)."""
-    d = np.empty(n_owned)
+@njit(cache=True, parallel=True)
+def number_density(n_owned, x, start, order, ncell, stencil, r_cut, hinv, w_norm, nt):
+    """Number density d_i = sum_j W_ij over all neighbours, self included (paper Eq. 2).
+
+    Each unordered pair is evaluated once and added to both particles (ghost rows are dropped);
+    threads work on disjoint ranges of cells with private accumulators.
+    """
     rc2 = r_cut * r_cut
-    nx, ny, nz = ncell[0], ncell[1], ncell[2]
-    for i in range(n_owned):
-        xi0, xi1, xi2 = x[i, 0], x[i, 1], x[i, 2]
-        s = 0.0
-        for cx in range(max(cell[i, 0] - 1, 0), min(cell[i, 0] + 2, nx)):
-            for cy in range(max(cell[i, 1] - 1, 0), min(cell[i, 1] + 2, ny)):
-                for cz in range(max(cell[i, 2] - 1, 0), min(cell[i, 2] + 2, nz)):
-                    f = (cx * ny + cy) * nz + cz
-                    for k in range(start[f], start[f + 1]):
-                        j = order[k]
-                        r2 = (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2
+    ncells = start.shape[0] - 1
+    part = np.zeros((nt, n_owned))
+    w0 = w_quintic(0.0, hinv, w_norm)
+    for t in prange(nt):
+        d = part[t]
+        for c in range(t * ncells // nt, (t + 1) * ncells // nt):
+            for ia in range(start[c], start[c + 1]):
+                a = order[ia]
+                own_a = a < n_owned
+                if own_a:
+                    d[a] += w0
+                xa0, xa1, xa2 = x[a, 0], x[a, 1], x[a, 2]
+                for s in range(-1, stencil.shape[0]):
+                    c2 = c if s < 0 else neighbour_cell(c, s, ncell, stencil)
+                    if c2 < 0:
+                        continue
+                    b0 = ia + 1 if s < 0 else start[c2]
+                    for ib in range(b0, start[c2 + 1]):
+                        b = order[ib]
+                        r2 = (xa0 - x[b, 0]) ** 2 + (xa1 - x[b, 1]) ** 2 + (xa2 - x[b, 2]) ** 2
                         if r2 < rc2:
-                            s += w_quintic(np.sqrt(r2), hinv, w_norm)
-        d[i] = s
-    return d
+                            w = w_quintic(np.sqrt(r2), hinv, w_norm)
+                            if own_a:
+                                d[a] += w
+                            if b < n_owned:
+                                d[b] += w
+    out = np.zeros(n_owned)
+    for t in range(nt):
+        out += part[t]
+    return out
 
 
 @njit(cache=True)
