@@ -35,8 +35,8 @@ def _count_pairs(sim):
     from .neighbours import count_pairs
 
     halo = Halo(sim.decomp, sim.p["x"])
-    start, order, _ = sim.grid.build(halo.x)
-    pairs = count_pairs(sim.n_owned, halo.x, start, order, sim.grid.ncell, sim.grid.stencil, sim.r_cut)
+    start, order, cells = sim.grid.build(halo.x, sim.n_owned)
+    pairs = count_pairs(sim.n_owned, halo.x, start, order, cells, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 
 

@@ -86,9 +86,9 @@ class Simulation:
             kind = halo.get(p["kind"])
             body = halo.get(p["body"])
         with self.timers("neighbour search"):
-            start, order, cell = self.grid.build(x)
+            start, order, pairs = self.grid.build(x, n)
         with self.timers("density"):
-            d = number_density(n, x, start, order, self.grid.ncell, self.grid.stencil, self.r_cut, self.hinv,
+            d = number_density(n, x, start, order, pairs, self.r_cut, self.hinv,
                                self.w_norm, self.threads)
         with self.timers("ghost exchange"):
             d_ext = halo.get(d)
@@ -96,8 +96,8 @@ class Simulation:
             fl = self.scene.fluid
             pd2, inv_d = pressure_factors(d_ext, self.mass, fl.c_s**2, fl.rho0)
             taud2 = polymer_stress_factors(c, inv_d, self.modulus) if self.polymer else None
-            acc, cdot = fluid_rates(n, x, v, kind, body, pd2, inv_d, taud2, c, start, order,
-                                    self.grid.ncell, self.grid.stencil, self.r_cut, self.hinv, self.dw_norm,
+            acc, cdot = fluid_rates(n, x, v, kind, body, pd2, inv_d, taud2, c, start, order, pairs,
+                                    self.r_cut, self.hinv, self.dw_norm,
                                     1.0 / self.mass, fl.eta_s, self.inv_lam, self.body_force,
                                     self.wall_point, self.wall_normal, self.wall_vel, self.ratio_cap,
                                     self.threads)

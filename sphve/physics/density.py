@@ -4,43 +4,39 @@ import numpy as np
 from numba import njit, prange
 
 from ..kernel import w_quintic
-from ..neighbours import neighbour_cell
 
 
 @njit(cache=True, parallel=True)
-def number_density(n_owned, x, start, order, ncell, stencil, r_cut, hinv, w_norm, nt):
+def number_density(n_owned, x, start, order, pairs, r_cut, hinv, w_norm, nt):
     """Number density d_i = sum_j W_ij over all neighbours, self included (paper Eq. 2).
 
     Each unordered pair is evaluated once and added to both particles (ghost rows are dropped);
-    threads work on disjoint ranges of cells with private accumulators.
+    threads work on disjoint ranges of cell pairs with private accumulators.
     """
     rc2 = r_cut * r_cut
-    ncells = start.shape[0] - 1
+    npairs = pairs.shape[0]
     part = np.zeros((nt, n_owned))
     w0 = w_quintic(0.0, hinv, w_norm)
     for t in prange(nt):
         d = part[t]
-        for c in range(t * ncells // nt, (t + 1) * ncells // nt):
-            for ia in range(start[c], start[c + 1]):
+        for p in range(t * npairs // nt, (t + 1) * npairs // nt):
+            c1, c2 = pairs[p, 0], pairs[p, 1]
+            same = c1 == c2
+            for ia in range(start[c1], start[c1 + 1]):
                 a = order[ia]
                 own_a = a < n_owned
-                if own_a:
+                if same and own_a:
                     d[a] += w0
                 xa0, xa1, xa2 = x[a, 0], x[a, 1], x[a, 2]
-                for s in range(-1, stencil.shape[0]):
-                    c2 = c if s < 0 else neighbour_cell(c, s, ncell, stencil)
-                    if c2 < 0:
-                        continue
-                    b0 = ia + 1 if s < 0 else start[c2]
-                    for ib in range(b0, start[c2 + 1]):
-                        b = order[ib]
-                        r2 = (xa0 - x[b, 0]) ** 2 + (xa1 - x[b, 1]) ** 2 + (xa2 - x[b, 2]) ** 2
-                        if r2 < rc2:
-                            w = w_quintic(np.sqrt(r2), hinv, w_norm)
-                            if own_a:
-                                d[a] += w
-                            if b < n_owned:
-                                d[b] += w
+                for ib in range(ia + 1 if same else start[c2], start[c2 + 1]):
+                    b = order[ib]
+                    r2 = (xa0 - x[b, 0]) ** 2 + (xa1 - x[b, 1]) ** 2 + (xa2 - x[b, 2]) ** 2
+                    if r2 < rc2:
+                        w = w_quintic(np.sqrt(r2), hinv, w_norm)
+                        if own_a:
+                            d[a] += w
+                        if b < n_owned:
+                            d[b] += w
     out = np.zeros(n_owned)
     for t in range(nt):
         out += part[t]

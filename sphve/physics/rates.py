@@ -11,14 +11,13 @@ import numpy as np
 from numba import njit, prange
 
 from ..kernel import dw_quintic
-from ..neighbours import neighbour_cell
 from .noslip import wall_relative_velocity
 
 DIM = 3.0  # D in the (D+2) factor of the Hu-Adams viscous term
 
 
 @njit(cache=True, parallel=True)
-def fluid_rates(n_owned, x, v, kind, body, pd2, inv_d, taud2, c, start, order, ncell, stencil,
+def fluid_rates(n_owned, x, v, kind, body, pd2, inv_d, taud2, c, start, order, pairs,
                 r_cut, hinv, dw_norm, inv_mass, eta_s, inv_lam, body_force,
                 wall_point, wall_normal, wall_vel, ratio_cap, nt):
     """Acceleration of every owned fluid particle and, with a polymer, dc/dt (Eq. 1, 5, 6).
@@ -29,41 +28,37 @@ def fluid_rates(n_owned, x, v, kind, body, pd2, inv_d, taud2, c, start, order, n
     """
     rc2 = r_cut * r_cut
     visc = (DIM + 2.0) * eta_s
-    ncells = start.shape[0] - 1
+    npairs = pairs.shape[0]
     nk = 9 if c is not None else 0
     force = np.zeros((nt, n_owned, 3))
     kap = np.zeros((nt, n_owned if c is not None else 0, nk))
     for t in prange(nt):
         f_t = force[t]
         k_t = kap[t]
-        for cc in range(t * ncells // nt, (t + 1) * ncells // nt):
-            for ia in range(start[cc], start[cc + 1]):
+        for p in range(t * npairs // nt, (t + 1) * npairs // nt):
+            c1, c2 = pairs[p, 0], pairs[p, 1]
+            for ia in range(start[c1], start[c1 + 1]):
                 a = order[ia]
-                for s in range(-1, stencil.shape[0]):
-                    c2 = cc if s < 0 else neighbour_cell(cc, s, ncell, stencil)
-                    if c2 < 0:
+                for ib in range(ia + 1 if c1 == c2 else start[c2], start[c2 + 1]):
+                    b = order[ib]
+                    if a >= n_owned and b >= n_owned:
                         continue
-                    b0 = ia + 1 if s < 0 else start[c2]
-                    for ib in range(b0, start[c2 + 1]):
-                        b = order[ib]
-                        if a >= n_owned and b >= n_owned:
-                            continue
-                        rx = x[a, 0] - x[b, 0]
-                        ry = x[a, 1] - x[b, 1]
-                        rz = x[a, 2] - x[b, 2]
-                        r2 = rx * rx + ry * ry + rz * rz
-                        if r2 >= rc2:
-                            continue
-                        boundary = False
-                        if wall_point is not None:
-                            boundary = kind[a] != 0 or kind[b] != 0
-                        if not boundary:
-                            _fluid_fluid(a, b, rx, ry, rz, r2, n_owned, v, pd2, inv_d, taud2, c,
-                                         hinv, dw_norm, visc, f_t, k_t)
-                        else:
-                            _fluid_wall(a, b, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2, inv_d, taud2,
-                                        c, hinv, dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap,
-                                        f_t, k_t)
+                    rx = x[a, 0] - x[b, 0]
+                    ry = x[a, 1] - x[b, 1]
+                    rz = x[a, 2] - x[b, 2]
+                    r2 = rx * rx + ry * ry + rz * rz
+                    if r2 >= rc2:
+                        continue
+                    boundary = False
+                    if wall_point is not None:
+                        boundary = kind[a] != 0 or kind[b] != 0
+                    if not boundary:
+                        _fluid_fluid(a, b, rx, ry, rz, r2, n_owned, v, pd2, inv_d, taud2, c,
+                                     hinv, dw_norm, visc, f_t, k_t)
+                    else:
+                        _fluid_wall(a, b, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2, inv_d, taud2,
+                                    c, hinv, dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap,
+                                    f_t, k_t)
     acc = np.zeros((n_owned, 3))
     cdot = np.zeros((n_owned, 6 if c is not None else 0))
     for i in prange(n_owned):
