@@ -22,7 +22,7 @@ validate: setup
 		| tee docs/validation.jsonl; $(PY) scripts/validation_table.py docs/validation.jsonl
 
 lint: setup
-	$(VENV)/bin/ruff check sphve decomposition tests
+	$(VENV)/bin/ruff check sphve decomposition tests scripts
 
 clean:
 	rm -rf demo-out build *.egg-info

@@ -76,7 +76,7 @@ def cmd_validate(args, comm):
         _fail(comm, f"unknown validation case {unknown[0]!r}; cases: {', '.join(CASES)}")
     ok = True
     for name in names:
-        res = run_case(name, comm, quick=args.quick, log=not args.json)
+        res = run_case(name, comm, quick=args.quick, log=not args.json, overrides=args.set or ())
         ok &= bool(res["passed"])
         if comm.Get_rank() == 0:
             if args.json:
@@ -85,7 +85,8 @@ def cmd_validate(args, comm):
                 print(f"{res['case']}: {res['quantity']} error {res['error']:.3%} (tolerance "
                       f"{res['tolerance']:.1%}) -> {'PASS' if res['passed'] else 'FAIL'}  "
                       f"[{res['n_particles']} particles, {res['ranks']} ranks, {res['steps']} steps, "
-                      f"{res['wall_s']:.1f} s]", flush=True)
+                      f"{res['wall_s']:.1f} s]" + (f" with {' '.join(args.set)}" if args.set else ""),
+                      flush=True)
     return 0 if ok else 1
 
 
@@ -132,6 +133,8 @@ def build_parser():
     v.add_argument("cases", nargs="*", help="case names (default: all)")
     v.add_argument("--quick", action="store_true", help="short, coarse forms (as in the test suite)")
     v.add_argument("--json", action="store_true", help="one JSON object per case and line")
+    v.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scene key in every case (sensitivity studies), e.g. walls.ratio_cap=1e9")
     v.set_defaults(func=cmd_validate)
     b = sub.add_parser("bench", help="throughput and phase breakdown of standard workloads")
     b.add_argument("--n", type=int, default=46, help="particles per side of the periodic box (default 46)")

@@ -44,8 +44,10 @@ def profile_plot(path, png, frames=None, nbins=None):
 
     with h5py.File(path, "r") as f:
         scene = json.loads(f["parameters"].attrs["scene_json"])
-        nframes = f["particles/all/position/value"].shape[0]
-    frames = frames or sorted({max(1, nframes // 4), max(1, nframes // 2), nframes - 1})
+        times = f["particles/all/position/time"][:]
+    if frames is None:  # early (transient, overshoot) to late (steady) snapshots
+        want = [0.1, 0.2, 0.35, 1.0]
+        frames = sorted({int(np.argmin(np.abs(times - w * times[-1]))) for w in want} - {0})
     L = scene["domain"]["size"][2]
     nbins = nbins or int(round(L / scene["domain"]["dx"]))
     fig, ax = plt.subplots(figsize=(6, 4.5))
@@ -65,7 +67,8 @@ def profile_plot(path, png, frames=None, nbins=None):
         worst = max(worst, float(np.max(np.abs(u - channel_exact(scene, z, d["time"])))))
     ax.set_xlabel("z")
     ax.set_ylabel("u_x")
-    ax.set_title(f"{scene.get('name', '')}: SPH (dots) vs analytic (lines)")
+    res = f"L/dx = {L / scene['domain']['dx']:.0f}"
+    ax.set_title(f"{scene.get('name', '')} ({res}): SPH (dots) vs analytic (lines)")
     ax.legend()
     fig.tight_layout()
     fig.savefig(png, dpi=120)

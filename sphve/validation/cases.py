@@ -67,7 +67,7 @@ def _result(case, quantity, errors, tol, sim, t0, params):
     }
 
 
-def _startup_case(case, comm, quick, log, kind):
+def _startup_case(case, comm, quick, log, overrides, kind):
     """Start-up Couette (walls at -V, +V) or body-force Poiseuille of Oldroyd-B vs Waters & King series."""
     p = STARTUP[case]
     nz = p["nz"]
@@ -91,7 +91,7 @@ def _startup_case(case, comm, quick, log, kind):
 
         def exact(z, t):
             return analytic.poiseuille_startup(z, t, 1.0, rho, eta_s, eta_p, lam, g)
-    scene = load_scene(_channel_scene(case, nz, fluid, walls, max(times)))
+    scene = load_scene(_channel_scene(case, nz, fluid, walls, max(times)), overrides)
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
     sim.evaluate_rates()
@@ -136,7 +136,7 @@ def _conformation_error(sim, core, cxx, cxz):
     return _global_max(sim, local)
 
 
-def _couette_steady(case, comm, quick, log):
+def _couette_steady(case, comm, quick, log, overrides):
     """Couette of Oldroyd-B started from the steady linear velocity profile with c = I.
 
     Full case: run 10 lambda to steady state and compare the core conformation with c_xx = 1 + 2 Wi^2,
@@ -153,7 +153,7 @@ def _couette_steady(case, comm, quick, log):
     t_end = 3 * lam if quick else 10 * lam
     fluid = {"rho": 1.0, "eta": eta, "beta": beta, "relaxation_time": lam, "c_s": c_s}
     walls = {"normal": "z", "velocity_low": [-V, 0, 0], "velocity_high": [V, 0, 0]}
-    scene = load_scene(_channel_scene(case, nz, fluid, walls, t_end))
+    scene = load_scene(_channel_scene(case, nz, fluid, walls, t_end), overrides)
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
     fl = sim.fluid_mask()
@@ -192,7 +192,7 @@ STEADY = dict(nz=60, nz_quick=20, V=1.0, lam=0.25, beta=0.8, eta=1.0, c_s=10.0, 
 
 
 def _case(name, func, *extra):
-    return lambda comm, quick, log: func(name, comm, quick, log, *extra)
+    return lambda comm, quick, log, overrides: func(name, comm, quick, log, overrides, *extra)
 
 
 CASES = {
@@ -203,6 +203,13 @@ CASES = {
 }
 
 
-def run_case(name, comm, quick=False, log=True):
-    """Run one validation case on `comm`; returns its result dict (same on every rank)."""
-    return CASES[name](comm, quick, log)
+def run_case(name, comm, quick=False, log=True, overrides=()):
+    """Run one validation case on `comm`; returns its result dict (same on every rank).
+
+    `overrides` ("key=value" scene overrides, e.g. walls.ratio_cap=1e9) are applied to the case's
+    scene for sensitivity studies and recorded in the result.
+    """
+    res = CASES[name](comm, quick, log, tuple(overrides))
+    if overrides:
+        res["overrides"] = list(overrides)
+    return res
