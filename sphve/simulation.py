@@ -79,12 +79,11 @@ class Simulation:
         with self.timers("ghost exchange"):
             halo = Halo(self.decomp, p["x"])
             x = halo.x
-            floats = [p["v"]] + ([p["c"]] if self.polymer else [])
-            ext = halo.get_many(floats, ["velocity"] + (["scalar"] if self.polymer else []))
-            v = ext[0]
-            c = ext[1] if self.polymer else None
-            kind = halo.get(p["kind"])
-            body = halo.get(p["body"])
+            fields = [p["v"], p["kind"], p["body"]] + ([p["c"]] if self.polymer else [])
+            kinds = ["velocity", "scalar", "scalar"] + (["scalar"] if self.polymer else [])
+            ext = halo.get_many(fields, kinds)
+            v, kind, body = ext[:3]  # one message per halo stage for all fields
+            c = ext[3] if self.polymer else None
         with self.timers("neighbour search"):
             start, order, pairs = self.grid.build(x, n)
         with self.timers("density"):
