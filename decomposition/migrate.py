@@ -54,6 +54,8 @@ def _exchange(comm, rank, size, dest, values):
     send_counts = np.bincount(dest[leave], minlength=size).astype(np.int64)
     recv_counts = np.empty(size, dtype=np.int64)
     comm.Alltoall(send_counts, recv_counts)
+    if leave.shape[0] == 0 and not recv_counts.any():
+        return [a.copy() for a in values]  # nothing moves: skip packing (still new arrays, as documented)
 
     rb = sum(row_bytes(a) for a in values)
     send = pack_rows(values, leave, rb)

@@ -46,7 +46,7 @@ def profile_plot(path, png, frames=None, nbins=None):
         scene = json.loads(f["parameters"].attrs["scene_json"])
         times = f["particles/all/position/time"][:]
     if frames is None:  # early (transient, overshoot) to late (steady) snapshots
-        want = [0.1, 0.2, 0.35, 1.0]
+        want = [0.025, 0.05, 0.15, 1.0]
         frames = sorted({int(np.argmin(np.abs(times - w * times[-1]))) for w in want} - {0})
     L = scene["domain"]["size"][2]
     nbins = nbins or int(round(L / scene["domain"]["dx"]))

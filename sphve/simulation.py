@@ -19,6 +19,9 @@ from .physics.rates import fluid_rates
 from .timers import PhaseTimers
 from .timestep import choose_dt
 
+#: Steps between re-sorts of the owned particles into cell order (particles move << dx per step).
+RESORT_EVERY = 20
+
 
 class Simulation:
     """Owns the decomposition, the particle arrays of this rank and the clock."""
@@ -71,9 +74,10 @@ class Simulation:
         p = self.p
         with self.timers("migration"):
             p = migrate(self.decomp, p)
-            # cell-ordered storage: neighbours are then close in memory in every pair pass
-            order = np.argsort(self.grid.cell_index(p["x"]), kind="stable")
-            p = {k: a[order] for k, a in p.items()}
+            if self.step_count % RESORT_EVERY == 0:
+                # cell-ordered storage: neighbours are then close in memory in every pair pass
+                order = np.argsort(self.grid.cell_index(p["x"]), kind="stable")
+                p = {k: a[order] for k, a in p.items()}
             self.p = p
         n = len(p["x"])
         with self.timers("ghost exchange"):
