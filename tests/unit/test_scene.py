@@ -46,8 +46,35 @@ def error(source, overrides=()) -> str:
 # --- the built-in example -------------------------------------------------------------------------------
 
 
-def test_couette_builtin_values():
-    scene = load_scene("couette-startup")
+EXAMPLE = """
+name = "couette-startup"
+description = "Impulsively started plane Couette flow of an Oldroyd-B fluid between walls moving at -V and +V"
+[domain]
+size = [0.4, 0.4, 1.0]
+dx = 0.05
+[fluid]
+rho = 1.0
+eta = 1.0
+beta = 0.9
+relaxation_time = 0.5
+c_s = 10.0
+[walls]
+normal = "z"
+velocity_low = [-1.0, 0.0, 0.0]
+velocity_high = [1.0, 0.0, 0.0]
+[time]
+t_end = 2.0
+[output]
+every = 0.2
+"""
+
+
+def test_file_values_and_defaults(tmp_path):
+    # a scene file like the built-in Couette start-up (written here so that tuning the built-in
+    # does not change this test); unset keys take their documented defaults
+    path = tmp_path / "couette.toml"
+    path.write_text(EXAMPLE)
+    scene = load_scene(path)
     assert scene.name == "couette-startup"
     assert scene.description.startswith("Impulsively started plane Couette flow")
     assert scene.domain.size == (0.4, 0.4, 1.0) and scene.domain.dx == 0.05
@@ -394,3 +421,10 @@ def test_direct_construction_is_validated():
             time=Time(t_end=1.0),
             output=Output(every=0.1),
         )
+
+
+def test_ratio_cap_default_and_range():
+    # Morris (1997) cap 0.5 is the default; a non-positive cap is refused with the key named
+    assert load_scene(with_walls(normal="z")).walls.ratio_cap == 0.5
+    msg = error(with_walls(normal="z", ratio_cap=0.0))
+    assert "walls.ratio_cap = 0.0 is out of range" in msg
