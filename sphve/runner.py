@@ -30,6 +30,7 @@ def snapshot_fields(sim):
 def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
     """Run `scene` on `comm` and write `<out_dir>/<output.file>`; returns (simulation, path)."""
     sim = Simulation(scene, comm)
+    sim.initialise()
     t_end = scene.time.t_end if t_end is None else t_end
     max_steps = max_steps if max_steps is not None else (scene.time.max_steps or None)
     nsteps = math.ceil(t_end / sim.dt - 1e-9)
@@ -51,8 +52,8 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
     every = scene.output.every
     next_out = 0.0
     t0 = time.perf_counter()
+    warned = False
     try:
-        sim.evaluate_rates()
         for k in range(nsteps + 1):
             if sim.t >= next_out - 1e-9 * sim.dt or k == nsteps:
                 writer.write(sim.step_count, sim.t, snapshot_fields(sim))
@@ -61,6 +62,11 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
             if k == nsteps:
                 break
             sim.step()
+            if not warned and sim.acceleration_limit() < sim.dt:
+                warned = True
+                rank0_print(comm, f"warning: step {sim.step_count}: max |a| = {sim.max_accel:.4g} sets an "
+                            f"acceleration limit {sim.acceleration_limit():.4e} below dt = {sim.dt:.4e} "
+                            "(reported once)")
             if log and (sim.step_count % scene.output.log_every == 0 or sim.step_count == nsteps):
                 wall = time.perf_counter() - t0
                 eta = wall / sim.step_count * (nsteps - sim.step_count)

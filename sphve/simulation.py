@@ -42,8 +42,8 @@ class Simulation:
                                     layout=dom.layout, dims=dom.dims)
         self.wall_point, self.wall_normal, self.wall_vel = lattice.wall_table(scene)
         self.ratio_cap = scene.walls.ratio_cap if scene.walls else 0.5
-        wall_speed = 0.0 if self.wall_vel is None else float(np.abs(self.wall_vel).max())
-        self.timestep = choose_dt(scene, max_speed=wall_speed)
+        self.wall_speed = 0.0 if self.wall_vel is None else float(np.abs(self.wall_vel).max())
+        self.timestep = choose_dt(scene, max_speed=self.wall_speed)
         self.dt = self.timestep.dt
         self.grid = CellGrid(self.decomp.sub_lo - self.r_cut, self.decomp.sub_hi + self.r_cut, self.r_cut)
         self.timers = PhaseTimers()
@@ -58,6 +58,7 @@ class Simulation:
         self.p = p
         self.t = 0.0
         self.step_count = 0
+        self.max_accel = 0.0
         self._have_rates = False
 
     @property
@@ -109,6 +110,20 @@ class Simulation:
         if self.polymer:
             p["cdot"] = cdot
         self._have_rates = True
+        with self.timers("reductions"):
+            a2 = np.einsum("ij,ij->i", acc, acc)
+            self.max_accel = np.sqrt(self.decomp.max(float(a2.max()) if n else 0.0))
+
+    def acceleration_limit(self):
+        """0.25 sqrt(h / max|a|) for the accelerations of the last rate evaluation (physics.md 7.2)."""
+        return 0.25 * np.sqrt(self.h / self.max_accel) if self.max_accel > 0 else np.inf
+
+    def initialise(self):
+        """First rate evaluation; with an automatic dt, tighten dt if the initial accelerations demand it."""
+        self.evaluate_rates()
+        if self.scene.time.dt == 0 and self.acceleration_limit() < self.dt:
+            self.timestep = choose_dt(self.scene, max_speed=self.wall_speed, max_accel=self.max_accel)
+            self.dt = self.timestep.dt
 
     def step(self):
         """Advance one time step (modified velocity Verlet, physics.md 7.1)."""

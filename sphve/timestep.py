@@ -25,8 +25,12 @@ class TimeStep:
         return f"dt = {self.dt:.4e} {how}; limits: {others}"
 
 
-def stability_limits(scene, max_speed=0.0):
-    """Every dt limit of the scene: sound CFL, viscous, polymer, relaxation and body-force acceleration."""
+def stability_limits(scene, max_speed=0.0, max_accel=0.0):
+    """Every dt limit of the scene: sound CFL, viscous, polymer, relaxation and acceleration.
+
+    The acceleration limit uses the larger of the body force and `max_accel` (the largest particle
+    acceleration seen, e.g. at an impulsive start).
+    """
     fl = scene.fluid
     h = scene.domain.r_cut * scene.domain.dx / 3.0
     lim = {
@@ -39,18 +43,18 @@ def stability_limits(scene, max_speed=0.0):
         c_e = math.sqrt(fl.eta_p / (fl.rho * fl.relaxation_time))
         lim["polymer"] = max(0.125 * h * h * fl.rho / fl.eta_p, 0.25 * h / c_e)
         lim["relaxation"] = 0.1 * fl.relaxation_time  # explicit relaxation term: dt << lambda
-    g = math.sqrt(sum(b * b for b in fl.body_force))
+    g = max(math.sqrt(sum(b * b for b in fl.body_force)), max_accel)
     if g > 0:
         lim["acceleration"] = 0.25 * math.sqrt(h / g)
     return lim
 
 
-def choose_dt(scene, max_speed=0.0):
+def choose_dt(scene, max_speed=0.0, max_accel=0.0):
     """dt from the scene: the tightest limit (rounded down so t_end is a whole number of steps) or time.dt.
 
     A fixed time.dt above the tightest limit is refused unless time.force_dt is true.
     """
-    lim = stability_limits(scene, max_speed)
+    lim = stability_limits(scene, max_speed, max_accel)
     binding = min(lim, key=lim.get)
     dt_max = lim[binding]
     t_end = scene.time.t_end

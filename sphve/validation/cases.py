@@ -94,7 +94,7 @@ def _startup_case(case, comm, quick, log, overrides, kind):
     scene = load_scene(_channel_scene(case, nz, fluid, walls, max(times)), overrides)
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
-    sim.evaluate_rates()
+    sim.initialise()
     errors = {}
     for t in times:
         _advance_to(sim, t)
@@ -158,7 +158,7 @@ def _couette_steady(case, comm, quick, log, overrides):
     sim = Simulation(scene, comm)
     fl = sim.fluid_mask()
     sim.p["v"][fl, 0] = V * (2 * sim.p["x"][fl, 2] - 1.0)
-    sim.evaluate_rates()
+    sim.initialise()
     errors = {}
     params = {"beta": beta, "Wi": Wi, "lambda": lam, "gamma_dot": gamma, "Re": V / eta, "Ma": V / c_s,
               "resolution": f"L/dx = {nz}", "t_end": t_end, "core": "|z - L/2| < L/4",
