@@ -17,6 +17,8 @@ WORKLOADS = {
     # name -> scene overrides on top of the periodic Oldroyd-B box (size set from --n)
     "oldroyd-b-box": [],
     "newtonian-box": ["fluid.beta=0.0"],
+    "couette-cell": ["walls.normal='z'", "walls.velocity_low=[-1.0, 0.0, 0.0]",
+                     "walls.velocity_high=[1.0, 0.0, 0.0]"],
 }
 
 
@@ -38,6 +40,31 @@ def _count_pairs(sim):
     start, order, cells = sim.grid.build(halo.x, sim.n_owned)
     pairs = count_pairs(sim.n_owned, halo.x, start, order, cells, sim.r_cut)
     return sim.decomp.sum_int(pairs)
+
+
+def _step_array_bytes(sim):
+    """Bytes of the particle arrays plus the peak of everything one step allocates (ghosts, cells, ...).
+
+    numpy reports its allocations to tracemalloc, so the step's peak covers the halo copies, the cell
+    list and cell pairs, the per-thread accumulators and the new state arrays.
+    """
+    import tracemalloc
+
+    state = sum(a.nbytes for a in sim.p.values() if a is not None)
+    tracemalloc.start()
+    sim.step()
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return state + peak
+
+
+def first_step_seconds(workload, n, cache_dir):
+    """Wall seconds of a fresh process from start to the end of its first step (imports included)."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir, NUMBA_NUM_THREADS="1")
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "sphve.bench", "--first-step", workload, str(n)], env=env,
+                   check=True, capture_output=True)
+    return time.perf_counter() - t0
 
 
 def worker(workload, n, steps):
@@ -63,6 +90,7 @@ def worker(workload, n, steps):
     n_total = sim.n_total()
     pairs = _count_pairs(sim)
     rss = comm.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024, op=MPI.SUM)
+    array_bytes = comm.allreduce(_step_array_bytes(sim), op=MPI.SUM)
     if comm.rank != 0:
         return None
     ranks, threads = comm.size, numba.get_num_threads()
@@ -73,7 +101,8 @@ def worker(workload, n, steps):
         "particle_steps_per_s_per_core": n_total * steps / wall / (ranks * threads),
         "pair_evals_per_s": 2 * pairs * steps / wall,  # density pass + force pass
         "phase_share": {k: v / wall for k, v in phases.items()},
-        "bytes_per_particle": rss / n_total,  # peak RSS of all ranks (includes the Python runtime)
+        "bytes_per_particle": array_bytes / n_total,  # particle arrays + one step's peak temporaries
+        "rss_bytes_per_particle": rss / n_total,  # peak RSS of all ranks (includes the Python runtime)
         "compile_s": compile_s,
     }
 
@@ -100,7 +129,8 @@ def launch(layouts, workloads, n, steps, as_json):
                 share = ", ".join(f"{k} {v:.0%}" for k, v in res["phase_share"].items())
                 print(f"{workload:15s} N={res['n_particles']:7d} {ranks}x{threads}: "
                       f"{res['s_per_step']:.3f} s/step, {res['particle_steps_per_s']:.3e} particle-steps/s, "
-                      f"{res['pair_evals_per_s']:.2e} pairs/s, {res['bytes_per_particle']:.0f} B/particle, "
+                      f"{res['pair_evals_per_s']:.2e} pairs/s, {res['bytes_per_particle']:.0f} B/particle "
+                      f"(RSS {res['rss_bytes_per_particle']:.0f}), "
                       f"compile {res['compile_s']:.1f} s | {share}", flush=True)
     base = {(r["workload"]): r for r in results if r["ranks"] == 1 and r["threads"] == 1}
     for r in results:
@@ -115,7 +145,28 @@ def launch(layouts, workloads, n, steps, as_json):
     return results
 
 
+def start_up(as_json, workload="oldroyd-b-box", n=10):
+    """Cold (empty kernel cache) and warm (cached) start of a small run: process start to first step."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as cache:
+        cold = first_step_seconds(workload, n, cache)
+        warm = first_step_seconds(workload, n, cache)
+    res = {"workload": workload, "n_particles": n**3, "cold_start_s": cold, "warm_start_s": warm}
+    print(json.dumps(res) if as_json else
+          f"start-up of a {n**3}-particle {workload} run, process start to end of first step: "
+          f"cold (empty numba cache) {cold:.1f} s, warm (cached) {warm:.1f} s", flush=True)
+    return res
+
+
 if __name__ == "__main__":
-    res = worker(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))
-    if res is not None:
-        print(json.dumps(res), flush=True)
+    if sys.argv[1] == "--first-step":
+        from mpi4py import MPI
+
+        from .simulation import Simulation
+
+        Simulation(_scene(sys.argv[2], int(sys.argv[3])), MPI.COMM_WORLD).step()
+    else:
+        res = worker(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))
+        if res is not None:
+            print(json.dumps(res), flush=True)

@@ -110,6 +110,10 @@ def cmd_bench(args, comm):
         if w not in WORKLOADS:
             _fail(comm, f"unknown bench workload {w!r}; workloads: {', '.join(WORKLOADS)}")
     launch(layouts, workloads, args.n, args.steps, args.json)
+    if not args.no_start_up:
+        from .bench import start_up
+
+        start_up(args.json)
     return 0
 
 
@@ -142,6 +146,8 @@ def build_parser():
     b.add_argument("--layouts", default="1x1,2x1,1x2", help="ranks x threads list (default 1x1,2x1,1x2)")
     b.add_argument("--workloads", help="comma-separated workloads (default: all)")
     b.add_argument("--json", action="store_true", help="one JSON object per workload and layout")
+    b.add_argument("--no-start-up", action="store_true",
+                   help="skip the cold/warm start-up measurement of a 1,000-particle run")
     b.set_defaults(func=cmd_bench)
     pr = sub.add_parser("profile", help="plot u_x(z) of a channel run against the analytic solution")
     pr.add_argument("file", help="H5MD file written by `sphve run`")
