@@ -1,0 +1,20 @@
+"""The bench worker reports the keys `sphve bench --json` promises, with self-consistent values."""
+
+from sphve.bench import worker
+
+
+def test_worker_keys_and_consistency():
+    res = worker("newtonian-box", 12, 2)
+    for key in ("workload", "n_particles", "ranks", "threads", "particle_steps_per_s", "s_per_step",
+                "bytes_per_particle", "compile_s", "pair_evals_per_s", "phase_share"):
+        assert key in res
+    assert res["n_particles"] == 12**3 and res["ranks"] == 1
+    # throughput is particles x steps / wall seconds of the step loop
+    n = res["n_particles"]
+    assert abs(res["particle_steps_per_s"] * res["s_per_step"] - n) < 1e-6 * n
+    # ~256/2 unordered pairs per particle (jittered lattice, r_cut = 4 dx) and two passes per step;
+    # a pair across the periodic boundary is evaluated from both of its particles' sides (owned-ghost)
+    pairs_per_step = res["pair_evals_per_s"] * res["s_per_step"]
+    assert 0.8 * 256 * n < pairs_per_step < 2 * 256 * n
+    assert 0 < sum(res["phase_share"].values()) <= 1.0 + 1e-9
+    assert "conformation" not in res["phase_share"] and res["bytes_per_particle"] > 100
