@@ -118,6 +118,10 @@ class Decomposition:
         """Global maximum of a float."""
         return float(reduce.allreduce_scalar(self.comm, value, MPI.MAX))
 
+    def barrier(self):
+        """Wait for every rank (e.g. after rank 0 made an output directory)."""
+        self.comm.Barrier()
+
     def sum_int(self, value):
         """Global sum of an integer, in int64."""
         return int(reduce.allreduce_scalar(self.comm, value, MPI.SUM, dtype=np.int64))

@@ -74,26 +74,26 @@ def worker(workload, n, steps):
 
     from .simulation import Simulation
 
-    comm = MPI.COMM_WORLD
-    sim = Simulation(_scene(workload, n), comm)
+    sim = Simulation(_scene(workload, n), MPI.COMM_WORLD)
+    dec = sim.decomp
     t0 = time.perf_counter()
     sim.step()
-    compile_s = comm.allreduce(time.perf_counter() - t0, op=MPI.MAX)
+    compile_s = dec.max(time.perf_counter() - t0)
     sim.timers.reset()
-    comm.Barrier()
+    dec.barrier()
     t0 = time.perf_counter()
     for _ in range(steps):
         sim.step()
-    comm.Barrier()
+    dec.barrier()
     wall = time.perf_counter() - t0
-    phases = {k: comm.allreduce(v, op=MPI.MAX) for k, v in sorted(sim.timers.total.items())}
+    phases = {k: dec.max(v) for k, v in sorted(sim.timers.total.items())}  # same phase set on all ranks
     n_total = sim.n_total()
     pairs = _count_pairs(sim)
-    rss = comm.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024, op=MPI.SUM)
-    array_bytes = comm.allreduce(_step_array_bytes(sim), op=MPI.SUM)
-    if comm.rank != 0:
+    rss = dec.sum_int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+    array_bytes = dec.sum_int(_step_array_bytes(sim))
+    if dec.rank != 0:
         return None
-    ranks, threads = comm.size, numba.get_num_threads()
+    ranks, threads = dec.size, numba.get_num_threads()
     return {
         "workload": workload, "n_particles": int(n_total), "ranks": ranks, "threads": threads,
         "steps": steps, "s_per_step": wall / steps,

@@ -43,9 +43,9 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
                     f"polymer={'yes' if sim.polymer else 'no'}, walls={'yes' if scene.walls else 'no'}, "
                     f"parallel HDF5={'yes' if parallel_hdf5_available() else 'no'}")
         rank0_print(comm, sim.timestep.describe())
-    if comm.Get_rank() == 0:
+    if sim.decomp.rank == 0:
         os.makedirs(out_dir, exist_ok=True)
-    comm.Barrier()
+    sim.decomp.barrier()
     path = os.path.join(out_dir, scene.output.file)
     lo, hi = lattice.global_box(scene)
     writer = H5MDWriter(path, sim.decomp, n_total, lo, hi, scene.periodic, scene_to_dict(scene), sim.polymer)
