@@ -17,9 +17,11 @@ demo: setup
 test: setup
 	bash scripts/run_tests.sh
 
+# Exit status is the validation's (0 iff every case passed); the JSON lines are kept in docs/.
 validate: setup
 	. scripts/mpi-env.sh && NUMBA_NUM_THREADS=1 mpiexec.openmpi -n $(NP) $(VENV)/bin/sphve validate --json \
-		| tee docs/validation.jsonl; $(PY) scripts/validation_table.py docs/validation.jsonl
+		> docs/validation.jsonl; rc=$$?; grep '^{' docs/validation.jsonl > docs/.v.tmp; \
+		mv docs/.v.tmp docs/validation.jsonl; $(PY) scripts/validation_table.py docs/validation.jsonl; exit $$rc
 
 lint: setup
 	$(VENV)/bin/ruff check sphve decomposition tests scripts
