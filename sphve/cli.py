@@ -76,7 +76,7 @@ def cmd_validate(args, comm):
         _fail(comm, f"unknown validation case {unknown[0]!r}; cases: {', '.join(CASES)}")
     ok = True
     for name in names:
-        res = run_case(name, comm, quick=args.quick, log=not args.json, overrides=args.set or ())
+        res = run_case(name, comm, quick=args.quick, overrides=args.set or ())
         ok &= bool(res["passed"])
         if comm.Get_rank() == 0:
             if args.json:

@@ -2,7 +2,6 @@
 
 import math
 import os
-import sys
 import time
 
 from . import lattice
@@ -76,5 +75,4 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
         writer.close()
     if log:
         rank0_print(comm, f"wrote {path} ({writer.frames} snapshots)")
-    sys.stdout.flush()
     return sim, path

@@ -75,11 +75,12 @@ class Simulation:
         p = self.p
         with self.timers("migration"):
             p = migrate(self.decomp, p)
-            if self.step_count % RESORT_EVERY == 0:
+        if self.step_count % RESORT_EVERY == 0:
+            with self.timers("cell sort"):
                 # cell-ordered storage: neighbours are then close in memory in every pair pass
                 order = np.argsort(self.grid.cell_index(p["x"]), kind="stable")
                 p = {k: a[order] for k, a in p.items()}
-            self.p = p
+        self.p = p
         n = len(p["x"])
         with self.timers("ghost exchange"):
             halo = Halo(self.decomp, p["x"])

@@ -67,7 +67,7 @@ def _result(case, quantity, errors, tol, sim, t0, params):
     }
 
 
-def _startup_case(case, comm, quick, log, overrides, kind):
+def _startup_case(case, comm, quick, overrides, kind):
     """Start-up Couette (walls at -V, +V) or body-force Poiseuille of Oldroyd-B vs Waters & King series."""
     p = STARTUP[case]
     nz = p["nz"]
@@ -136,7 +136,7 @@ def _conformation_error(sim, core, cxx, cxz):
     return _global_max(sim, local)
 
 
-def _couette_steady(case, comm, quick, log, overrides):
+def _couette_steady(case, comm, quick, overrides):
     """Couette of Oldroyd-B started from the steady linear velocity profile with c = I.
 
     Full case: run 10 lambda to steady state and compare the core conformation with c_xx = 1 + 2 Wi^2,
@@ -192,7 +192,7 @@ STEADY = dict(nz=60, nz_quick=20, V=1.0, lam=0.25, beta=0.8, eta=1.0, c_s=10.0, 
 
 
 def _case(name, func, *extra):
-    return lambda comm, quick, log, overrides: func(name, comm, quick, log, overrides, *extra)
+    return lambda comm, quick, overrides: func(name, comm, quick, overrides, *extra)
 
 
 CASES = {
@@ -203,13 +203,13 @@ CASES = {
 }
 
 
-def run_case(name, comm, quick=False, log=True, overrides=()):
+def run_case(name, comm, quick=False, overrides=()):
     """Run one validation case on `comm`; returns its result dict (same on every rank).
 
     `overrides` ("key=value" scene overrides, e.g. walls.ratio_cap=1e9) are applied to the case's
     scene for sensitivity studies and recorded in the result.
     """
-    res = CASES[name](comm, quick, log, tuple(overrides))
+    res = CASES[name](comm, quick, tuple(overrides))
     if overrides:
         res["overrides"] = list(overrides)
     return res

@@ -14,7 +14,7 @@ from sphve.validation.cases import run_case
 
 @pytest.mark.parametrize("case", ["couette-startup", "couette-steady"])
 def test_quick_case_passes(case):
-    res = run_case(case, MPI.COMM_SELF, quick=True, log=False)
+    res = run_case(case, MPI.COMM_SELF, quick=True)
     print(res)
     assert res["error"] <= res["tolerance"], res
     assert res["passed"]
@@ -25,5 +25,5 @@ def test_quick_case_passes(case):
 @pytest.mark.parametrize("case", ["couette-startup", "couette-steady", "poiseuille-startup",
                                   "poiseuille-newtonian"])
 def test_full_case_passes(case):
-    res = run_case(case, MPI.COMM_WORLD, quick=False, log=False)
+    res = run_case(case, MPI.COMM_WORLD, quick=False)
     assert res["passed"], res
