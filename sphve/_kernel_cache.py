@@ -10,6 +10,8 @@ import hashlib
 import os
 from pathlib import Path
 
+_VECTOR_OPTIONS_SET = False
+
 
 def source_hash(root=None):
     """SHA-256 (first 16 hex digits) of the .py files under ``root`` (default: sphve) that use numba."""
@@ -23,8 +25,25 @@ def source_hash(root=None):
     return h.hexdigest()[:16]
 
 
+def vector_options():
+    """Let LLVM's loop vectoriser insert enough runtime alias checks for the pair loops.
+
+    numba cannot mark arrays as non-aliasing, so a loop that reads ~15 arrays and writes one needs
+    ~15 run-time overlap checks; LLVM's default limit (8) would leave the pair loops scalar. Set once
+    per process, before any kernel is compiled (cached kernels were compiled with it too).
+    """
+    global _VECTOR_OPTIONS_SET
+    if _VECTOR_OPTIONS_SET:  # LLVM refuses an option given twice
+        return
+    import llvmlite.binding as llvm
+
+    llvm.set_option("", "-runtime-memory-check-threshold=64")
+    _VECTOR_OPTIONS_SET = True
+
+
 def configure():
     """Point numba's cache at <package>/__pycache__/numba-<hash> unless the user chose a directory."""
+    vector_options()
     if os.environ.get("NUMBA_CACHE_DIR"):
         return
     import numba

@@ -59,13 +59,15 @@ def _scene(workload, n):
 
 def _count_pairs(sim):
     """Unordered pairs within r_cut (at least one owned) evaluated by one pass (collective sum)."""
+    import numpy as np
+
     from decomposition import Halo
 
     from .neighbours import count_pairs
 
     halo = Halo(sim.decomp, sim.p["x"])
-    start, order, cells = sim.grid.build(halo.x, sim.n_owned)
-    pairs = count_pairs(sim.n_owned, halo.x, start, order, cells, sim.r_cut)
+    cols = sim.grid.columns(halo.x, np.arange(len(halo.x)), sim.n_owned)
+    pairs = count_pairs(cols.start, cols.xs, cols.ys, cols.zs, cols.seg, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 
 

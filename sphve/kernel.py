@@ -48,3 +48,31 @@ def dw_quintic(r, hinv, dw_norm):
             c = 1.0 - q
             s += 15.0 * c * c * c * c
     return dw_norm * s
+
+
+@njit(inline="always", cache=True)
+def pos(a):
+    """max(a, 0) as a select, so loops using it vectorise."""
+    return a if a > 0.0 else 0.0
+
+
+@njit(inline="always", cache=True)
+def _clamps(q):
+    """(1 - q)+, (2 - q)+, (3 - q)+ of the quintic spline's three pieces."""
+    return pos(1.0 - q), pos(2.0 - q), pos(3.0 - q)
+
+
+@njit(inline="always", cache=True)
+def w_spline(q):
+    """Branch-free quintic spline W(q h)/sigma, zero for q >= 3 through the clamps (paper Sec. II.A)."""
+    t1, t2, t3 = _clamps(q)
+    t12, t22, t32 = t1 * t1, t2 * t2, t3 * t3
+    return t32 * t32 * t3 - 6.0 * t22 * t22 * t2 + 15.0 * t12 * t12 * t1
+
+
+@njit(inline="always", cache=True)
+def dw_spline(q):
+    """Branch-free W'(q h) / (-5 sigma / h), zero for q >= 3 (the derivative of `w_spline`)."""
+    t1, t2, t3 = _clamps(q)
+    t12, t22, t32 = t1 * t1, t2 * t2, t3 * t3
+    return t32 * t32 - 6.0 * t22 * t22 + 15.0 * t12 * t12

@@ -16,7 +16,7 @@ from .bodies.spheres import SphereSet
 from .kernel import kernel_constants
 from .neighbours import CellGrid
 from .physics.density import number_density, polymer_stress_factors, pressure_factors
-from .physics.rates import fluid_rates
+from .physics.rates import DIM, boundary_pairs, check_buffer, finish_rates, fluid_pairs
 from .timers import PhaseTimers
 from .timestep import choose_dt
 
@@ -92,27 +92,19 @@ class Simulation:
         n = len(p["x"])
         with self.timers("ghost exchange"):
             halo = Halo(self.decomp, p["x"])
-            x = halo.x
             fields = [p["v"], p["kind"], p["body"]] + ([p["c"]] if self.polymer else [])
             kinds = ["velocity", "scalar", "scalar"] + (["scalar"] if self.polymer else [])
-            ext = halo.get_many(fields, kinds)
-            v, kind, body = ext[:3]  # one message per halo stage for all fields
-            c = ext[3] if self.polymer else None
+            ext = halo.get_many(fields, kinds)  # one message per halo stage for all fields
         with self.timers("neighbour search"):
-            start, order, pairs = self.grid.build(x, n)
+            cols = self.grid.columns(halo.x, np.arange(halo.n_total), n)
         with self.timers("density"):
-            d = number_density(n, x, start, order, pairs, self.r_cut, self.hinv,
-                               self.w_norm, self.threads)
+            d_sorted = number_density(cols.xs, cols.ys, cols.zs, cols.start, cols.seg, self.r_cut, self.hinv,
+                                      self.w_norm, self.threads)
+            d = cols.unsort(d_sorted, n)
+            del d_sorted
         with self.timers("ghost exchange"):
             d_ext = halo.get(d)
-        with self.timers("forces"):
-            fl = self.scene.fluid
-            pd2, inv_d = pressure_factors(d_ext, self.mass, fl.c_s**2, fl.rho0)
-            taud2 = polymer_stress_factors(c, inv_d, self.modulus) if self.polymer else None
-            acc, cdot, solid_force = fluid_rates(
-                n, x, v, kind, body, pd2, inv_d, taud2, c, start, order, pairs, self.r_cut, self.hinv,
-                self.dw_norm, 1.0 / self.mass, fl.eta_s, self.inv_lam, self.body_force, self.wall_point,
-                self.wall_normal, self.wall_vel, self.ratio_cap, self._sphere_table(), self.threads)
+        acc, cdot, solid_force = self._pair_rates(halo, ext, d_ext, cols)
         p["a"] = acc
         p["d"] = d
         if self.polymer:
@@ -131,8 +123,49 @@ class Simulation:
         if self.spheres is not None:
             self.max_accel = max(self.max_accel, self.spheres.max_acceleration())
 
+    def _pair_rates(self, halo, ext, d_ext, cols):
+        """Accelerations, dc/dt and sphere-particle forces from the pair passes (Eq. 1, 5-7).
+
+        Consumes its inputs: without boundaries, the unsorted ghost-extended arrays are dropped as
+        soon as their sorted copies exist, so the pair pass's memory peak holds one copy only.
+        """
+        p, n, fl = self.p, self.n_owned, self.scene.fluid
+        boundary = self.wall_point is not None or self.spheres is not None
+        with self.timers("forces"):
+            pd2, inv_d = pressure_factors(d_ext, self.mass, fl.c_s**2, fl.rho0)
+            del d_ext
+            taud2 = polymer_stress_factors(ext[3], inv_d, self.modulus) if self.polymer else None
+            if boundary:  # fluid-fluid pairs among the fluid only; boundary pairs in their own pass
+                with self.timers("neighbour search"):
+                    cols = self.grid.columns(halo.x, np.flatnonzero(ext[1] == lattice.FLUID), n)
+            perm = cols.perm
+            check_buffer(cols.seg)
+            S = np.ascontiguousarray(taud2[perm].T) if self.polymer else None
+            idd = inv_d[perm]
+            vs = [np.ascontiguousarray(ext[0][perm, m]) for m in range(3)]
+            pd2s = pd2[perm]
+            if not boundary:
+                pd2 = inv_d = taud2 = None
+                ext.clear()
+            visc = (DIM + 2.0) * fl.eta_s
+            sums = fluid_pairs(cols.start, cols.seg, cols.xs, cols.ys, cols.zs, *vs, pd2s, idd * idd, idd, S,
+                               self.r_cut, self.hinv, self.dw_norm, visc, self.threads)
+            del S, idd, vs, pd2s
+            bperm = np.zeros(0, np.int64)
+            sf = np.zeros((self.threads, 0, 3))
+            if boundary:
+                v, kind, body = ext[:3]
+                c = ext[3] if self.polymer else None
+                bstart, bperm = self.grid.sort_only(halo.x, np.flatnonzero(kind != lattice.FLUID))
+                sf = boundary_pairs(sums, cols.start, perm, bstart, bperm, self.grid.ncell, self.grid.k, n,
+                                    halo.x, v, kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv,
+                                    self.dw_norm, visc, self.wall_point, self.wall_normal, self.wall_vel,
+                                    self.ratio_cap, self._sphere_table(), self.threads)
+            return finish_rates(sums, perm, n, 1.0 / self.mass, self.body_force, p.get("c"), self.inv_lam, sf,
+                                bperm, p["kind"], self.threads)
+
     def _sphere_table(self):
-        """None without spheres, else the tuple of sphere arrays the pair kernel reads (see fluid_rates)."""
+        """None without spheres, else the tuple of sphere arrays the boundary pass reads (boundary_pairs)."""
         s = self.spheres
         if s is None:
             return None

@@ -3,42 +3,46 @@
 import numpy as np
 from numba import njit, prange
 
-from ..kernel import w_quintic
+from ..kernel import w_spline
+from ..neighbours import segment_range
 
 
-@njit(cache=True, parallel=True)
-def number_density(n_owned, x, start, order, pairs, r_cut, hinv, w_norm, nt):
-    """Number density d_i = sum_j W_ij over all neighbours, self included (paper Eq. 2).
+@njit(cache=True, parallel=True, fastmath=True)
+def number_density(xs, ys, zs, start, seg, r_cut, hinv, w_norm, nt):
+    """Number density d_i = sum_j W_ij, self included, of every sorted particle (paper Eq. 2).
 
-    Each unordered pair is evaluated once and added to both particles (ghost rows are dropped);
-    threads work on disjoint ranges of cell pairs with private accumulators.
+    Each unordered pair is evaluated once and added to both particles (rows of ghosts are partial
+    and dropped by the caller); threads take disjoint ranges of home cells with private
+    accumulators. The kernel is written branch-free (W = 0 beyond r_cut through the clamps) so the
+    loop over a column range vectorises.
     """
     rc2 = r_cut * r_cut
-    npairs = pairs.shape[0]
-    part = np.zeros((nt, n_owned))
-    w0 = w_quintic(0.0, hinv, w_norm)
+    n = xs.shape[0]
+    home, ptr = seg[0], seg[1]
+    nh = home.shape[0]
+    part = np.zeros((nt, n))
+    w0 = w_norm * (243.0 - 192.0 + 15.0)  # W(0)
     for t in prange(nt):
         d = part[t]
-        for p in range(t * npairs // nt, (t + 1) * npairs // nt):
-            c1, c2 = pairs[p, 0], pairs[p, 1]
-            same = c1 == c2
-            for ia in range(start[c1], start[c1 + 1]):
-                a = order[ia]
-                own_a = a < n_owned
-                if same and own_a:
-                    d[a] += w0
-                xa0, xa1, xa2 = x[a, 0], x[a, 1], x[a, 2]
-                for ib in range(ia + 1 if same else start[c2], start[c2 + 1]):
-                    b = order[ib]
-                    r2 = (xa0 - x[b, 0]) ** 2 + (xa1 - x[b, 1]) ** 2 + (xa2 - x[b, 2]) ** 2
-                    if r2 < rc2:
-                        w = w_quintic(np.sqrt(r2), hinv, w_norm)
-                        if own_a:
-                            d[a] += w
-                        if b < n_owned:
-                            d[b] += w
-    out = np.zeros(n_owned)
-    for t in range(nt):
+        for h in range(t * nh // nt, (t + 1) * nh // nt):
+            c = home[h]
+            for i in range(start[c], start[c + 1]):
+                xi, yi, zi = xs[i], ys[i], zs[i]
+                di = w0
+                for s in range(ptr[h], ptr[h + 1]):
+                    b, e = segment_range(i, s, seg, xi, yi, zi, zs, rc2)
+                    # unsigned indices: no negative-index wraparound, so the loop vectorises
+                    for j in range(np.uint64(b), np.uint64(e)):
+                        rx = xi - xs[j]
+                        ry = yi - ys[j]
+                        rz = zi - zs[j]
+                        # Eq. (2) with the quintic spline W(r)
+                        w = w_norm * w_spline(np.sqrt(rx * rx + ry * ry + rz * rz) * hinv)
+                        di += w
+                        d[j] += w
+                d[i] += di
+    out = part[0].copy()
+    for t in range(1, nt):
         out += part[t]
     return out
 

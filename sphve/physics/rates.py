@@ -1,164 +1,279 @@
-"""Fluid rates: acceleration (paper Eq. 1) and conformation rate (Eq. 5-6) in one fused pair pass.
+"""Fluid rates: acceleration (paper Eq. 1) and conformation rate (Eq. 5-6) from fused pair passes.
 
 The terms of Eq. 1 and the velocity gradient of Eq. 5 share every pair's distance, unit vector and
-W', so one loop evaluates them all (each term is marked below). Each unordered pair is visited once
-(Newton's third law for fluid-fluid pairs). Optional inputs are ``None`` in scenes that lack them;
-numba prunes those branches at compile time, so a Newtonian scene compiles a variant with no
-conformation work and a periodic box one with no wall code.
+W', so one loop evaluates them all (each term is marked below). Fluid-fluid pairs run in a
+vectorised loop over the z-sorted column ranges of `neighbours` (each unordered pair once, Newton's
+third law); pairs with a wall or sphere boundary particle, a small minority, run in a second, scalar
+pass. Optional inputs are ``None`` in scenes that lack them; numba prunes those branches at compile
+time, so a Newtonian scene compiles a variant with no conformation work and a periodic box one with
+no boundary pass at all.
 """
 
 import numpy as np
 from numba import njit, prange
 
-from ..kernel import dw_quintic
+from ..kernel import dw_quintic, dw_spline
+from ..neighbours import segment_range
 from .noslip import sphere_relative_velocity, wall_relative_velocity
 
 DIM = 3.0  # D in the (D+2) factor of the Hu-Adams viscous term
 
+#: Row length of the per-home-cell scatter buffer of `fluid_pairs`. A compile-time constant, so LLVM
+#: can prove the buffer's rows disjoint and vectorise the pair loop; segments beyond it start a new
+#: group (a handful of particles per cell, ~13 columns of ~40 candidates: ~500 per home cell).
+BUF = 1032
 
-@njit(cache=True, parallel=True)
-def fluid_rates(n_owned, x, v, kind, body, pd2, inv_d, taud2, c, start, order, pairs,
-                r_cut, hinv, dw_norm, inv_mass, eta_s, inv_lam, body_force,
-                wall_point, wall_normal, wall_vel, ratio_cap, sph, nt):
-    """Acceleration of every owned fluid particle and, with a polymer, dc/dt (Eq. 1, 5, 6).
 
-    Boundary neighbours take the fluid particle's d and stress (Neumann variant, physics.md 3.3) and
-    the Morris artificial velocity (Sec. II.B). ``sph`` is None or the sphere table (centre, radius,
-    velocity, omega, ratio cap, surface-point flag, box length, periodic). Returns (acc, cdot,
-    solid_force): cdot has no columns without c; solid_force holds the SPH force on each owned sphere
-    boundary particle (Eq. 7) and has no rows without spheres. Threads work on disjoint cell ranges
-    with private accumulators.
+def check_buffer(seg):
+    """Raise if a column segment holds more particles than the scatter buffer of `fluid_pairs`."""
+    longest = int((seg[3] - seg[2]).max()) if len(seg[2]) else 0
+    if longest > BUF:
+        raise RuntimeError(f"a cell column holds {longest} particles, more than the pair buffer ({BUF}): "
+                           "the particles have clustered far beyond SPH densities")
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def fluid_pairs(start, seg, xs, ys, zs, us, vs, ws, pd2, id2, idd, S, r_cut, hinv, dw_norm, visc, nt):
+    """Fluid-fluid pair forces (Eq. 1) and velocity-gradient sums (Eq. 5) of the sorted particles.
+
+    Inputs are per sorted particle: position, velocity, P/d^2, 1/d^2, 1/d and, with a polymer, S =
+    tau/d^2 as six rows (xx, xy, xz, yy, yz, zz). Returns per-thread sums (nt, 3 or 12, n): force
+    (times the mass) and, with a polymer, kappa (row-major 3x3). The partner's share of each pair
+    goes to a small buffer that is added to the sums once per home cell, so the inner loop stores to
+    one array only; it is branch-free (W' = 0 beyond r_cut through the clamps) and vectorises.
+    The caller checks that no segment is longer than BUF (`check_buffer`).
     """
     rc2 = r_cut * r_cut
-    visc = (DIM + 2.0) * eta_s
-    npairs = pairs.shape[0]
-    nk = 9 if c is not None else 0
-    force = np.zeros((nt, n_owned, 3))
-    kap = np.zeros((nt, n_owned if c is not None else 0, nk))
+    n = xs.shape[0]
+    na = 12 if S is not None else 3
+    acc = np.zeros((nt, na, n))
+    home, ptr, jb, je = seg[0], seg[1], seg[2], seg[3]
+    nh = home.shape[0]
     for t in prange(nt):
-        f_t = force[t]
-        k_t = kap[t]
-        for p in range(t * npairs // nt, (t + 1) * npairs // nt):
-            c1, c2 = pairs[p, 0], pairs[p, 1]
-            for ia in range(start[c1], start[c1 + 1]):
-                a = order[ia]
-                for ib in range(ia + 1 if c1 == c2 else start[c2], start[c2 + 1]):
-                    b = order[ib]
-                    if a >= n_owned and b >= n_owned:
-                        continue
-                    rx = x[a, 0] - x[b, 0]
-                    ry = x[a, 1] - x[b, 1]
-                    rz = x[a, 2] - x[b, 2]
-                    r2 = rx * rx + ry * ry + rz * rz
-                    if r2 >= rc2:
-                        continue
-                    # two separate None tests so numba prunes the kind lookups in a periodic fluid-only box
-                    boundary = False
-                    if wall_point is not None:
-                        boundary = kind[a] != 0 or kind[b] != 0
-                    if sph is not None:
-                        boundary = kind[a] != 0 or kind[b] != 0
-                    if not boundary:
-                        _fluid_fluid(a, b, rx, ry, rz, r2, n_owned, v, pd2, inv_d, taud2, c,
-                                     hinv, dw_norm, visc, f_t, k_t)
-                    else:
-                        _fluid_boundary(a, b, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2, inv_d, taud2,
-                                        c, hinv, dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap,
-                                        sph, f_t, k_t)
-    acc = np.zeros((n_owned, 3))
+        A = acc[t]
+        buf = np.zeros(12 * BUF)
+        r1, r2_, r3, r4 = np.uint64(BUF), np.uint64(2 * BUF), np.uint64(3 * BUF), np.uint64(4 * BUF)
+        r5, r6, r7, r8 = np.uint64(5 * BUF), np.uint64(6 * BUF), np.uint64(7 * BUF), np.uint64(8 * BUF)
+        r9, r10, r11 = np.uint64(9 * BUF), np.uint64(10 * BUF), np.uint64(11 * BUF)
+        for h in range(t * nh // nt, (t + 1) * nh // nt):
+            cell = home[h]
+            g0 = ptr[h]
+            while g0 < ptr[h + 1]:
+                # a group of the home cell's segments whose candidates fit the buffer
+                g1 = g0
+                tot = 0
+                while g1 < ptr[h + 1] and (g1 == g0 or tot + je[g1] - jb[g1] <= BUF):
+                    tot += je[g1] - jb[g1]
+                    g1 += 1
+                for i in range(start[cell], start[cell + 1]):
+                    xi, yi, zi = xs[i], ys[i], zs[i]
+                    ui, vi, wi = us[i], vs[i], ws[i]
+                    pi, ii2, iid = pd2[i], id2[i], idd[i]
+                    s0 = s1 = s2 = s3 = s4 = s5 = 0.0
+                    if S is not None:
+                        s0, s1, s2, s3, s4, s5 = S[0, i], S[1, i], S[2, i], S[3, i], S[4, i], S[5, i]
+                    fx = fy = fz = 0.0
+                    k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
+                    off = 0
+                    for s in range(g0, g1):
+                        b, e = segment_range(i, s, seg, xi, yi, zi, zs, rc2)
+                        ob = np.uint64(off + b - jb[s])
+                        bb = np.uint64(b)
+                        off += je[s] - jb[s]
+                        # unsigned, affine indices: no wraparound, provably disjoint rows -> SIMD
+                        for m in range(np.uint64(e - b)):
+                            j = bb + m
+                            q = ob + m
+                            rx = xi - xs[j]
+                            ry = yi - ys[j]
+                            rz = zi - zs[j]
+                            r = np.sqrt(rx * rx + ry * ry + rz * rz)
+                            rinv = 1.0 / r
+                            fw = dw_norm * dw_spline(r * hinv) * rinv  # W'/r
+                            gx = fw * rx  # W' e_ij
+                            gy = fw * ry
+                            gz = fw * rz
+                            vx = ui - us[j]
+                            vy = vi - vs[j]
+                            vz = wi - ws[j]
+                            # Eq. (1), pressure and Hu-Adams viscous terms:
+                            # [-(P_i/d_i^2 + P_j/d_j^2) + (D+2) eta_s (1/d_i^2 + 1/d_j^2) (e.v_ij)/r] W' e_ij
+                            ev = (rx * vx + ry * vy + rz * vz) * rinv * rinv
+                            sc = visc * (ii2 + id2[j]) * ev - (pi + pd2[j])
+                            ffx = sc * gx
+                            ffy = sc * gy
+                            ffz = sc * gz
+                            if S is not None:
+                                # Eq. (1), polymer term: (tau_i/d_i^2 + tau_j/d_j^2) . W' e_ij
+                                a0 = s0 + S[0, j]
+                                a1 = s1 + S[1, j]
+                                a2 = s2 + S[2, j]
+                                a3 = s3 + S[3, j]
+                                a4 = s4 + S[4, j]
+                                a5 = s5 + S[5, j]
+                                ffx += a0 * gx + a1 * gy + a2 * gz
+                                ffy += a1 * gx + a3 * gy + a4 * gz
+                                ffz += a2 * gx + a4 * gy + a5 * gz
+                            fx += ffx
+                            fy += ffy
+                            fz += ffz
+                            buf[q] -= ffx
+                            buf[r1 + q] -= ffy
+                            buf[r2_ + q] -= ffz
+                            if S is not None:
+                                # Eq. (5), velocity gradient: kappa_i = -sum_j (1/d_j) v_ij (x) W' e_ij;
+                                # v_ji (x) e_ji = v_ij (x) e_ij, so j gets the same product times 1/d_i
+                                o0 = vx * gx
+                                o1 = vx * gy
+                                o2 = vx * gz
+                                o3 = vy * gx
+                                o4 = vy * gy
+                                o5 = vy * gz
+                                o6 = vz * gx
+                                o7 = vz * gy
+                                o8 = vz * gz
+                                jd = idd[j]
+                                k0 -= jd * o0
+                                k1 -= jd * o1
+                                k2 -= jd * o2
+                                k3 -= jd * o3
+                                k4 -= jd * o4
+                                k5 -= jd * o5
+                                k6 -= jd * o6
+                                k7 -= jd * o7
+                                k8 -= jd * o8
+                                buf[r3 + q] -= iid * o0
+                                buf[r4 + q] -= iid * o1
+                                buf[r5 + q] -= iid * o2
+                                buf[r6 + q] -= iid * o3
+                                buf[r7 + q] -= iid * o4
+                                buf[r8 + q] -= iid * o5
+                                buf[r9 + q] -= iid * o6
+                                buf[r10 + q] -= iid * o7
+                                buf[r11 + q] -= iid * o8
+                    A[0, i] += fx
+                    A[1, i] += fy
+                    A[2, i] += fz
+                    if S is not None:
+                        A[3, i] += k0
+                        A[4, i] += k1
+                        A[5, i] += k2
+                        A[6, i] += k3
+                        A[7, i] += k4
+                        A[8, i] += k5
+                        A[9, i] += k6
+                        A[10, i] += k7
+                        A[11, i] += k8
+                # the partners' shares, once per group
+                off = 0
+                for s in range(g0, g1):
+                    for row in range(na):
+                        Ar = A[row]
+                        for m in range(je[s] - jb[s]):
+                            Ar[jb[s] + m] += buf[row * BUF + off + m]
+                            buf[row * BUF + off + m] = 0.0
+                    off += je[s] - jb[s]
+                g0 = g1
+    return acc
+
+
+@njit(cache=True, parallel=True)
+def boundary_pairs(acc, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, v, kind, body, pd2, inv_d, taud2,
+                   c, r_cut, hinv, dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap, sph, nt):
+    """Add the fluid-boundary pairs to the per-thread sums of `fluid_pairs` (rows: sorted fluid).
+
+    Each fluid particle (sorted by the cells ``fstart``/``fperm``) visits the boundary particles of
+    its full stencil (``bstart``/``bperm``), so every fluid-boundary pair is seen once. Indices into
+    x, v, ... are rows of the rank's owned + ghost arrays. Returns the per-thread reaction forces on
+    the sorted boundary particles (nt, nb, 3; no rows without spheres).
+    """
+    rc2 = r_cut * r_cut
+    nx, ny, nz = ncell[0], ncell[1], ncell[2]
+    nc = nx * ny * nz
+    nb = bperm.shape[0]
+    sf = np.zeros((nt, nb if sph is not None else 0, 3))
+    for t in prange(nt):
+        A = acc[t]
+        SF = sf[t]
+        for cell in range(t * nc // nt, (t + 1) * nc // nt):
+            if fstart[cell] == fstart[cell + 1]:
+                continue
+            cz = cell % nz
+            cy = (cell // nz) % ny
+            cx = cell // (ny * nz)
+            z0 = max(cz - k, 0)
+            z1 = min(cz + k, nz - 1)
+            for kf in range(fstart[cell], fstart[cell + 1]):
+                f = fperm[kf]
+                if sph is None and f >= n_owned:
+                    continue  # a ghost fluid particle matters only for an owned sphere's reaction
+                for px in range(max(cx - k, 0), min(cx + k, nx - 1) + 1):
+                    for py in range(max(cy - k, 0), min(cy + k, ny - 1) + 1):
+                        base = (px * ny + py) * nz
+                        for kb in range(bstart[base + z0], bstart[base + z1 + 1]):
+                            w = bperm[kb]
+                            rx = x[f, 0] - x[w, 0]
+                            ry = x[f, 1] - x[w, 1]
+                            rz = x[f, 2] - x[w, 2]
+                            r2 = rx * rx + ry * ry + rz * rz
+                            if r2 < rc2:
+                                _fluid_boundary(f, w, kf, kb, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2,
+                                                inv_d, taud2, c, hinv, dw_norm, visc, wall_point, wall_normal,
+                                                wall_vel, ratio_cap, sph, A, SF)
+    return sf
+
+
+@njit(cache=True, parallel=True)
+def finish_rates(acc, fperm, n_owned, inv_mass, body_force, c, inv_lam, sf, bperm, kind, nt):
+    """Sum the per-thread pair sums into acc (Eq. 1) and dc/dt (Eq. 5-6) of the owned fluid particles.
+
+    Returns (acc, cdot, solid_force): boundary rows stay zero; cdot has no columns without c;
+    solid_force holds the SPH force on each owned sphere boundary particle (Eq. 7), no rows without
+    spheres.
+    """
+    nf = fperm.shape[0]
+    out = np.zeros((n_owned, 3))
     cdot = np.zeros((n_owned, 6 if c is not None else 0))
-    solid_force = np.zeros((n_owned if sph is not None else 0, 3))
-    for i in prange(n_owned):
-        if kind[i] != 0:
-            if sph is not None:
-                if kind[i] == 2:
-                    for t in range(nt):
-                        solid_force[i, 0] += force[t, i, 0]
-                        solid_force[i, 1] += force[t, i, 1]
-                        solid_force[i, 2] += force[t, i, 2]
+    for kf in prange(nf):
+        i = fperm[kf]
+        if i >= n_owned:
             continue
         fx = fy = fz = 0.0
         for t in range(nt):
-            fx += force[t, i, 0]
-            fy += force[t, i, 1]
-            fz += force[t, i, 2]
-        acc[i, 0] = fx * inv_mass + body_force[0]
-        acc[i, 1] = fy * inv_mass + body_force[1]
-        acc[i, 2] = fz * inv_mass + body_force[2]
+            fx += acc[t, 0, kf]
+            fy += acc[t, 1, kf]
+            fz += acc[t, 2, kf]
+        out[i, 0] = fx * inv_mass + body_force[0]
+        out[i, 1] = fy * inv_mass + body_force[1]
+        out[i, 2] = fz * inv_mass + body_force[2]
         if c is not None:
-            k = np.zeros(9)
+            g = np.zeros(9)
             for t in range(nt):
                 for m in range(9):
-                    k[m] += kap[t, i, m]
-            conformation_rate(cdot, i, c, k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8], inv_lam)
-    return acc, cdot, solid_force
+                    g[m] += acc[t, 3 + m, kf]
+            conformation_rate(cdot, i, c, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], inv_lam)
+    solid_force = np.zeros((n_owned if sf.shape[1] > 0 else 0, 3))
+    for kb in range(sf.shape[1]):
+        w = bperm[kb]
+        if w < n_owned and kind[w] == 2:
+            for t in range(nt):
+                for m in range(3):
+                    solid_force[w, m] += sf[t, kb, m]
+    return out, cdot, solid_force
 
 
 @njit(inline="always", cache=True)
-def _fluid_fluid(a, b, rx, ry, rz, r2, n_owned, v, pd2, inv_d, taud2, c, hinv, dw_norm, visc, f_t, k_t):
-    """One fluid-fluid pair: equal and opposite forces, and each particle's velocity-gradient share."""
-    r = np.sqrt(r2)
-    ex = rx / r
-    ey = ry / r
-    ez = rz / r
-    dw = dw_quintic(r, hinv, dw_norm)
-    ux = v[a, 0] - v[b, 0]
-    uy = v[a, 1] - v[b, 1]
-    uz = v[a, 2] - v[b, 2]
-    ida = inv_d[a]
-    idb = inv_d[b]
-    # Eq. (1), pressure term: -(P_a/d_a^2 + P_b/d_b^2) W' e_ab
-    s = -(pd2[a] + pd2[b]) * dw
-    # Eq. (1), viscous term (Hu-Adams): (D+2) eta_s (1/d_a^2 + 1/d_b^2) (e.v_ab)/r W' e_ab
-    s += visc * (ida * ida + idb * idb) * (ex * ux + ey * uy + ez * uz) / r * dw
-    fx = s * ex
-    fy = s * ey
-    fz = s * ez
-    if taud2 is not None:
-        # Eq. (1), polymer term: (tau_a/d_a^2 + tau_b/d_b^2) . e_ab W'
-        t0 = (taud2[a, 0] + taud2[b, 0]) * dw
-        t1 = (taud2[a, 1] + taud2[b, 1]) * dw
-        t2 = (taud2[a, 2] + taud2[b, 2]) * dw
-        t3 = (taud2[a, 3] + taud2[b, 3]) * dw
-        t4 = (taud2[a, 4] + taud2[b, 4]) * dw
-        t5 = (taud2[a, 5] + taud2[b, 5]) * dw
-        fx += t0 * ex + t1 * ey + t2 * ez
-        fy += t1 * ex + t3 * ey + t4 * ez
-        fz += t2 * ex + t4 * ey + t5 * ez
-    if a < n_owned:
-        f_t[a, 0] += fx
-        f_t[a, 1] += fy
-        f_t[a, 2] += fz
-        if c is not None:
-            # Eq. (5), velocity gradient: kappa_a = -sum_b (1/d_b) v_ab (x) e_ab W'
-            _add_gradient(k_t, a, -idb * dw, ux, uy, uz, ex, ey, ez)
-    if b < n_owned:
-        f_t[b, 0] -= fx
-        f_t[b, 1] -= fy
-        f_t[b, 2] -= fz
-        if c is not None:
-            # v_ba (x) e_ba = v_ab (x) e_ab: the same outer product, weighted by 1/d_a
-            _add_gradient(k_t, b, -ida * dw, ux, uy, uz, ex, ey, ez)
-
-
-@njit(inline="always", cache=True)
-def _fluid_boundary(a, b, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2, inv_d, taud2, c, hinv, dw_norm,
-                    visc, wall_point, wall_normal, wall_vel, ratio_cap, sph, f_t, k_t):
-    """One pair with a boundary particle: force and velocity gradient on the fluid particle, and the
-    opposite force on a sphere's boundary particle (collected into the sphere force, Eq. 7)."""
-    if kind[a] == 0:
-        f, w, sgn = a, b, 1.0
-    elif kind[b] == 0:
-        f, w, sgn = b, a, -1.0
-    else:
-        return  # boundary-boundary: no SPH interaction (paper Sec. II.C)
+def _fluid_boundary(f, w, kf, kb, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2, inv_d, taud2, c, hinv,
+                    dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap, sph, A, SF):
+    """One fluid (row f, sorted kf) - boundary (row w, sorted kb) pair, r = x_f - x_w: force and velocity
+    gradient on the fluid particle, and the opposite force on a sphere's particle (Eq. 7)."""
     on_sphere = kind[w] == 2
     if f >= n_owned and not (on_sphere and w < n_owned):
         return
     r = np.sqrt(r2)
-    ex = sgn * rx / r  # e from the boundary particle to the fluid particle
-    ey = sgn * ry / r
-    ez = sgn * rz / r
+    ex = rx / r  # e from the boundary particle to the fluid particle
+    ey = ry / r
+    ez = rz / r
     dw = dw_quintic(r, hinv, dw_norm)
     k = body[w]
     # Morris no-slip: relative velocity v_f - v_w(artificial); the boundary takes d_f and the stress of f.
@@ -188,32 +303,33 @@ def _fluid_boundary(a, b, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2, inv_d,
         fy += t1 * ex + t3 * ey + t4 * ez
         fz += t2 * ex + t4 * ey + t5 * ez
     if on_sphere and w < n_owned:
-        # Eq. (7): the sphere particle feels the opposite of the pair force on the fluid particle
-        f_t[w, 0] -= fx
-        f_t[w, 1] -= fy
-        f_t[w, 2] -= fz
+        if sph is not None:
+            # Eq. (7): the sphere particle feels the opposite of the pair force on the fluid particle
+            SF[kb, 0] -= fx
+            SF[kb, 1] -= fy
+            SF[kb, 2] -= fz
     if f >= n_owned:
         return
-    f_t[f, 0] += fx
-    f_t[f, 1] += fy
-    f_t[f, 2] += fz
+    A[0, kf] += fx
+    A[1, kf] += fy
+    A[2, kf] += fz
     if c is not None:
         # Eq. (5) with the artificial velocity and d_w := d_f
-        _add_gradient(k_t, f, -idf * dw, ux, uy, uz, ex, ey, ez)
+        _add_gradient(A, kf, -idf * dw, ux, uy, uz, ex, ey, ez)
 
 
 @njit(inline="always", cache=True)
-def _add_gradient(k_t, i, g, ux, uy, uz, ex, ey, ez):
-    """kappa_i += g u (x) e (row-major 3x3)."""
-    k_t[i, 0] += g * ux * ex
-    k_t[i, 1] += g * ux * ey
-    k_t[i, 2] += g * ux * ez
-    k_t[i, 3] += g * uy * ex
-    k_t[i, 4] += g * uy * ey
-    k_t[i, 5] += g * uy * ez
-    k_t[i, 6] += g * uz * ex
-    k_t[i, 7] += g * uz * ey
-    k_t[i, 8] += g * uz * ez
+def _add_gradient(A, i, g, ux, uy, uz, ex, ey, ez):
+    """kappa_i += g u (x) e (row-major 3x3 in rows 3..11 of the pair sums A)."""
+    A[3, i] += g * ux * ex
+    A[4, i] += g * ux * ey
+    A[5, i] += g * ux * ez
+    A[6, i] += g * uy * ex
+    A[7, i] += g * uy * ey
+    A[8, i] += g * uy * ez
+    A[9, i] += g * uz * ex
+    A[10, i] += g * uz * ey
+    A[11, i] += g * uz * ez
 
 
 @njit(inline="always", cache=True)

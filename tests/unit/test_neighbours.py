@@ -1,0 +1,60 @@
+"""The z-column cell list: every unordered pair within r_cut visited exactly once, ranges trimmed.
+
+Reference: a direct O(N^2) count of the pairs closer than r_cut among random points (no periodic
+images: the grid covers the points, as it covers a rank's owned + ghost particles).
+"""
+
+import numpy as np
+import pytest
+
+from sphve.neighbours import CellGrid, count_pairs
+from sphve.physics.rates import BUF, check_buffer
+
+
+def _direct(x, r_cut, n_owned):
+    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+    iu = np.triu_indices(len(x), 1)
+    close = d[iu] < r_cut
+    some_owned = (iu[0] < n_owned) | (iu[1] < n_owned)
+    return int(np.sum(close & some_owned))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_columns_visit_each_pair_once(seed):
+    rng = np.random.default_rng(seed)
+    x = rng.random((1500, 3)) * [1.0, 0.8, 1.3]
+    r_cut = 0.17
+    grid = CellGrid(np.zeros(3), np.array([1.0, 0.8, 1.3]), r_cut)
+    cols = grid.columns(x, np.arange(len(x)), len(x))
+    assert count_pairs(cols.start, cols.xs, cols.ys, cols.zs, cols.seg, r_cut) == _direct(x, r_cut, len(x))
+
+
+def test_columns_with_ghosts_cover_every_owned_pair():
+    """Owned particles inside, 'ghosts' in a shell: all pairs with an owned particle are visited (a few
+    ghost-ghost pairs of mixed home cells may be visited too, never an owned pair twice)."""
+    rng = np.random.default_rng(5)
+    x = rng.random((2000, 3)) * 1.4 - 0.2
+    inside = np.all((x >= 0.0) & (x < 1.0), axis=1)
+    x = np.concatenate([x[inside], x[~inside]])
+    n_owned = int(inside.sum())
+    r_cut = 0.2
+    grid = CellGrid(np.full(3, -0.2), np.full(3, 1.2), r_cut)
+    cols = grid.columns(x, np.arange(len(x)), n_owned)
+    visited = count_pairs(cols.start, cols.xs, cols.ys, cols.zs, cols.seg, r_cut)
+    needed = _direct(x, r_cut, n_owned)
+    ghost_pairs = _direct(x[n_owned:], r_cut, len(x) - n_owned)
+    assert needed <= visited <= needed + ghost_pairs
+
+
+def test_unsort_restores_row_order():
+    rng = np.random.default_rng(3)
+    x = rng.random((300, 3))
+    grid = CellGrid(np.zeros(3), np.ones(3), 0.3)
+    cols = grid.columns(x, np.arange(300), 200)
+    np.testing.assert_array_equal(cols.unsort(cols.xs, 200), x[:200, 0])
+
+
+def test_buffer_overflow_is_an_error():
+    seg = (None, None, np.array([0]), np.array([BUF + 1]))
+    with pytest.raises(RuntimeError, match="more than the pair buffer"):
+        check_buffer(seg)
