@@ -72,19 +72,22 @@ def _count_pairs(sim):
 
 
 def _step_array_bytes(sim):
-    """Bytes of the particle arrays plus the peak of everything one step allocates (ghosts, cells, ...).
+    """Peak bytes of the particle arrays and everything one step allocates (ghosts, cells, ...).
 
-    numpy reports its allocations to tracemalloc, so the step's peak covers the halo copies, the cell
-    list and cell pairs, the per-thread accumulators and the new state arrays.
+    numpy reports its allocations to tracemalloc. The state arrays are first replaced by traced
+    copies, so the peak of one step counts them while they live (the migration copies them, the old
+    ones are freed) together with the halo copies, the cell list and columns, the sorted copies and
+    the per-thread accumulators.
     """
     import tracemalloc
 
-    state = sum(a.nbytes for a in sim.p.values() if a is not None)
     tracemalloc.start()
+    sim.p = {k: (None if a is None else a.copy()) for k, a in sim.p.items()}
+    tracemalloc.reset_peak()
     sim.step()
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    return state + peak
+    return peak
 
 
 def first_step_seconds(workload, n, cache_dir):

@@ -20,6 +20,9 @@ from .physics.rates import DIM, boundary_pairs, check_buffer, finish_rates, flui
 from .timers import PhaseTimers
 from .timestep import choose_dt
 
+#: Per-particle outputs of `evaluate_rates`, never migrated (recomputed after every migration).
+RATE_FIELDS = ("a", "d", "cdot")
+
 #: Steps between re-sorts of the owned particles into cell order (particles move << dx per step).
 RESORT_EVERY = 20
 
@@ -80,7 +83,8 @@ class Simulation:
 
     def evaluate_rates(self):
         """Migrate, build ghosts and cells, then density and the fused force/conformation pass."""
-        p = self.p
+        # the rates are recomputed below: drop them now instead of migrating them
+        p = self.p = {k: a for k, a in self.p.items() if k not in RATE_FIELDS}
         with self.timers("migration"):
             p = migrate(self.decomp, p)
         if self.step_count % RESORT_EVERY == 0:
@@ -200,6 +204,7 @@ class Simulation:
                 sph.place(p["x"], p["v"], p["body"], p["gid"], self._sphere_rows)
         self.t += dt
         self.step_count += 1
+        del p  # the migration in evaluate_rates copies the state; let the old arrays go meanwhile
         self.evaluate_rates()
         p = self.p
         with self.timers("integrate"):
