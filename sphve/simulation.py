@@ -107,8 +107,9 @@ class Simulation:
             d = cols.unsort(d_sorted, n)
             del d_sorted
         with self.timers("ghost exchange"):
-            d_ext = halo.get(d)
-        acc, cdot, solid_force = self._pair_rates(halo, ext, d_ext, cols)
+            work = [halo, ext, halo.get(d), cols]
+        del cols, halo, ext  # _pair_rates holds the only references, so it can free them as it goes
+        acc, cdot, solid_force = self._pair_rates(work)
         p["a"] = acc
         p["d"] = d
         if self.polymer:
@@ -127,12 +128,15 @@ class Simulation:
         if self.spheres is not None:
             self.max_accel = max(self.max_accel, self.spheres.max_acceleration())
 
-    def _pair_rates(self, halo, ext, d_ext, cols):
+    def _pair_rates(self, work):
         """Accelerations, dc/dt and sphere-particle forces from the pair passes (Eq. 1, 5-7).
 
-        Consumes its inputs: without boundaries, the unsorted ghost-extended arrays are dropped as
-        soon as their sorted copies exist, so the pair pass's memory peak holds one copy only.
+        Consumes ``work`` = [halo, ghost-extended fields, extended d, density columns]: arrays are
+        dropped as soon as they are no longer needed (without boundaries, the unsorted extended
+        arrays as soon as their sorted copies exist), so the pair pass's memory peak is low.
         """
+        halo, ext, d_ext, cols = work
+        work.clear()
         p, n, fl = self.p, self.n_owned, self.scene.fluid
         boundary = self.wall_point is not None or self.spheres is not None
         with self.timers("forces"):
@@ -141,6 +145,7 @@ class Simulation:
             taud2 = polymer_stress_factors(ext[3], inv_d, self.modulus) if self.polymer else None
             if boundary:  # fluid-fluid pairs among the fluid only; boundary pairs in their own pass
                 with self.timers("neighbour search"):
+                    cols = None
                     cols = self.grid.columns(halo.x, np.flatnonzero(ext[1] == lattice.FLUID), n)
             perm = cols.perm
             check_buffer(cols.seg)
@@ -149,7 +154,7 @@ class Simulation:
             vs = [np.ascontiguousarray(ext[0][perm, m]) for m in range(3)]
             pd2s = pd2[perm]
             if not boundary:
-                pd2 = inv_d = taud2 = None
+                pd2 = inv_d = taud2 = halo = None
                 ext.clear()
             visc = (DIM + 2.0) * fl.eta_s
             sums = fluid_pairs(cols.start, cols.seg, cols.xs, cols.ys, cols.zs, *vs, pd2s, idd * idd, idd, S,
