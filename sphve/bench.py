@@ -143,24 +143,40 @@ def worker(workload, n, steps):
 DEFAULT_LAYOUTS = {"oldroyd-b-box": [(1, 1), (2, 1), (1, 2)]}
 
 
-def launch(layouts, workloads, n, steps, as_json):
+def _run_worker(workload, ranks, threads, n, steps):
+    """One measurement in its own `mpiexec -n ranks` with ``threads`` numba threads per rank."""
+    mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
+    env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), OMPI_ALLOW_RUN_AS_ROOT="1",
+               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+    cmd = [mpiexec, "-n", str(ranks)] + (["--bind-to", "none"] if threads > 1 else []) + [
+        sys.executable, "-m", "sphve.bench", workload, str(n), str(steps)]
+    out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
+    lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
+    if out.returncode != 0 or not lines:
+        raise RuntimeError(f"bench worker failed: {' '.join(cmd)}\n{out.stderr[-2000:]}")
+    return json.loads(lines[-1])
+
+
+def launch(layouts, workloads, n, steps, as_json, repeat=1):
     """Run each (workload, ranks, threads) in its own mpiexec and print the results.
 
-    ``layouts`` None means each workload's default (DEFAULT_LAYOUTS, else 1 rank x 1 thread).
+    ``layouts`` None means each workload's default (DEFAULT_LAYOUTS, else 1 rank x 1 thread). With
+    ``repeat`` > 1 the layouts of a workload are run in turn ``repeat`` times (so a burst of load on
+    the machine hits all of them alike) and each reports its median run, with every run's figure in
+    ``runs_particle_steps_per_s``.
     """
-    mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
     results = []
     for workload in workloads:
-        for ranks, threads in layouts or DEFAULT_LAYOUTS.get(workload, [(1, 1)]):
-            env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), OMPI_ALLOW_RUN_AS_ROOT="1",
-                       OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
-            cmd = [mpiexec, "-n", str(ranks)] + (["--bind-to", "none"] if threads > 1 else []) + [
-                sys.executable, "-m", "sphve.bench", workload, str(n), str(steps)]
-            out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
-            lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
-            if out.returncode != 0 or not lines:
-                raise RuntimeError(f"bench worker failed: {' '.join(cmd)}\n{out.stderr[-2000:]}")
-            res = json.loads(lines[-1])
+        lays = layouts or DEFAULT_LAYOUTS.get(workload, [(1, 1)])
+        runs = {lay: [] for lay in lays}
+        for _ in range(repeat):
+            for ranks, threads in lays:
+                runs[(ranks, threads)].append(_run_worker(workload, ranks, threads, n, steps))
+        for lay in lays:
+            rs = sorted(runs[lay], key=lambda r: r["s_per_step"])
+            res = dict(rs[(len(rs) - 1) // 2])  # the median run (lower median for an even count)
+            if repeat > 1:
+                res["runs_particle_steps_per_s"] = [r["particle_steps_per_s"] for r in runs[lay]]
             results.append(res)
             if as_json:
                 print(json.dumps(res), flush=True)

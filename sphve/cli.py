@@ -113,6 +113,17 @@ def cmd_bench(args, comm):
         except ValueError as exc:
             _fail(comm, str(exc))
     layouts = None
+    if args.ranks and args.layouts:
+        _fail(comm, "give --ranks or --layouts, not both")
+    if args.repeat < 1:
+        _fail(comm, f"--repeat {args.repeat}: must be >= 1")
+    if args.ranks:
+        try:
+            layouts = [(int(r), 1) for r in args.ranks.split(",")]
+        except ValueError:
+            _fail(comm, f"--ranks {args.ranks!r}: expected a comma-separated list of rank counts, e.g. 1,2")
+        if any(r < 1 for r, _ in layouts):
+            _fail(comm, f"--ranks {args.ranks!r}: rank counts must be >= 1")
     if args.layouts:
         try:
             layouts = [tuple(int(v) for v in lay.split("x")) for lay in args.layouts.split(",")]
@@ -120,7 +131,7 @@ def cmd_bench(args, comm):
             _fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... e.g. 1x1,2x1")
         if any(len(lay) != 2 or min(lay) < 1 for lay in layouts):
             _fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... with both >= 1")
-    launch(layouts, workloads, args.n, args.steps, args.json)
+    launch(layouts, workloads, args.n, args.steps, args.json, args.repeat)
     if not args.no_start_up:
         from .bench import start_up
 
@@ -156,6 +167,9 @@ def build_parser():
     b.add_argument("--steps", type=int, default=5, help="timed steps after the warm-up step (default 5)")
     b.add_argument("--layouts", help="ranks x threads list for every workload (default: 1x1,2x1,1x2 for "
                    "oldroyd-b-box, 1x1 for the others)")
+    b.add_argument("--ranks", help="rank counts at 1 thread each, e.g. 1,2 (shorthand for --layouts 1x1,2x1)")
+    b.add_argument("--repeat", type=int, default=1,
+                   help="run every layout this many times, alternating, and report the median (default 1)")
     b.add_argument("--workloads", help="comma-separated workloads (default: all)")
     b.add_argument("--json", action="store_true", help="one JSON object per workload and layout")
     b.add_argument("--no-start-up", action="store_true",

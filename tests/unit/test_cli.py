@@ -95,3 +95,31 @@ def test_bench_suspension_too_small_exit_2(capsys):
         main(["bench", "--n", "20", "--workloads", "sphere-suspension", "--no-start-up"])
     assert exc.value.code == 2
     assert "sphere-suspension needs n > 20" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, needle", [(["--ranks", "1,x"], "--ranks '1,x'"),
+                                          (["--ranks", "0"], "--ranks '0'"),
+                                          (["--ranks", "1", "--layouts", "1x1"], "not both"),
+                                          (["--repeat", "0"], "--repeat 0")])
+def test_bench_bad_ranks_or_repeat_exit_2(argv, needle, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["bench", *argv, "--no-start-up"])
+    assert exc.value.code == 2
+    assert needle in capsys.readouterr().err
+
+
+def test_bench_repeat_reports_the_median_run(monkeypatch):
+    """--repeat runs every layout in turn and keeps the median run's figures (noisy machines)."""
+    import sphve.bench as bench
+
+    times = iter([0.3, 0.1, 0.2])
+
+    def fake(workload, ranks, threads, n, steps):
+        t = next(times)
+        return {"workload": workload, "ranks": ranks, "threads": threads, "s_per_step": t,
+                "particle_steps_per_s": 1.0 / t}
+
+    monkeypatch.setattr(bench, "_run_worker", fake)
+    res = bench.launch([(1, 1)], ["newtonian-box"], 10, 1, True, repeat=3)
+    assert res[0]["s_per_step"] == 0.2
+    assert res[0]["runs_particle_steps_per_s"] == pytest.approx([1 / 0.3, 1 / 0.1, 1 / 0.2])
