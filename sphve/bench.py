@@ -182,7 +182,7 @@ def launch(layouts, workloads, n, steps, as_json, repeat=1):
                 print(json.dumps(res), flush=True)
             else:
                 share = ", ".join(f"{k} {v:.0%}" for k, v in res["phase_share"].items())
-                print(f"{workload:15s} N={res['n_particles']:7d} {ranks}x{threads}: "
+                print(f"{workload:15s} N={res['n_particles']:7d} {res['ranks']}x{res['threads']}: "
                       f"{res['s_per_step']:.3f} s/step, {res['particle_steps_per_s']:.3e} particle-steps/s, "
                       f"{res['pair_evals_per_s']:.2e} pairs/s, {res['bytes_per_particle']:.0f} B/particle "
                       f"(RSS {res['rss_bytes_per_particle']:.0f}), "

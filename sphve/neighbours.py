@@ -27,6 +27,27 @@ class CellGrid:
         self.lo = lo
         self.size = (hi - lo) / self.ncell
 
+    @classmethod
+    def around(cls, sub_lo, sub_hi, r_cut, k=2):
+        """Grid whose cell faces fall on the subdomain's faces, with ghost cells out to r_cut beyond them.
+
+        Cells then hold owned or ghost particles, not both, so no ghost particle starts pairs (in a
+        grid that straddles the faces the ghosts of the mixed cells add ~10% of wasted pairs).
+        """
+        sub_lo = np.asarray(sub_lo, dtype=np.float64)
+        sub_hi = np.asarray(sub_hi, dtype=np.float64)
+        ext = sub_hi - sub_lo
+        n_in = np.maximum(1, np.floor(ext / (r_cut / k))).astype(np.int64)
+        size = np.maximum(ext / n_in, r_cut / k)  # never below r_cut/k (a sliver of a subdomain)
+        m = np.ceil(r_cut / size - 1e-9).astype(np.int64)
+        grid = cls.__new__(cls)
+        grid.k = k
+        grid.r_cut = float(r_cut)
+        grid.size = size
+        grid.lo = sub_lo - m * size
+        grid.ncell = np.ceil((sub_hi + r_cut - grid.lo) / size - 1e-9).astype(np.int64)
+        return grid
+
     def cell_index(self, x):
         """Flat cell index of each position (clamped to the grid), for cell-ordered storage."""
         c = np.clip(np.floor((x - self.lo) / self.size).astype(np.int64), 0, self.ncell - 1)

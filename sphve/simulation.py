@@ -52,7 +52,7 @@ class Simulation:
             self.wall_speed = max(self.wall_speed, float(surface))
         self.timestep = choose_dt(scene, max_speed=self.wall_speed)
         self.dt = self.timestep.dt
-        self.grid = CellGrid(self.decomp.sub_lo - self.r_cut, self.decomp.sub_hi + self.r_cut, self.r_cut)
+        self.grid = CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, self.r_cut)
         self.timers = PhaseTimers()
         self.threads = numba.get_num_threads()  # private accumulators per thread in the pair kernels
         p = lattice.build_particles(scene, self.decomp.sub_lo, self.decomp.sub_hi)
@@ -163,13 +163,14 @@ class Simulation:
             bperm = np.zeros(0, np.int64)
             sf = np.zeros((self.threads, 0, 3))
             if boundary:
-                v, kind, body = ext[:3]
-                c = ext[3] if self.polymer else None
-                bstart, bperm = self.grid.sort_only(halo.x, np.flatnonzero(kind != lattice.FLUID))
-                sf = boundary_pairs(sums, cols.start, perm, bstart, bperm, self.grid.ncell, self.grid.k, n,
-                                    halo.x, v, kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv,
-                                    self.dw_norm, visc, self.wall_point, self.wall_normal, self.wall_vel,
-                                    self.ratio_cap, self._sphere_table(), self.threads)
+                with self.timers("boundary pairs"):  # absent from a periodic box's phases
+                    v, kind, body = ext[:3]
+                    c = ext[3] if self.polymer else None
+                    bstart, bperm = self.grid.sort_only(halo.x, np.flatnonzero(kind != lattice.FLUID))
+                    sf = boundary_pairs(sums, cols.start, perm, bstart, bperm, self.grid.ncell, self.grid.k,
+                                        n, halo.x, v, kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv,
+                                        self.dw_norm, visc, self.wall_point, self.wall_normal, self.wall_vel,
+                                        self.ratio_cap, self._sphere_table(), self.threads)
             return finish_rates(sums, perm, n, 1.0 / self.mass, self.body_force, p.get("c"), self.inv_lam, sf,
                                 bperm, p["kind"], self.threads)
 

@@ -58,3 +58,17 @@ def test_buffer_overflow_is_an_error():
     seg = (None, None, np.array([0]), np.array([BUF + 1]))
     with pytest.raises(RuntimeError, match="more than the pair buffer"):
         check_buffer(seg)
+
+
+def test_grid_around_a_subdomain_has_faces_on_its_faces():
+    """Cell faces on the subdomain faces (owned and ghost particles never share a cell), cells at least
+    r_cut/2 wide, and the grid reaching r_cut beyond the subdomain on every side."""
+    r_cut = 0.04
+    lo, hi = np.array([0.25, 0.0, 0.1]), np.array([0.5, 1.0, 0.113])  # the last is a sliver
+    g = CellGrid.around(lo, hi, r_cut)
+    assert np.all(g.size >= r_cut / 2 - 1e-15)
+    assert np.all(g.lo <= lo - r_cut + 1e-12)
+    assert np.all(g.lo + g.ncell * g.size >= hi + r_cut - 1e-12)
+    faces = (lo[:2] - g.lo[:2]) / g.size[:2], (hi[:2] - g.lo[:2]) / g.size[:2]
+    for f in faces:
+        np.testing.assert_allclose(f, np.round(f), atol=1e-9)
