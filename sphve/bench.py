@@ -67,7 +67,7 @@ def _count_pairs(sim):
 
     halo = Halo(sim.decomp, sim.p["x"])
     cols = sim.grid.columns(halo.x, np.arange(len(halo.x)), sim.n_owned)
-    pairs = count_pairs(cols.start, cols.xs, cols.ys, cols.zs, cols.seg, sim.r_cut)
+    pairs = count_pairs(cols.table, cols.xs, cols.ys, cols.zs, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 
 

@@ -58,26 +58,32 @@ class CellGrid:
 
         Returns a `Columns` whose ``perm`` maps sorted position to the row of x.
         """
-        start, local = sort_cells(x, idx, self.lo, self.size, self.ncell)
-        perm = idx[local]
+        start, perm = self.sort_only(x, idx)
         xs = np.ascontiguousarray(x[perm, 0])
         ys = np.ascontiguousarray(x[perm, 1])
         zs = np.ascontiguousarray(x[perm, 2])
-        seg = column_segments(start, perm, n_owned, self.ncell, xs, ys, self.k)
-        return Columns(start, perm, xs, ys, zs, seg)
+        owned, box, home = cell_table(start, perm, n_owned, xs, ys)
+        return Columns(start, perm, xs, ys, zs, (start, owned, box, home, self.ncell, self.k))
 
     def sort_only(self, x, idx):
-        """(start, perm) of the particles ``idx`` by cell, without columns (for the boundary pass)."""
-        start, local = sort_cells(x, idx, self.lo, self.size, self.ncell)
-        return start, idx[local]
+        """(start, perm) of the particles ``idx`` by cell and by z inside a cell (perm: sorted -> row)."""
+        order = np.empty(len(idx), np.int64)
+        start = sort_cells(x, idx, self.lo, self.size, self.ncell, np.empty(len(idx), np.int64), order)
+        return start, idx[order]
 
 
 class Columns:
-    """Sorted positions (xs, ys, zs), the cell starts, perm (sorted -> row) and the home-cell segments."""
+    """Sorted positions (xs, ys, zs), perm (sorted -> row) and the cell table the pair kernels read.
 
-    def __init__(self, start, perm, xs, ys, zs, seg):
+    ``table`` = (start, owned, box, home, ncell, k): cell starts in sorted order, whether a cell holds
+    an owned particle, the x/y bounding box of each cell's particles (4 rows: x0, x1, y0, y1), the
+    home cells (those with owned particles) and the grid shape. Each kernel derives a home cell's
+    column segments from it on the fly (`home_segments`), so no per-segment table is stored.
+    """
+
+    def __init__(self, start, perm, xs, ys, zs, table):
         self.start, self.perm, self.xs, self.ys, self.zs = start, perm, xs, ys, zs
-        self.seg = seg  # (home, ptr, jb, je, own, x0, x1, y0, y1)
+        self.table = table
 
     def unsort(self, values, n_owned):
         """Rows < n_owned of a per-sorted-particle array, back in row order."""
@@ -95,14 +101,14 @@ def _unsort(values, perm, n_owned, out):
 
 
 @njit(cache=True)
-def sort_cells(x, idx, lo, size, ncell):
+def sort_cells(x, idx, lo, size, ncell, flat, order):
     """Counting sort of rows idx of x by cell (z fastest), then insertion sort by z inside each cell.
 
-    Positions outside the grid are clamped to the edge cells. Returns (start, local order into idx).
+    Positions outside the grid are clamped to the edge cells. Fills ``order`` (sorted -> position in
+    idx) using the scratch ``flat``; returns the cell starts.
     """
     n = idx.shape[0]
     nc = ncell[0] * ncell[1] * ncell[2]
-    flat = np.empty(n, np.int64)
     count = np.zeros(nc + 1, np.int64)
     for i in range(n):
         f = 0
@@ -118,7 +124,6 @@ def sort_cells(x, idx, lo, size, ncell):
     for c in range(nc):
         count[c + 1] += count[c]
     fill = count[:nc].copy()
-    order = np.empty(n, np.int64)
     for i in range(n):
         order[fill[flat[i]]] = i
         fill[flat[i]] += 1
@@ -131,114 +136,113 @@ def sort_cells(x, idx, lo, size, ncell):
                 order[b] = order[b - 1]
                 b -= 1
             order[b] = p
-    return count, order
+    return count
 
 
 @njit(cache=True)
-def column_segments(start, perm, n_owned, ncell, xs, ys, k):
-    """Per home cell, the contiguous column ranges its particles pair with (see the module docstring).
-
-    Returns (home, ptr, jb, je, own, x0, x1, y0, y1): home cells, CSR pointers into the segments, each
-    segment's sorted-index range, whether it is the home cell's own column (start after i), and the
-    x/y bounding box of its particles (for the trim).
-    """
-    nx, ny, nz = ncell[0], ncell[1], ncell[2]
-    nc = nx * ny * nz
+def cell_table(start, perm, n_owned, xs, ys):
+    """Per cell: holds an owned particle?, the x/y bounding box of its particles; and the home cells."""
+    nc = start.shape[0] - 1
     owned = np.zeros(nc, np.bool_)
-    cx0 = np.full(nc, np.inf)
-    cx1 = np.full(nc, -np.inf)
-    cy0 = np.full(nc, np.inf)
-    cy1 = np.full(nc, -np.inf)
+    box = np.empty((4, nc))
+    nhome = 0
     for c in range(nc):
+        box[0, c] = np.inf
+        box[1, c] = -np.inf
+        box[2, c] = np.inf
+        box[3, c] = -np.inf
         for q in range(start[c], start[c + 1]):
             if perm[q] < n_owned:
                 owned[c] = True
-            cx0[c] = min(cx0[c], xs[q])
-            cx1[c] = max(cx1[c], xs[q])
-            cy0[c] = min(cy0[c], ys[q])
-            cy1[c] = max(cy1[c], ys[q])
-    nhome = 0
-    for c in range(nc):
+            box[0, c] = min(box[0, c], xs[q])
+            box[1, c] = max(box[1, c], xs[q])
+            box[2, c] = min(box[2, c], ys[q])
+            box[3, c] = max(box[3, c], ys[q])
         if owned[c]:
             nhome += 1
-    w = 2 * k + 1
-    cap = nhome * (w * w * (k + 1) + 1)
     home = np.empty(nhome, np.int64)
-    ptr = np.zeros(nhome + 1, np.int64)
-    jb = np.empty(cap, np.int64)
-    je = np.empty(cap, np.int64)
-    own = np.zeros(cap, np.bool_)
-    bx0 = np.empty(cap)
-    bx1 = np.empty(cap)
-    by0 = np.empty(cap)
-    by1 = np.empty(cap)
-    m = 0
     h = 0
     for c in range(nc):
-        if not owned[c]:
-            continue
-        cz = c % nz
-        cy = (c // nz) % ny
-        cx = c // (ny * nz)
-        home[h] = c
-        for ox in range(-k, k + 1):
-            px = cx + ox
-            if px < 0 or px >= nx:
-                continue
-            for oy in range(-k, k + 1):
-                py = cy + oy
-                if py < 0 or py >= ny:
-                    continue
-                base = (px * ny + py) * nz
-                z0 = max(cz - k, 0)
-                z1 = min(cz + k, nz - 1)
-                forward = ox > 0 or (ox == 0 and oy > 0)
-                mine = ox == 0 and oy == 0
-                # whole column (upper half) or the own column from the home cell on
-                if forward or mine:
-                    zf = cz if mine else z0
-                    if start[base + z1 + 1] > start[base + zf]:
-                        jb[m] = start[base + zf]
-                        je[m] = start[base + z1 + 1]
-                        own[m] = mine
-                        _box(m, base + zf, base + z1 + 1, start, cx0, cx1, cy0, cy1, bx0, bx1, by0, by1)
-                        m += 1
-                    if forward:
-                        continue
-                    z1 = cz - 1
-                # lower half: runs of non-empty cells without owned particles
-                zz = z0
-                while zz <= z1:
-                    if owned[base + zz] or start[base + zz] == start[base + zz + 1]:
-                        zz += 1
-                        continue
-                    r0 = zz
-                    while zz <= z1 and not owned[base + zz]:
-                        zz += 1
-                    jb[m] = start[base + r0]
-                    je[m] = start[base + zz]
-                    own[m] = False
-                    _box(m, base + r0, base + zz, start, cx0, cx1, cy0, cy1, bx0, bx1, by0, by1)
-                    m += 1
-        h += 1
-        ptr[h] = m
-    return (home, ptr, jb[:m].copy(), je[:m].copy(), own[:m].copy(), bx0[:m].copy(), bx1[:m].copy(),
-            by0[:m].copy(), by1[:m].copy())
+        if owned[c]:
+            home[h] = c
+            h += 1
+    return owned, box, home
 
 
 @njit(inline="always", cache=True)
-def _box(m, c0, c1, start, cx0, cx1, cy0, cy1, bx0, bx1, by0, by1):
-    """x/y bounding box of the particles of cells c0..c1-1 into segment m."""
-    bx0[m] = np.inf
-    bx1[m] = -np.inf
-    by0[m] = np.inf
-    by1[m] = -np.inf
+def new_segments(k):
+    """Scratch arrays for the segments of one home cell: (jb, je, own, x0, x1, y0, y1)."""
+    w = 2 * k + 1
+    cap = w * w * (k + 1) + 1  # 25 columns, at most k + 1 runs in a lower-half column
+    return (np.empty(cap, np.int64), np.empty(cap, np.int64), np.empty(cap, np.bool_), np.empty(cap),
+            np.empty(cap), np.empty(cap), np.empty(cap))
+
+
+@njit(inline="always", cache=True)
+def home_segments(c, table, seg):
+    """Fill ``seg`` with the column segments of home cell c (see the module docstring); returns their count.
+
+    Upper-half columns (ox, oy) > (0, 0) are whole (cells cz-k..cz+k), the own column runs from the
+    home cell on (from the next particle: ``own``), and lower-half columns keep only the runs of
+    non-empty cells without owned particles. Each segment carries the x/y box of its particles.
+    """
+    start, owned, box, ncell, k = table[0], table[1], table[2], table[4], table[5]
+    nx, ny, nz = ncell[0], ncell[1], ncell[2]
+    cz = c % nz
+    cy = (c // nz) % ny
+    cx = c // (ny * nz)
+    m = 0
+    for ox in range(-k, k + 1):
+        px = cx + ox
+        if px < 0 or px >= nx:
+            continue
+        for oy in range(-k, k + 1):
+            py = cy + oy
+            if py < 0 or py >= ny:
+                continue
+            base = (px * ny + py) * nz
+            z0 = max(cz - k, 0)
+            z1 = min(cz + k, nz - 1)
+            forward = ox > 0 or (ox == 0 and oy > 0)
+            mine = ox == 0 and oy == 0
+            if forward or mine:
+                zf = cz if mine else z0
+                if start[base + z1 + 1] > start[base + zf]:
+                    m = _add_segment(seg, m, base + zf, base + z1 + 1, mine, start, box)
+                if forward:
+                    continue
+                z1 = cz - 1
+            zz = z0
+            while zz <= z1:
+                if owned[base + zz] or start[base + zz] == start[base + zz + 1]:
+                    zz += 1
+                    continue
+                r0 = zz
+                while zz <= z1 and not owned[base + zz]:
+                    zz += 1
+                m = _add_segment(seg, m, base + r0, base + zz, False, start, box)
+    return m
+
+
+@njit(inline="always", cache=True)
+def _add_segment(seg, m, c0, c1, own, start, box):
+    """Segment m = the particles of cells c0..c1-1, with their x/y box; returns m + 1."""
+    seg[0][m] = start[c0]
+    seg[1][m] = start[c1]
+    seg[2][m] = own
+    x0 = y0 = np.inf
+    x1 = y1 = -np.inf
     for cc in range(c0, c1):
         if start[cc] < start[cc + 1]:
-            bx0[m] = min(bx0[m], cx0[cc])
-            bx1[m] = max(bx1[m], cx1[cc])
-            by0[m] = min(by0[m], cy0[cc])
-            by1[m] = max(by1[m], cy1[cc])
+            x0 = min(x0, box[0, cc])
+            x1 = max(x1, box[1, cc])
+            y0 = min(y0, box[2, cc])
+            y1 = max(y1, box[3, cc])
+    seg[3][m] = x0
+    seg[4][m] = x1
+    seg[5][m] = y0
+    seg[6][m] = y1
+    return m + 1
 
 
 @njit(inline="always", cache=True)
@@ -256,12 +260,12 @@ def _lower_bound(z, lo, hi, v):
 @njit(inline="always", cache=True)
 def segment_range(i, s, seg, xi, yi, zi, zs, rc2):
     """Sorted-index range [b, e) of segment s that can hold neighbours of particle i at (xi, yi, zi)."""
-    b = i + 1 if seg[4][s] else seg[2][s]
-    e = seg[3][s]
+    b = i + 1 if seg[2][s] else seg[0][s]
+    e = seg[1][s]
     if b >= e:
         return b, b
-    gx = pos(seg[5][s] - xi) + pos(xi - seg[6][s])
-    gy = pos(seg[7][s] - yi) + pos(yi - seg[8][s])
+    gx = pos(seg[3][s] - xi) + pos(xi - seg[4][s])
+    gy = pos(seg[5][s] - yi) + pos(yi - seg[6][s])
     w2 = rc2 - gx * gx - gy * gy
     if w2 <= 0.0:
         return b, b
@@ -271,15 +275,18 @@ def segment_range(i, s, seg, xi, yi, zi, zs, rc2):
 
 
 @njit(cache=True)
-def count_pairs(cols_start, xs, ys, zs, seg, r_cut):
-    """Pairs closer than r_cut that one pair pass evaluates (the few ghost-ghost pairs of mixed cells too)."""
+def count_pairs(table, xs, ys, zs, r_cut):
+    """Pairs closer than r_cut that one pair pass evaluates (each with an owned particle, except the rare
+    ghost-ghost pairs of a cell that holds both)."""
     rc2 = r_cut * r_cut
-    home, ptr = seg[0], seg[1]
+    home = table[3]
+    seg = new_segments(table[5])
     total = 0
     for h in range(home.shape[0]):
         c = home[h]
-        for i in range(cols_start[c], cols_start[c + 1]):
-            for s in range(ptr[h], ptr[h + 1]):
+        ns = home_segments(c, table, seg)
+        for i in range(table[0][c], table[0][c + 1]):
+            for s in range(ns):
                 b, e = segment_range(i, s, seg, xs[i], ys[i], zs[i], zs, rc2)
                 for j in range(b, e):
                     r2 = (xs[i] - xs[j]) ** 2 + (ys[i] - ys[j]) ** 2 + (zs[i] - zs[j]) ** 2

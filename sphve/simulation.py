@@ -102,10 +102,10 @@ class Simulation:
         with self.timers("neighbour search"):
             cols = self.grid.columns(halo.x, np.arange(halo.n_total), n)
         with self.timers("density"):
-            d_sorted = number_density(cols.xs, cols.ys, cols.zs, cols.start, cols.seg, self.r_cut, self.hinv,
-                                      self.w_norm, self.threads)
-            d = cols.unsort(d_sorted, n)
-            del d_sorted
+            part = np.zeros((self.threads, len(cols.xs)))  # per-thread sums (allocated here: traced)
+            number_density(cols.xs, cols.ys, cols.zs, cols.table, self.r_cut, self.hinv, self.w_norm, part)
+            d = cols.unsort(part[0], n)
+            del part
         with self.timers("ghost exchange"):
             work = [halo, ext, halo.get(d), cols]
         del cols, halo, ext  # _pair_rates holds the only references, so it can free them as it goes
@@ -148,7 +148,7 @@ class Simulation:
                     cols = None
                     cols = self.grid.columns(halo.x, np.flatnonzero(ext[1] == lattice.FLUID), n)
             perm = cols.perm
-            check_buffer(cols.seg)
+            check_buffer(cols.table)
             S = np.ascontiguousarray(taud2[perm].T) if self.polymer else None
             idd = inv_d[perm]
             vs = [np.ascontiguousarray(ext[0][perm, m]) for m in range(3)]
@@ -157,8 +157,9 @@ class Simulation:
                 pd2 = inv_d = taud2 = halo = None
                 ext.clear()
             visc = (DIM + 2.0) * fl.eta_s
-            sums = fluid_pairs(cols.start, cols.seg, cols.xs, cols.ys, cols.zs, *vs, pd2s, idd * idd, idd, S,
-                               self.r_cut, self.hinv, self.dw_norm, visc, self.threads)
+            sums = np.zeros((self.threads, 12 if self.polymer else 3, len(perm)))  # per-thread pair sums
+            fluid_pairs(cols.table, cols.xs, cols.ys, cols.zs, *vs, pd2s, idd * idd, idd, S, self.r_cut,
+                        self.hinv, self.dw_norm, visc, sums)
             del S, idd, vs, pd2s
             bperm = np.zeros(0, np.int64)
             sf = np.zeros((self.threads, 0, 3))
@@ -167,12 +168,17 @@ class Simulation:
                     v, kind, body = ext[:3]
                     c = ext[3] if self.polymer else None
                     bstart, bperm = self.grid.sort_only(halo.x, np.flatnonzero(kind != lattice.FLUID))
-                    sf = boundary_pairs(sums, cols.start, perm, bstart, bperm, self.grid.ncell, self.grid.k,
-                                        n, halo.x, v, kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv,
-                                        self.dw_norm, visc, self.wall_point, self.wall_normal, self.wall_vel,
-                                        self.ratio_cap, self._sphere_table(), self.threads)
-            return finish_rates(sums, perm, n, 1.0 / self.mass, self.body_force, p.get("c"), self.inv_lam, sf,
-                                bperm, p["kind"], self.threads)
+                    sf = np.zeros((self.threads, len(bperm) if self.spheres is not None else 0, 3))
+                    boundary_pairs(sums, sf, cols.start, perm, bstart, bperm, self.grid.ncell, self.grid.k, n,
+                                   halo.x, v, kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv,
+                                   self.dw_norm, visc, self.wall_point, self.wall_normal, self.wall_vel,
+                                   self.ratio_cap, self._sphere_table())
+            acc = np.zeros((n, 3))
+            cdot = np.zeros((n, 6 if self.polymer else 0))
+            solid_force = np.zeros((n if self.spheres is not None else 0, 3))
+            finish_rates(sums, perm, n, 1.0 / self.mass, self.body_force, p.get("c"), self.inv_lam, sf, bperm,
+                         p["kind"], acc, cdot, solid_force)
+            return acc, cdot, solid_force
 
     def _sphere_table(self):
         """None without spheres, else the tuple of sphere arrays the boundary pass reads (boundary_pairs)."""

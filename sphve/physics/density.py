@@ -4,32 +4,33 @@ import numpy as np
 from numba import njit, prange
 
 from ..kernel import w_spline
-from ..neighbours import segment_range
+from ..neighbours import home_segments, new_segments, segment_range
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def number_density(xs, ys, zs, start, seg, r_cut, hinv, w_norm, nt):
+def number_density(xs, ys, zs, table, r_cut, hinv, w_norm, part):
     """Number density d_i = sum_j W_ij, self included, of every sorted particle (paper Eq. 2).
 
     Each unordered pair is evaluated once and added to both particles (rows of ghosts are partial
-    and dropped by the caller); threads take disjoint ranges of home cells with private
-    accumulators. The kernel is written branch-free (W = 0 beyond r_cut through the clamps) so the
-    loop over a column range vectorises.
+    and dropped by the caller); thread t of part.shape[0] takes a range of home cells and sums into
+    part[t] (zeroed by the caller); the total is left in part[0]. The kernel is written branch-free
+    (W = 0 beyond r_cut through the clamps) so the loop over a column range vectorises.
     """
     rc2 = r_cut * r_cut
-    n = xs.shape[0]
-    home, ptr = seg[0], seg[1]
+    nt = part.shape[0]
+    start, home = table[0], table[3]
     nh = home.shape[0]
-    part = np.zeros((nt, n))
-    w0 = w_norm * (243.0 - 192.0 + 15.0)  # W(0)
+    w0 = w_norm * w_spline(0.0)
     for t in prange(nt):
         d = part[t]
+        seg = new_segments(table[5])
         for h in range(t * nh // nt, (t + 1) * nh // nt):
             c = home[h]
+            ns = home_segments(c, table, seg)
             for i in range(start[c], start[c + 1]):
                 xi, yi, zi = xs[i], ys[i], zs[i]
                 di = w0
-                for s in range(ptr[h], ptr[h + 1]):
+                for s in range(ns):
                     b, e = segment_range(i, s, seg, xi, yi, zi, zs, rc2)
                     # unsigned indices: no negative-index wraparound, so the loop vectorises
                     for j in range(np.uint64(b), np.uint64(e)):
@@ -41,10 +42,8 @@ def number_density(xs, ys, zs, start, seg, r_cut, hinv, w_norm, nt):
                         di += w
                         d[j] += w
                 d[i] += di
-    out = part[0].copy()
     for t in range(1, nt):
-        out += part[t]
-    return out
+        part[0] += part[t]
 
 
 @njit(cache=True)

@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..kernel import dw_quintic, dw_spline
-from ..neighbours import segment_range
+from ..neighbours import home_segments, new_segments, segment_range
 from .noslip import sphere_relative_velocity, wall_relative_velocity
 
 DIM = 3.0  # D in the (D+2) factor of the Hu-Adams viscous term
@@ -24,45 +24,50 @@ DIM = 3.0  # D in the (D+2) factor of the Hu-Adams viscous term
 BUF = 1032
 
 
-def check_buffer(seg):
-    """Raise if a column segment holds more particles than the scatter buffer of `fluid_pairs`."""
-    longest = int((seg[3] - seg[2]).max()) if len(seg[2]) else 0
+def check_buffer(table):
+    """Raise if a column of 2k+1 cells holds more particles than the scatter buffer of `fluid_pairs`."""
+    start, ncell, k = table[0], table[4], table[5]
+    counts = np.diff(start).reshape(tuple(ncell))
+    run = np.cumsum(np.pad(counts, ((0, 0), (0, 0), (1, 0))), axis=2)
+    w = min(2 * k + 1, int(ncell[2]))
+    longest = int((run[:, :, w:] - run[:, :, :-w]).max()) if counts.size else 0
     if longest > BUF:
         raise RuntimeError(f"a cell column holds {longest} particles, more than the pair buffer ({BUF}): "
                            "the particles have clustered far beyond SPH densities")
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def fluid_pairs(start, seg, xs, ys, zs, us, vs, ws, pd2, id2, idd, S, r_cut, hinv, dw_norm, visc, nt):
+def fluid_pairs(table, xs, ys, zs, us, vs, ws, pd2, id2, idd, S, r_cut, hinv, dw_norm, visc, acc):
     """Fluid-fluid pair forces (Eq. 1) and velocity-gradient sums (Eq. 5) of the sorted particles.
 
     Inputs are per sorted particle: position, velocity, P/d^2, 1/d^2, 1/d and, with a polymer, S =
-    tau/d^2 as six rows (xx, xy, xz, yy, yz, zz). Returns per-thread sums (nt, 3 or 12, n): force
-    (times the mass) and, with a polymer, kappa (row-major 3x3). The partner's share of each pair
+    tau/d^2 as six rows (xx, xy, xz, yy, yz, zz). Adds to the per-thread sums acc (nt, 3 or 12, n):
+    force (times the mass) and, with a polymer, kappa (row-major 3x3). The partner's share of each pair
     goes to a small buffer that is added to the sums once per home cell, so the inner loop stores to
     one array only; it is branch-free (W' = 0 beyond r_cut through the clamps) and vectorises.
     The caller checks that no segment is longer than BUF (`check_buffer`).
     """
     rc2 = r_cut * r_cut
-    n = xs.shape[0]
-    na = 12 if S is not None else 3
-    acc = np.zeros((nt, na, n))
-    home, ptr, jb, je = seg[0], seg[1], seg[2], seg[3]
+    nt, na = acc.shape[0], acc.shape[1]
+    start, home = table[0], table[3]
     nh = home.shape[0]
     for t in prange(nt):
         A = acc[t]
         buf = np.zeros(12 * BUF)
+        seg = new_segments(table[5])
+        jb, je = seg[0], seg[1]
         r1, r2_, r3, r4 = np.uint64(BUF), np.uint64(2 * BUF), np.uint64(3 * BUF), np.uint64(4 * BUF)
         r5, r6, r7, r8 = np.uint64(5 * BUF), np.uint64(6 * BUF), np.uint64(7 * BUF), np.uint64(8 * BUF)
         r9, r10, r11 = np.uint64(9 * BUF), np.uint64(10 * BUF), np.uint64(11 * BUF)
         for h in range(t * nh // nt, (t + 1) * nh // nt):
             cell = home[h]
-            g0 = ptr[h]
-            while g0 < ptr[h + 1]:
+            ns = home_segments(cell, table, seg)
+            g0 = 0
+            while g0 < ns:
                 # a group of the home cell's segments whose candidates fit the buffer
                 g1 = g0
                 tot = 0
-                while g1 < ptr[h + 1] and (g1 == g0 or tot + je[g1] - jb[g1] <= BUF):
+                while g1 < ns and (g1 == g0 or tot + je[g1] - jb[g1] <= BUF):
                     tot += je[g1] - jb[g1]
                     g1 += 1
                 for i in range(start[cell], start[cell + 1]):
@@ -174,24 +179,22 @@ def fluid_pairs(start, seg, xs, ys, zs, us, vs, ws, pd2, id2, idd, S, r_cut, hin
                             buf[row * BUF + off + m] = 0.0
                     off += je[s] - jb[s]
                 g0 = g1
-    return acc
 
 
 @njit(cache=True, parallel=True)
-def boundary_pairs(acc, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, v, kind, body, pd2, inv_d, taud2,
-                   c, r_cut, hinv, dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap, sph, nt):
+def boundary_pairs(acc, sf, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, v, kind, body, pd2, inv_d,
+                   taud2, c, r_cut, hinv, dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap, sph):
     """Add the fluid-boundary pairs to the per-thread sums of `fluid_pairs` (rows: sorted fluid).
 
     Each fluid particle (sorted by the cells ``fstart``/``fperm``) visits the boundary particles of
     its full stencil (``bstart``/``bperm``), so every fluid-boundary pair is seen once. Indices into
-    x, v, ... are rows of the rank's owned + ghost arrays. Returns the per-thread reaction forces on
-    the sorted boundary particles (nt, nb, 3; no rows without spheres).
+    x, v, ... are rows of the rank's owned + ghost arrays. Adds the reaction forces on the sorted
+    boundary particles to the per-thread sf (nt, nb, 3; no rows without spheres).
     """
     rc2 = r_cut * r_cut
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
     nc = nx * ny * nz
-    nb = bperm.shape[0]
-    sf = np.zeros((nt, nb if sph is not None else 0, 3))
+    nt = acc.shape[0]
     for t in prange(nt):
         A = acc[t]
         SF = sf[t]
@@ -220,20 +223,18 @@ def boundary_pairs(acc, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, v, k
                                 _fluid_boundary(f, w, kf, kb, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2,
                                                 inv_d, taud2, c, hinv, dw_norm, visc, wall_point, wall_normal,
                                                 wall_vel, ratio_cap, sph, A, SF)
-    return sf
 
 
 @njit(cache=True, parallel=True)
-def finish_rates(acc, fperm, n_owned, inv_mass, body_force, c, inv_lam, sf, bperm, kind, nt):
-    """Sum the per-thread pair sums into acc (Eq. 1) and dc/dt (Eq. 5-6) of the owned fluid particles.
+def finish_rates(acc, fperm, n_owned, inv_mass, body_force, c, inv_lam, sf, bperm, kind, out, cdot,
+                 solid_force):
+    """Sum the per-thread pair sums into the acceleration (Eq. 1) and dc/dt (Eq. 5-6) of the owned fluid.
 
-    Returns (acc, cdot, solid_force): boundary rows stay zero; cdot has no columns without c;
-    solid_force holds the SPH force on each owned sphere boundary particle (Eq. 7), no rows without
-    spheres.
+    Fills the zeroed out (n_owned, 3), cdot (no columns without c) and solid_force (the SPH force on
+    each owned sphere boundary particle, Eq. 7; no rows without spheres); boundary rows stay zero.
     """
     nf = fperm.shape[0]
-    out = np.zeros((n_owned, 3))
-    cdot = np.zeros((n_owned, 6 if c is not None else 0))
+    nt = acc.shape[0]
     for kf in prange(nf):
         i = fperm[kf]
         if i >= n_owned:
@@ -252,14 +253,12 @@ def finish_rates(acc, fperm, n_owned, inv_mass, body_force, c, inv_lam, sf, bper
                 for m in range(9):
                     g[m] += acc[t, 3 + m, kf]
             conformation_rate(cdot, i, c, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], inv_lam)
-    solid_force = np.zeros((n_owned if sf.shape[1] > 0 else 0, 3))
     for kb in range(sf.shape[1]):
         w = bperm[kb]
         if w < n_owned and kind[w] == 2:
             for t in range(nt):
                 for m in range(3):
                     solid_force[w, m] += sf[t, kb, m]
-    return out, cdot, solid_force
 
 
 @njit(inline="always", cache=True)

@@ -26,7 +26,7 @@ def test_columns_visit_each_pair_once(seed):
     r_cut = 0.17
     grid = CellGrid(np.zeros(3), np.array([1.0, 0.8, 1.3]), r_cut)
     cols = grid.columns(x, np.arange(len(x)), len(x))
-    assert count_pairs(cols.start, cols.xs, cols.ys, cols.zs, cols.seg, r_cut) == _direct(x, r_cut, len(x))
+    assert count_pairs(cols.table, cols.xs, cols.ys, cols.zs, r_cut) == _direct(x, r_cut, len(x))
 
 
 def test_columns_with_ghosts_cover_every_owned_pair():
@@ -40,7 +40,7 @@ def test_columns_with_ghosts_cover_every_owned_pair():
     r_cut = 0.2
     grid = CellGrid(np.full(3, -0.2), np.full(3, 1.2), r_cut)
     cols = grid.columns(x, np.arange(len(x)), n_owned)
-    visited = count_pairs(cols.start, cols.xs, cols.ys, cols.zs, cols.seg, r_cut)
+    visited = count_pairs(cols.table, cols.xs, cols.ys, cols.zs, r_cut)
     needed = _direct(x, r_cut, n_owned)
     ghost_pairs = _direct(x[n_owned:], r_cut, len(x) - n_owned)
     assert needed <= visited <= needed + ghost_pairs
@@ -55,9 +55,16 @@ def test_unsort_restores_row_order():
 
 
 def test_buffer_overflow_is_an_error():
-    seg = (None, None, np.array([0]), np.array([BUF + 1]))
-    with pytest.raises(RuntimeError, match="more than the pair buffer"):
-        check_buffer(seg)
+    """A column of 5 cells with more particles than the scatter buffer is refused, a full one is not."""
+    ncell = np.array([1, 1, 7])
+    counts = np.array([0, 0, 200, BUF - 400, 200, 0, 0])
+    start = np.concatenate([[0], np.cumsum(counts)])
+    table = (start, None, None, None, ncell, 2)
+    check_buffer(table)
+    counts[5] = 1
+    table = (np.concatenate([[0], np.cumsum(counts)]), None, None, None, ncell, 2)
+    with pytest.raises(RuntimeError, match=f"holds {BUF + 1} particles, more than the pair buffer"):
+        check_buffer(table)
 
 
 def test_grid_around_a_subdomain_has_faces_on_its_faces():
