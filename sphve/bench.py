@@ -77,12 +77,13 @@ def _step_array_bytes(sim):
     numpy reports its allocations to tracemalloc. The state arrays are first replaced by traced
     copies, so the peak of one step counts them while they live (the migration copies them, the old
     ones are freed) together with the halo copies, the cell list and columns, the sorted copies and
-    the per-thread accumulators.
+    the per-thread accumulators (the step's reused work arrays are dropped first, so they count too).
     """
     import tracemalloc
 
     tracemalloc.start()
     sim.p = {k: (None if a is None else a.copy()) for k, a in sim.p.items()}
+    sim.scratch.clear()  # the reused work arrays are allocated again, traced, in this step
     tracemalloc.reset_peak()
     sim.step()
     _, peak = tracemalloc.get_traced_memory()

@@ -16,7 +16,8 @@ from .bodies.spheres import SphereSet
 from .kernel import kernel_constants
 from .neighbours import CellGrid
 from .physics.density import number_density, polymer_stress_factors, pressure_factors
-from .physics.rates import DIM, boundary_pairs, check_buffer, finish_rates, fluid_pairs
+from .physics.rates import DIM, boundary_pairs, check_buffer, finish_rates, fluid_pairs, sorted_inputs
+from .scratch import Scratch
 from .timers import PhaseTimers
 from .timestep import choose_dt
 
@@ -54,6 +55,7 @@ class Simulation:
         self.dt = self.timestep.dt
         self.grid = CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, self.r_cut)
         self.timers = PhaseTimers()
+        self.scratch = Scratch()  # pair-pass work arrays kept between steps
         self.threads = numba.get_num_threads()  # private accumulators per thread in the pair kernels
         p = lattice.build_particles(scene, self.decomp.sub_lo, self.decomp.sub_hi)
         n = len(p["x"])
@@ -102,7 +104,7 @@ class Simulation:
         with self.timers("neighbour search"):
             cols = self.grid.columns(halo.x, np.arange(halo.n_total), n)
         with self.timers("density"):
-            part = np.zeros((self.threads, len(cols.xs)))  # per-thread sums (allocated here: traced)
+            part = self.scratch.array("density", (self.threads, len(cols.xs)))  # per-thread sums
             number_density(cols.xs, cols.ys, cols.zs, cols.table, self.r_cut, self.hinv, self.w_norm, part)
             d = cols.unsort(part[0], n)
             del part
@@ -149,18 +151,19 @@ class Simulation:
                     cols = self.grid.columns(halo.x, np.flatnonzero(ext[1] == lattice.FLUID), n)
             perm = cols.perm
             check_buffer(cols.table)
-            S = np.ascontiguousarray(taud2[perm].T) if self.polymer else None
-            idd = inv_d[perm]
-            vs = [np.ascontiguousarray(ext[0][perm, m]) for m in range(3)]
-            pd2s = pd2[perm]
+            nf = len(perm)
+            sc = self.scratch
+            S = sc.array("S", (6, nf)) if self.polymer else None
+            ins = [sc.array(f"in{m}", nf) for m in range(6)]  # u, v, w, P/d^2, 1/d^2, 1/d
+            sorted_inputs(perm, ext[0], pd2, inv_d, taud2, *ins, S)
             if not boundary:
                 pd2 = inv_d = taud2 = halo = None
                 ext.clear()
             visc = (DIM + 2.0) * fl.eta_s
-            sums = np.zeros((self.threads, 12 if self.polymer else 3, len(perm)))  # per-thread pair sums
-            fluid_pairs(cols.table, cols.xs, cols.ys, cols.zs, *vs, pd2s, idd * idd, idd, S, self.r_cut,
-                        self.hinv, self.dw_norm, visc, sums)
-            del S, idd, vs, pd2s
+            sums = sc.array("sums", (self.threads, 12 if self.polymer else 3, nf))  # per-thread pair sums
+            fluid_pairs(cols.table, cols.xs, cols.ys, cols.zs, *ins, S, self.r_cut, self.hinv, self.dw_norm,
+                        visc, sums)
+            del S, ins
             bperm = np.zeros(0, np.int64)
             sf = np.zeros((self.threads, 0, 3))
             if boundary:
@@ -168,7 +171,8 @@ class Simulation:
                     v, kind, body = ext[:3]
                     c = ext[3] if self.polymer else None
                     bstart, bperm = self.grid.sort_only(halo.x, np.flatnonzero(kind != lattice.FLUID))
-                    sf = np.zeros((self.threads, len(bperm) if self.spheres is not None else 0, 3))
+                    nb = len(bperm) if self.spheres is not None else 0
+                    sf = self.scratch.array("sf", (self.threads, nb, 3))
                     boundary_pairs(sums, sf, cols.start, perm, bstart, bperm, self.grid.ncell, self.grid.k, n,
                                    halo.x, v, kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv,
                                    self.dw_norm, visc, self.wall_point, self.wall_normal, self.wall_vel,

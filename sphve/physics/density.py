@@ -13,7 +13,7 @@ def number_density(xs, ys, zs, table, r_cut, hinv, w_norm, part):
 
     Each unordered pair is evaluated once and added to both particles (rows of ghosts are partial
     and dropped by the caller); thread t of part.shape[0] takes a range of home cells and sums into
-    part[t] (zeroed by the caller); the total is left in part[0]. The kernel is written branch-free
+    part[t] (zeroed here); the total is left in part[0]. The kernel is written branch-free
     (W = 0 beyond r_cut through the clamps) so the loop over a column range vectorises.
     """
     rc2 = r_cut * r_cut
@@ -23,6 +23,7 @@ def number_density(xs, ys, zs, table, r_cut, hinv, w_norm, part):
     w0 = w_norm * w_spline(0.0)
     for t in prange(nt):
         d = part[t]
+        d[:] = 0.0  # each thread zeroes its own sums
         seg = new_segments(table[5])
         for h in range(t * nh // nt, (t + 1) * nh // nt):
             c = home[h]

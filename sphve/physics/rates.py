@@ -41,7 +41,7 @@ def fluid_pairs(table, xs, ys, zs, us, vs, ws, pd2, id2, idd, S, r_cut, hinv, dw
     """Fluid-fluid pair forces (Eq. 1) and velocity-gradient sums (Eq. 5) of the sorted particles.
 
     Inputs are per sorted particle: position, velocity, P/d^2, 1/d^2, 1/d and, with a polymer, S =
-    tau/d^2 as six rows (xx, xy, xz, yy, yz, zz). Adds to the per-thread sums acc (nt, 3 or 12, n):
+    tau/d^2 as six rows (xx, xy, xz, yy, yz, zz). Fills the per-thread sums acc (nt, 3 or 12, n):
     force (times the mass) and, with a polymer, kappa (row-major 3x3). The partner's share of each pair
     goes to a small buffer that is added to the sums once per home cell, so the inner loop stores to
     one array only; it is branch-free (W' = 0 beyond r_cut through the clamps) and vectorises.
@@ -53,6 +53,8 @@ def fluid_pairs(table, xs, ys, zs, us, vs, ws, pd2, id2, idd, S, r_cut, hinv, dw
     nh = home.shape[0]
     for t in prange(nt):
         A = acc[t]
+        for row in range(na):  # each thread zeroes its own sums (first touch in the thread)
+            A[row, :] = 0.0
         buf = np.zeros(12 * BUF)
         seg = new_segments(table[5])
         jb, je = seg[0], seg[1]
@@ -182,14 +184,30 @@ def fluid_pairs(table, xs, ys, zs, us, vs, ws, pd2, id2, idd, S, r_cut, hinv, dw
 
 
 @njit(cache=True, parallel=True)
+def sorted_inputs(perm, v, pd2, inv_d, taud2, us, vs, ws, pd2s, id2, idd, S):
+    """Gather the per-particle inputs of `fluid_pairs` into sorted order (S: tau/d^2 as six rows)."""
+    for k in prange(perm.shape[0]):
+        i = perm[k]
+        us[k] = v[i, 0]
+        vs[k] = v[i, 1]
+        ws[k] = v[i, 2]
+        pd2s[k] = pd2[i]
+        idd[k] = inv_d[i]
+        id2[k] = inv_d[i] * inv_d[i]
+        if S is not None:
+            for m in range(6):
+                S[m, k] = taud2[i, m]
+
+
+@njit(cache=True, parallel=True)
 def boundary_pairs(acc, sf, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, v, kind, body, pd2, inv_d,
                    taud2, c, r_cut, hinv, dw_norm, visc, wall_point, wall_normal, wall_vel, ratio_cap, sph):
     """Add the fluid-boundary pairs to the per-thread sums of `fluid_pairs` (rows: sorted fluid).
 
     Each fluid particle (sorted by the cells ``fstart``/``fperm``) visits the boundary particles of
     its full stencil (``bstart``/``bperm``), so every fluid-boundary pair is seen once. Indices into
-    x, v, ... are rows of the rank's owned + ghost arrays. Adds the reaction forces on the sorted
-    boundary particles to the per-thread sf (nt, nb, 3; no rows without spheres).
+    x, v, ... are rows of the rank's owned + ghost arrays. Fills the per-thread sf (nt, nb, 3; no rows
+    without spheres) with the reaction forces on the sorted boundary particles.
     """
     rc2 = r_cut * r_cut
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
@@ -198,6 +216,7 @@ def boundary_pairs(acc, sf, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, 
     for t in prange(nt):
         A = acc[t]
         SF = sf[t]
+        SF[:, :] = 0.0
         for cell in range(t * nc // nt, (t + 1) * nc // nt):
             if fstart[cell] == fstart[cell + 1]:
                 continue
