@@ -110,6 +110,12 @@ class Halo:
         rb = sum(row_bytes(o) for o in outs)
         for st in self.stages:
             stop = st.start + st.count
+            if st.local:  # periodic self-images: copy the rows directly, no packing
+                for o, k in zip(outs, kinds, strict=True):
+                    np.take(o, st.send, axis=0, out=o[st.start:stop], mode="clip")  # indices are valid
+                    if st.shifted:
+                        self._shifted(o[st.start:stop], k, st)
+                continue
             if not (st.shifted and any(k != "scalar" for k in kinds)):
                 packed = pack_rows(outs, st.send, rb)
             else:

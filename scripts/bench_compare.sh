@@ -5,7 +5,7 @@
 # at that moment). Usage: scripts/bench_compare.sh [N_SIDE] [REPS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-n="${1:-46}"; reps="${2:-3}"
+n="${1:-50}"; reps="${2:-5}"
 ref_src="${REF_SRC:-../shared/bench/sph_ref.c}"
 ref_bin="${TMPDIR:-/tmp}/sph_ref"
 [ -x "$ref_bin" ] || gcc -O3 -march=native -fopenmp -fno-math-errno -o "$ref_bin" "$ref_src" -lm

@@ -163,7 +163,8 @@ def build_parser():
                    help="override a scene key in every case (sensitivity studies), e.g. walls.ratio_cap=1e9")
     v.set_defaults(func=cmd_validate)
     b = sub.add_parser("bench", help="throughput and phase breakdown of standard workloads")
-    b.add_argument("--n", type=int, default=46, help="particles per side of the periodic box (default 46)")
+    b.add_argument("--n", type=int, default=50,
+                   help="particles per side of the periodic box (default 50, i.e. 125,000 particles)")
     b.add_argument("--steps", type=int, default=5, help="timed steps after the warm-up step (default 5)")
     b.add_argument("--layouts", help="ranks x threads list for every workload (default: 1x1,2x1,1x2 for "
                    "oldroyd-b-box, 1x1 for the others)")

@@ -10,7 +10,7 @@ quarter), and the inner loop over the range is branch-free and contiguous, so LL
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .kernel import pos
 
@@ -59,9 +59,8 @@ class CellGrid:
         Returns a `Columns` whose ``perm`` maps sorted position to the row of x.
         """
         start, perm = self.sort_only(x, idx)
-        xs = np.ascontiguousarray(x[perm, 0])
-        ys = np.ascontiguousarray(x[perm, 1])
-        zs = np.ascontiguousarray(x[perm, 2])
+        xs, ys, zs = np.empty(len(perm)), np.empty(len(perm)), np.empty(len(perm))
+        _gather_positions(x, perm, xs, ys, zs)
         owned, box, home = cell_table(start, perm, n_owned, xs, ys)
         return Columns(start, perm, xs, ys, zs, (start, owned, box, home, self.ncell, self.k))
 
@@ -92,10 +91,19 @@ class Columns:
         return out
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
+def _gather_positions(x, perm, xs, ys, zs):
+    """Sorted coordinate columns: xs[k] = x[perm[k], 0], ..."""
+    for k in prange(perm.shape[0]):
+        xs[k] = x[perm[k], 0]
+        ys[k] = x[perm[k], 1]
+        zs[k] = x[perm[k], 2]
+
+
+@njit(cache=True, parallel=True)
 def _unsort(values, perm, n_owned, out):
-    """out[perm[k]] = values[k] for the owned rows."""
-    for k in range(perm.shape[0]):
+    """out[perm[k]] = values[k] for the owned rows (perm is one-to-one: no write conflicts)."""
+    for k in prange(perm.shape[0]):
         if perm[k] < n_owned:
             out[perm[k]] = values[k]
 
@@ -127,7 +135,14 @@ def sort_cells(x, idx, lo, size, ncell, flat, order):
     for i in range(n):
         order[fill[flat[i]]] = i
         fill[flat[i]] += 1
-    for c in range(nc):  # a handful per cell
+    _sort_within_cells(x, idx, count, order)
+    return count
+
+
+@njit(cache=True, parallel=True)
+def _sort_within_cells(x, idx, count, order):
+    """Insertion sort by z of each cell's few particles (cells are independent: one thread each)."""
+    for c in prange(count.shape[0] - 1):
         for a in range(count[c] + 1, count[c + 1]):
             p = order[a]
             zp = x[idx[p], 2]
@@ -136,17 +151,15 @@ def sort_cells(x, idx, lo, size, ncell, flat, order):
                 order[b] = order[b - 1]
                 b -= 1
             order[b] = p
-    return count
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def cell_table(start, perm, n_owned, xs, ys):
     """Per cell: holds an owned particle?, the x/y bounding box of its particles; and the home cells."""
     nc = start.shape[0] - 1
     owned = np.zeros(nc, np.bool_)
     box = np.empty((4, nc))
-    nhome = 0
-    for c in range(nc):
+    for c in prange(nc):
         box[0, c] = np.inf
         box[1, c] = -np.inf
         box[2, c] = np.inf
@@ -158,6 +171,8 @@ def cell_table(start, perm, n_owned, xs, ys):
             box[1, c] = max(box[1, c], xs[q])
             box[2, c] = min(box[2, c], ys[q])
             box[3, c] = max(box[3, c], ys[q])
+    nhome = 0
+    for c in range(nc):
         if owned[c]:
             nhome += 1
     home = np.empty(nhome, np.int64)

@@ -13,6 +13,7 @@ from decomposition import Decomposition, Halo, migrate
 
 from . import lattice
 from .bodies.spheres import SphereSet
+from .integrate import advance
 from .kernel import kernel_constants
 from .neighbours import CellGrid
 from .physics.density import number_density, polymer_stress_factors, pressure_factors
@@ -208,10 +209,10 @@ class Simulation:
             self.evaluate_rates()
         p, dt, sph = self.p, self.dt, self.spheres
         with self.timers("integrate"):
-            p["v"] += 0.5 * dt * p["a"]
+            advance(p["v"], 0.5 * dt, p["a"])
             if self.polymer:
-                p["c"] += 0.5 * dt * p["cdot"]
-            p["x"] += dt * p["v"]
+                advance(p["c"], 0.5 * dt, p["cdot"])
+            advance(p["x"], dt, p["v"])
         if sph is not None:
             with self.timers("rigid bodies"):
                 # the bodies take the same split: half kick, drift, place their particles (predicted V, Omega)
@@ -224,9 +225,9 @@ class Simulation:
         self.evaluate_rates()
         p = self.p
         with self.timers("integrate"):
-            p["v"] += 0.5 * dt * p["a"]
+            advance(p["v"], 0.5 * dt, p["a"])
             if self.polymer:
-                p["c"] += 0.5 * dt * p["cdot"]
+                advance(p["c"], 0.5 * dt, p["cdot"])
         if sph is not None:
             with self.timers("rigid bodies"):
                 sph.kick(0.5 * dt)

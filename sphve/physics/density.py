@@ -47,25 +47,25 @@ def number_density(xs, ys, zs, table, r_cut, hinv, w_norm, part):
         part[0] += part[t]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def pressure_factors(d, mass, c_s2, rho0):
     """P_i/d_i^2 with the linear EOS P = c^2 (m d - rho0) (paper Eq. 3-4), and 1/d_i."""
     n = d.shape[0]
     pd2 = np.empty(n)
     inv_d = np.empty(n)
-    for i in range(n):
+    for i in prange(n):
         inv = 1.0 / d[i]
         inv_d[i] = inv
         pd2[i] = c_s2 * (mass * d[i] - rho0) * inv * inv
     return pd2, inv_d
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def polymer_stress_factors(c, inv_d, modulus):
     """tau_i/d_i^2 with tau = (eta_p/lambda)(c - 1) as 6 components xx,xy,xz,yy,yz,zz (paper Eq. 6)."""
     n = c.shape[0]
     t = np.empty((n, 6))
-    for i in range(n):
+    for i in prange(n):
         f = modulus * inv_d[i] * inv_d[i]
         t[i, 0] = f * (c[i, 0] - 1.0)
         t[i, 1] = f * c[i, 1]
