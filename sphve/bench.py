@@ -9,6 +9,7 @@ import json
 import os
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -115,10 +116,14 @@ def worker(workload, n, steps):
     sim.timers.reset()
     dec.barrier()
     t0 = time.perf_counter()
+    marks = [t0]
     for _ in range(steps):
         sim.step()
+        marks.append(time.perf_counter())
     dec.barrier()
     wall = time.perf_counter() - t0
+    # the slowest rank's time of every step; its median shrugs off a burst of load on the machine
+    step_s = [dec.max(b - a) for a, b in zip(marks[:-1], marks[1:], strict=True)]
     phases = {k: dec.max(v) for k, v in sorted(sim.timers.total.items())}  # same phase set on all ranks
     n_total = sim.n_total()
     pairs = _count_pairs(sim)
@@ -129,7 +134,7 @@ def worker(workload, n, steps):
     ranks, threads = dec.size, numba.get_num_threads()
     return {
         "workload": workload, "n_particles": int(n_total), "ranks": ranks, "threads": threads,
-        "steps": steps, "s_per_step": wall / steps,
+        "steps": steps, "s_per_step": wall / steps, "s_per_step_median": statistics.median(step_s),
         "particle_steps_per_s": n_total * steps / wall,
         "particle_steps_per_s_per_core": n_total * steps / wall / (ranks * threads),
         "pair_evals_per_s": 2 * pairs * steps / wall,  # density pass + force pass
@@ -192,12 +197,14 @@ def launch(layouts, workloads, n, steps, as_json, repeat=1):
     for r in results:
         b = base.get(r["workload"])
         if b and (r["ranks"], r["threads"]) != (1, 1):
-            eff = b["s_per_step"] / (r["ranks"] * r["threads"] * r["s_per_step"])
+            p = r["ranks"] * r["threads"]
+            eff = b["s_per_step"] / (p * r["s_per_step"])
+            eff_med = b["s_per_step_median"] / (p * r["s_per_step_median"])
             msg = {"workload": r["workload"], "ranks": r["ranks"], "threads": r["threads"],
-                   "parallel_efficiency": eff}
+                   "parallel_efficiency": eff, "parallel_efficiency_median_step": eff_med}
             print(json.dumps(msg) if as_json else
-                  f"{r['workload']}: parallel efficiency {r['ranks']}x{r['threads']} vs 1x1 = {eff:.3f}",
-                  flush=True)
+                  f"{r['workload']}: parallel efficiency {r['ranks']}x{r['threads']} vs 1x1 = {eff:.3f} "
+                  f"(whole loop), {eff_med:.3f} (median step)", flush=True)
     return results
 
 

@@ -18,6 +18,14 @@ def test_worker_keys_and_consistency():
     assert 0.8 * 256 * n < pairs_per_step < 2 * 256 * n
     assert 0 < sum(res["phase_share"].values()) <= 1.0 + 1e-9
     assert "conformation" not in res["phase_share"] and res["bytes_per_particle"] > 100
+    # a periodic box runs no boundary pass at all: the phase is absent, not merely small
+    assert "boundary pairs" not in res["phase_share"]
+    assert 0 < res["s_per_step_median"] <= 2 * res["s_per_step"] * res["steps"]
+
+
+def test_walls_add_the_boundary_pass():
+    res = worker("couette-cell", 12, 1)
+    assert res["phase_share"]["boundary pairs"] > 0
 
 
 def test_sphere_suspension_workload_has_125_spheres_and_times_rigid_bodies():

@@ -117,7 +117,7 @@ def test_bench_repeat_reports_the_median_run(monkeypatch):
     def fake(workload, ranks, threads, n, steps):
         t = next(times)
         return {"workload": workload, "ranks": ranks, "threads": threads, "s_per_step": t,
-                "particle_steps_per_s": 1.0 / t}
+                "s_per_step_median": t, "particle_steps_per_s": 1.0 / t}
 
     monkeypatch.setattr(bench, "_run_worker", fake)
     res = bench.launch([(1, 1)], ["newtonian-box"], 10, 1, True, repeat=3)
