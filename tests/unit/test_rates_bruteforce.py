@@ -2,7 +2,7 @@
 
 Reference: the equations as printed (physics.md 1), summed over every particle pair and every
 periodic image within r_cut, with the Neumann + Morris rules of physics.md 3.1/3.3 for wall pairs.
-Agreement to round-off (1e-9 relative) shows the half stencil, the cell pairs and the ghost images
+Agreement to round-off (1e-9 relative) shows the half stencil, the column segments and the ghost images
 visit each pair exactly once.
 """
 
