@@ -60,14 +60,12 @@ def _scene(workload, n):
 
 def _count_pairs(sim):
     """Unordered pairs within r_cut (at least one owned) evaluated by one pass (collective sum)."""
-    import numpy as np
-
     from decomposition import Halo
 
     from .neighbours import count_pairs
 
     halo = Halo(sim.decomp, sim.p["x"])
-    cols = sim.grid.columns(halo.x, np.arange(len(halo.x)), sim.n_owned)
+    cols = sim.grid.columns(halo.x, sim.n_owned)
     pairs = count_pairs(cols.table, cols.xs, cols.ys, cols.zs, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 

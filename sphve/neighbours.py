@@ -16,16 +16,24 @@ from .kernel import pos
 
 
 class CellGrid:
-    """Regular grid of cells at least r_cut/k wide covering [lo, hi] (the subdomain plus its ghosts)."""
+    """Regular grid of ``ncell`` cells of ``size`` (each at least r_cut/k) from ``lo``."""
 
-    def __init__(self, lo, hi, r_cut, k=2):
+    def __init__(self, lo, size, ncell, r_cut, k=2):
+        self.lo = np.asarray(lo, dtype=np.float64)
+        self.size = np.asarray(size, dtype=np.float64)
+        self.ncell = np.asarray(ncell, dtype=np.int64)
+        self.r_cut = float(r_cut)
+        self.k = k
+        if np.any(self.size < self.r_cut / k * (1 - 1e-12)):
+            raise ValueError(f"cells of {self.size} are narrower than r_cut/k = {self.r_cut / k:g}")
+
+    @classmethod
+    def covering(cls, lo, hi, r_cut, k=2):
+        """Cells as small as r_cut/k allows that tile [lo, hi] exactly."""
         lo = np.asarray(lo, dtype=np.float64)
         hi = np.asarray(hi, dtype=np.float64)
-        self.k = k
-        self.r_cut = float(r_cut)
-        self.ncell = np.maximum(1, np.floor((hi - lo) / (r_cut / k)).astype(np.int64))
-        self.lo = lo
-        self.size = (hi - lo) / self.ncell
+        ncell = np.maximum(1, np.floor((hi - lo) / (r_cut / k)).astype(np.int64))
+        return cls(lo, (hi - lo) / ncell, ncell, r_cut, k)
 
     @classmethod
     def around(cls, sub_lo, sub_hi, r_cut, k=2):
@@ -39,36 +47,23 @@ class CellGrid:
         ext = sub_hi - sub_lo
         n_in = np.maximum(1, np.floor(ext / (r_cut / k))).astype(np.int64)
         size = np.maximum(ext / n_in, r_cut / k)  # never below r_cut/k (a sliver of a subdomain)
-        m = np.ceil(r_cut / size - 1e-9).astype(np.int64)
-        grid = cls.__new__(cls)
-        grid.k = k
-        grid.r_cut = float(r_cut)
-        grid.size = size
-        grid.lo = sub_lo - m * size
-        grid.ncell = np.ceil((sub_hi + r_cut - grid.lo) / size - 1e-9).astype(np.int64)
-        return grid
+        lo = sub_lo - np.ceil(r_cut / size - 1e-9) * size
+        ncell = np.ceil((sub_hi + r_cut - lo) / size - 1e-9).astype(np.int64)
+        return cls(lo, size, ncell, r_cut, k)
 
     def cell_index(self, x):
         """Flat cell index of each position (clamped to the grid), for cell-ordered storage."""
         c = np.clip(np.floor((x - self.lo) / self.size).astype(np.int64), 0, self.ncell - 1)
         return (c[:, 0] * self.ncell[1] + c[:, 1]) * self.ncell[2] + c[:, 2]
 
-    def columns(self, x, idx, n_owned):
-        """Sort the particles ``idx`` (rows of x; owned if idx < n_owned) into cells and columns.
-
-        Returns a `Columns` whose ``perm`` maps sorted position to the row of x.
-        """
-        start, perm = self.sort_only(x, idx)
-        xs, ys, zs = np.empty(len(perm)), np.empty(len(perm)), np.empty(len(perm))
+    def columns(self, x, n_owned):
+        """Sort all rows of x (owned if row < n_owned) into cells and columns; see `Columns`."""
+        n = x.shape[0]
+        perm = np.empty(n, np.int64)
+        start = sort_cells(x, self.lo, self.size, self.ncell, np.empty(n, np.int64), perm)
+        xs, ys, zs = np.empty(n), np.empty(n), np.empty(n)
         _gather_positions(x, perm, xs, ys, zs)
-        owned, box, home = cell_table(start, perm, n_owned, xs, ys)
-        return Columns(start, perm, xs, ys, zs, (start, owned, box, home, self.ncell, self.k))
-
-    def sort_only(self, x, idx):
-        """(start, perm) of the particles ``idx`` by cell and by z inside a cell (perm: sorted -> row)."""
-        order = np.empty(len(idx), np.int64)
-        start = sort_cells(x, idx, self.lo, self.size, self.ncell, np.empty(len(idx), np.int64), order)
-        return start, idx[order]
+        return Columns(start, perm, xs, ys, zs, self.ncell, self.k, n_owned)
 
 
 class Columns:
@@ -80,14 +75,26 @@ class Columns:
     column segments from it on the fly (`home_segments`), so no per-segment table is stored.
     """
 
-    def __init__(self, start, perm, xs, ys, zs, table):
+    def __init__(self, start, perm, xs, ys, zs, ncell, k, n_owned):
         self.start, self.perm, self.xs, self.ys, self.zs = start, perm, xs, ys, zs
-        self.table = table
+        self.n_owned = n_owned
+        owned, box, home = cell_table(start, perm, n_owned, xs, ys)
+        self.table = (start, owned, box, home, ncell, k)
 
-    def unsort(self, values, n_owned):
-        """Rows < n_owned of a per-sorted-particle array, back in row order."""
-        out = np.empty((n_owned,) + values.shape[1:], values.dtype)
-        _unsort(values, self.perm, n_owned, out)
+    def select(self, keep):
+        """The columns of the sorted particles with keep[k] true (e.g. the fluid only).
+
+        Selection keeps the cell order and the z order inside each cell, so no new sort is needed.
+        """
+        count = np.concatenate(([0], np.cumsum(keep)))
+        start, ncell, k = self.table[0], self.table[4], self.table[5]
+        return Columns(count[start], self.perm[keep], self.xs[keep], self.ys[keep], self.zs[keep], ncell, k,
+                       self.n_owned)
+
+    def unsort(self, values):
+        """Owned rows of a per-sorted-particle array, back in row order."""
+        out = np.empty((self.n_owned,) + values.shape[1:], values.dtype)
+        _unsort(values, self.perm, self.n_owned, out)
         return out
 
 
@@ -109,19 +116,19 @@ def _unsort(values, perm, n_owned, out):
 
 
 @njit(cache=True)
-def sort_cells(x, idx, lo, size, ncell, flat, order):
-    """Counting sort of rows idx of x by cell (z fastest), then insertion sort by z inside each cell.
+def sort_cells(x, lo, size, ncell, flat, order):
+    """Counting sort of the rows of x by cell (z fastest), then insertion sort by z inside each cell.
 
-    Positions outside the grid are clamped to the edge cells. Fills ``order`` (sorted -> position in
-    idx) using the scratch ``flat``; returns the cell starts.
+    Positions outside the grid are clamped to the edge cells. Fills ``order`` (sorted -> row) using
+    the scratch ``flat``; returns the cell starts.
     """
-    n = idx.shape[0]
+    n = x.shape[0]
     nc = ncell[0] * ncell[1] * ncell[2]
     count = np.zeros(nc + 1, np.int64)
     for i in range(n):
         f = 0
         for d in range(3):
-            c = int(np.floor((x[idx[i], d] - lo[d]) / size[d]))
+            c = int(np.floor((x[i, d] - lo[d]) / size[d]))
             if c < 0:
                 c = 0
             elif c >= ncell[d]:
@@ -135,19 +142,19 @@ def sort_cells(x, idx, lo, size, ncell, flat, order):
     for i in range(n):
         order[fill[flat[i]]] = i
         fill[flat[i]] += 1
-    _sort_within_cells(x, idx, count, order)
+    _sort_within_cells(x, count, order)
     return count
 
 
 @njit(cache=True, parallel=True)
-def _sort_within_cells(x, idx, count, order):
+def _sort_within_cells(x, count, order):
     """Insertion sort by z of each cell's few particles (cells are independent: one thread each)."""
     for c in prange(count.shape[0] - 1):
         for a in range(count[c] + 1, count[c + 1]):
             p = order[a]
-            zp = x[idx[p], 2]
+            zp = x[p, 2]
             b = a
-            while b > count[c] and x[idx[order[b - 1]], 2] > zp:
+            while b > count[c] and x[order[b - 1], 2] > zp:
                 order[b] = order[b - 1]
                 b -= 1
             order[b] = p

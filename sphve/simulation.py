@@ -103,11 +103,11 @@ class Simulation:
             kinds = ["velocity", "scalar", "scalar"] + (["scalar"] if self.polymer else [])
             ext = halo.get_many(fields, kinds)  # one message per halo stage for all fields
         with self.timers("neighbour search"):
-            cols = self.grid.columns(halo.x, np.arange(halo.n_total), n)
+            cols = self.grid.columns(halo.x, n)
         with self.timers("density"):
             part = self.scratch.array("density", (self.threads, len(cols.xs)))  # per-thread sums
             number_density(cols.xs, cols.ys, cols.zs, cols.table, self.r_cut, self.hinv, self.w_norm, part)
-            d = cols.unsort(part[0], n)
+            d = cols.unsort(part[0])
             del part
         with self.timers("ghost exchange"):
             work = [halo, ext, halo.get(d), cols]
@@ -148,8 +148,9 @@ class Simulation:
             taud2 = polymer_stress_factors(ext[3], inv_d, self.modulus) if self.polymer else None
             if boundary:  # fluid-fluid pairs among the fluid only; boundary pairs in their own pass
                 with self.timers("neighbour search"):
-                    cols = None
-                    cols = self.grid.columns(halo.x, np.flatnonzero(ext[1] == lattice.FLUID), n)
+                    fluid = ext[1][cols.perm] == lattice.FLUID
+                    bcols, cols = cols.select(~fluid), cols.select(fluid)
+                    del fluid
             perm = cols.perm
             check_buffer(cols.table)
             nf = len(perm)
@@ -171,13 +172,14 @@ class Simulation:
                 with self.timers("boundary pairs"):  # absent from a periodic box's phases
                     v, kind, body = ext[:3]
                     c = ext[3] if self.polymer else None
-                    bstart, bperm = self.grid.sort_only(halo.x, np.flatnonzero(kind != lattice.FLUID))
+                    bperm = bcols.perm
                     nb = len(bperm) if self.spheres is not None else 0
                     sf = self.scratch.array("sf", (self.threads, nb, 3))
-                    boundary_pairs(sums, sf, cols.start, perm, bstart, bperm, self.grid.ncell, self.grid.k, n,
-                                   halo.x, v, kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv,
-                                   self.dw_norm, visc, self.wall_point, self.wall_normal, self.wall_vel,
-                                   self.ratio_cap, self._sphere_table())
+                    g = self.grid
+                    boundary_pairs(sums, sf, cols.start, perm, bcols.start, bperm, g.ncell, g.k, n, halo.x, v,
+                                   kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv, self.dw_norm,
+                                   visc, self.wall_point, self.wall_normal, self.wall_vel, self.ratio_cap,
+                                   self._sphere_table())
             acc = np.zeros((n, 3))
             cdot = np.zeros((n, 6 if self.polymer else 0))
             solid_force = np.zeros((n if self.spheres is not None else 0, 3))

@@ -24,8 +24,8 @@ def test_columns_visit_each_pair_once(seed):
     rng = np.random.default_rng(seed)
     x = rng.random((1500, 3)) * [1.0, 0.8, 1.3]
     r_cut = 0.17
-    grid = CellGrid(np.zeros(3), np.array([1.0, 0.8, 1.3]), r_cut)
-    cols = grid.columns(x, np.arange(len(x)), len(x))
+    grid = CellGrid.covering(np.zeros(3), np.array([1.0, 0.8, 1.3]), r_cut)
+    cols = grid.columns(x, len(x))
     assert count_pairs(cols.table, cols.xs, cols.ys, cols.zs, r_cut) == _direct(x, r_cut, len(x))
 
 
@@ -38,8 +38,8 @@ def test_columns_with_ghosts_cover_every_owned_pair():
     x = np.concatenate([x[inside], x[~inside]])
     n_owned = int(inside.sum())
     r_cut = 0.2
-    grid = CellGrid(np.full(3, -0.2), np.full(3, 1.2), r_cut)
-    cols = grid.columns(x, np.arange(len(x)), n_owned)
+    grid = CellGrid.covering(np.full(3, -0.2), np.full(3, 1.2), r_cut)
+    cols = grid.columns(x, n_owned)
     visited = count_pairs(cols.table, cols.xs, cols.ys, cols.zs, r_cut)
     needed = _direct(x, r_cut, n_owned)
     ghost_pairs = _direct(x[n_owned:], r_cut, len(x) - n_owned)
@@ -49,9 +49,9 @@ def test_columns_with_ghosts_cover_every_owned_pair():
 def test_unsort_restores_row_order():
     rng = np.random.default_rng(3)
     x = rng.random((300, 3))
-    grid = CellGrid(np.zeros(3), np.ones(3), 0.3)
-    cols = grid.columns(x, np.arange(300), 200)
-    np.testing.assert_array_equal(cols.unsort(cols.xs, 200), x[:200, 0])
+    grid = CellGrid.covering(np.zeros(3), np.ones(3), 0.3)
+    cols = grid.columns(x, 200)
+    np.testing.assert_array_equal(cols.unsort(cols.xs), x[:200, 0])
 
 
 def test_buffer_overflow_is_an_error():

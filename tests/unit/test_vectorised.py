@@ -23,7 +23,7 @@ pytestmark = pytest.mark.skipif(
 def _table(n=400):
     rng = np.random.default_rng(0)
     x = rng.random((n, 3))
-    cols = CellGrid(np.zeros(3), np.ones(3), 0.25).columns(x, np.arange(n), n)
+    cols = CellGrid.covering(np.zeros(3), np.ones(3), 0.25).columns(x, n)
     return cols
 
 
