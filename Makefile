@@ -17,11 +17,15 @@ demo: setup
 test: setup
 	bash scripts/run_tests.sh
 
-# Exit status is the validation's (0 iff every case passed); the JSON lines are kept in docs/.
+# Exit status is the validation's (0 iff every case passed); the JSON lines are kept in docs/:
+# `make validate` (the default model) -> docs/validation.jsonl, `make validate MODEL=paper` (or morris)
+# -> docs/validation-paper.jsonl.
+MODEL   ?= sphve
+VJSON   := docs/validation$(if $(filter sphve,$(MODEL)),,-$(MODEL)).jsonl
 validate: setup
 	. scripts/mpi-env.sh && NUMBA_NUM_THREADS=1 mpiexec.openmpi -n $(NP) $(VENV)/bin/sphve validate --json \
-		> docs/validation.jsonl; rc=$$?; grep '^{' docs/validation.jsonl > docs/.v.tmp; \
-		mv docs/.v.tmp docs/validation.jsonl; $(PY) scripts/validation_table.py docs/validation.jsonl; exit $$rc
+		--set model=$(MODEL) > $(VJSON); rc=$$?; grep '^{' $(VJSON) > docs/.v.tmp; \
+		mv docs/.v.tmp $(VJSON); $(PY) scripts/validation_table.py $(VJSON); exit $$rc
 
 lint: setup
 	$(VENV)/bin/ruff check sphve decomposition tests scripts

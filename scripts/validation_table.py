@@ -16,8 +16,15 @@ def main(path=None):
         keys = [k for k in ("beta", "E", "Wi", "Re", "Ma", "resolution") if k in p]
         par = ", ".join(f"{k}={p[k]:.3g}" if isinstance(p[k], float) else f"{k}: {p[k]}" for k in keys)
         quantity = r["quantity"].replace("|", "\\|")  # a literal | would end the markdown cell
-        print(f"| {r['case']} | {quantity} | {r['error']:.2%} | {r['tolerance']:.0%} | "
-              f"{'pass' if r['passed'] else 'FAIL'} | {r['n_particles']} | {r['ranks']} | {r['steps']} | "
+        if r.get("report_only"):
+            err = ", ".join(f"{lv['error']:.2%}" for lv in r["levels"])
+            tol, result = "-", "report"
+        else:
+            err = f"{r['error']:.2%}"
+            tol = f"{r['tolerance']:.1%}".replace(".0%", "%")  # 1%, 0.5%
+            result = "pass" if r["passed"] else "FAIL"
+        print(f"| {r['case']} | {quantity} | {err} | {tol} | "
+              f"{result} | {r['n_particles']} | {r['ranks']} | {r['steps']} | "
               f"{r['wall_s']:.0f} | {par} |")
 
 

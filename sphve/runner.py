@@ -10,6 +10,39 @@ from .scene import scene_to_dict
 from .simulation import Simulation
 
 
+def resolved_model(scene):
+    """The model keys as resolved from the preset and the scene: {dotted key: value} (also in the H5MD
+    /parameters), so a run's log and its output say which discretisation produced them."""
+    fl = scene.fluid
+    keys = {"model": scene.model, "fluid.viscous_form": fl.viscous_form,
+            "fluid.boundary_viscous_form": fl.boundary_viscous_form,
+            "fluid.boundary_gradient": fl.boundary_gradient}
+    if scene.walls is not None:
+        keys["walls.ratio_cap"] = scene.walls.ratio_cap
+        keys["walls.d_floor"] = scene.walls.d_floor
+    for i, sp in enumerate(scene.spheres):
+        keys[f"spheres.{i}.ratio_cap"] = sp.ratio_cap
+        keys[f"spheres.{i}.d_floor"] = sp.d_floor
+        keys[f"spheres.{i}.noslip"] = sp.noslip
+    return keys
+
+
+def model_line(scene):
+    """One line naming the resolved model: the preset, both viscous forms and the no-slip cap and floor."""
+    fl = scene.fluid
+    solids = [("walls", scene.walls)] if scene.walls is not None else []
+    solids += [(f"spheres[{i}]", sp) for i, sp in enumerate(scene.spheres)]
+    parts = [f"model {scene.model!r}: viscous {fl.viscous_form} (fluid pairs), {fl.boundary_viscous_form} "
+             "(boundary pairs)"]
+    seen = {}
+    for name, solid in solids:
+        seen.setdefault((solid.ratio_cap, solid.d_floor), []).append(name)
+    for (cap, floor), names in seen.items():
+        what = ",".join(names) if len(names) <= 3 else f"{names[0]}..{names[-1]}"
+        parts.append(f"{what} cap {cap:g} floor {floor:g} dx")
+    return "; ".join(parts)
+
+
 def model_warning(scene):
     """A warning line when the scene combines Morris's viscous form with spheres free to rotate, else None.
 
@@ -61,9 +94,10 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
     n_total = sim.n_total()
     if log:
         d = sim.decomp
-        rank0_print(comm, f"sphve {scene.name}: {n_total} particles on {d.size} rank(s), dims {d.dims}, "
-                    f"polymer={'yes' if sim.polymer else 'no'}, walls={'yes' if scene.walls else 'no'}, "
-                    f"spheres={len(scene.spheres)}, "
+        rank0_print(comm, f"sphve {scene.name}: {model_line(scene)}; {n_total} particles on {d.size} "
+                    "rank(s), "
+                    f"dims {d.dims}, polymer={'yes' if sim.polymer else 'no'}, "
+                    f"walls={'yes' if scene.walls else 'no'}, spheres={len(scene.spheres)}, "
                     f"parallel HDF5={'yes' if parallel_hdf5_available() else 'no'}")
         rank0_print(comm, sim.timestep.describe())
         note = model_warning(scene)
@@ -75,7 +109,7 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
     path = os.path.join(out_dir, scene.output.file)
     lo, hi = lattice.global_box(scene)
     writer = H5MDWriter(path, sim.decomp, n_total, lo, hi, scene.periodic, scene_to_dict(scene), sim.polymer,
-                        n_spheres=len(scene.spheres))
+                        n_spheres=len(scene.spheres), model=resolved_model(scene))
     every = scene.output.every
     next_out = 0.0
     t0 = time.perf_counter()

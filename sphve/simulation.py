@@ -165,6 +165,7 @@ class Simulation:
             # Eq. 1's viscous term: Hu-Adams (D+2) eta_s (e.v)/r W' e, or Morris's eta_s v W'/r as an option
             visc = (DIM + 2.0) * fl.eta_s
             mvisc = fl.eta_s if fl.viscous_form == "morris" else None
+            bmvisc = fl.eta_s if fl.boundary_viscous_form == "morris" else None  # fluid-boundary pairs
             sums = sc.array("sums", (self.threads, 12 if self.polymer else 3, nf))  # per-thread pair sums
             fluid_pairs(cols.table, cols.xs, cols.ys, cols.zs, *ins, S, self.r_cut, self.hinv, self.dw_norm,
                         visc, mvisc, sums)
@@ -181,7 +182,8 @@ class Simulation:
                     g = self.grid
                     boundary_pairs(sums, sf, cols.start, perm, bcols.start, bperm, g.ncell, g.k, n, halo.x, v,
                                    kind, body, pd2, inv_d, taud2, c, self.r_cut, self.hinv, self.dw_norm,
-                                   visc, mvisc, self.wall_point, self.wall_normal, self.wall_vel,
+                                   visc, bmvisc, fl.boundary_gradient == "full", self.wall_point,
+                                   self.wall_normal, self.wall_vel,
                                    self.ratio_cap, self.wall_floor, self._sphere_table())
             acc = np.zeros((n, 3))
             cdot = np.zeros((n, 6 if self.polymer else 0))

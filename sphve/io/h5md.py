@@ -11,6 +11,7 @@ import h5py
 import numpy as np
 
 from .. import __version__
+from ..scene.load import json_safe
 
 H5MD_VERSION = (1, 1)
 
@@ -38,7 +39,9 @@ class H5MDWriter:
     SPHERE_OBSERVABLES = {"position": (3,), "velocity": (3,), "angular_velocity": (3,), "orientation": (4,),
                           "force": (3,), "torque": (3,)}
 
-    def __init__(self, path, decomp, n_total, box_lo, box_hi, periodic, scene_dict, polymer, n_spheres=0):
+    def __init__(self, path, decomp, n_total, box_lo, box_hi, periodic, scene_dict, polymer, n_spheres=0,
+                 model=None):
+        self.model = model or {}
         self.decomp = decomp
         self.n_spheres = n_spheres
         self.n_total = n_total
@@ -87,7 +90,10 @@ class H5MDWriter:
                 g.create_dataset("step", shape=(0,), maxshape=(None,), dtype=np.int64)
                 g.create_dataset("time", shape=(0,), maxshape=(None,), dtype=np.float64)
         par = f.create_group("parameters")
-        par.attrs["scene_json"] = json.dumps(scene_dict)
+        par.attrs["scene_json"] = json.dumps(json_safe(scene_dict), allow_nan=False)  # strict JSON
+        # the resolved model keys, one attribute each (e.g. "fluid.boundary_viscous_form" = "morris")
+        for key, value in self.model.items():
+            par.attrs[key] = value  # a float attribute may be inf (HDF5 stores IEEE floats)
 
     def write(self, step, time, fields, spheres=None):
         """Append one snapshot; `fields` maps state keys to this rank's owned arrays (collective).

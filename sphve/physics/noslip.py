@@ -53,6 +53,10 @@ def sphere_relative_velocity(xi, xj, vi, centre, radius, vel, omega, cap, floor,
       it adds a spurious torque of relative size ~ r_cut/a on a rotating sphere (docs/validation.md).
     Both equal the planar formula for a sphere that does not rotate. If A is inside the sphere,
     v_B = u(r_B). The centre image is the one nearest B, so ghost copies see the right sphere.
+    Returns v_A - v_B and the pair velocity without the rigid rotation across the pair,
+    (1 + ratio)(v_A - u(r_A)) = v_A - v_B - Omega x (r_A - r_B) in the rigid-frame form (the same as
+    v_A - v_B in the surface-point form): the velocity that Morris's full-vector viscous force uses, so
+    that rigid co-rotation of fluid and sphere is force-free under it too (issue 11).
     """
     rx, ry, rz = _image_of_centre(xj, centre, box_length, periodic)
     bx = xj[0] - rx
@@ -68,21 +72,28 @@ def sphere_relative_velocity(xi, xj, vi, centre, radius, vel, omega, cap, floor,
     dist = np.sqrt(nx * nx + ny * ny + nz * nz)
     da = dist - radius
     if da <= 0.0:
-        return vi[0] - ubx, vi[1] - uby, vi[2] - ubz
+        ux, uy, uz = vi[0] - ubx, vi[1] - uby, vi[2] - ubz
+        # rigid-body velocity at A (inside): the rotation-free pair velocity is v_A - u(r_A)
+        wx = vi[0] - (vel[0] + omega[1] * nz - omega[2] * ny)
+        wy = vi[1] - (vel[1] + omega[2] * nx - omega[0] * nz)
+        wz = vi[2] - (vel[2] + omega[0] * ny - omega[1] * nx)
+        return ux, uy, uz, wx, wy, wz
     ratio = (radius - (bx * nx + by * ny + bz * nz) / dist) / max(da, floor)
     if ratio > cap:
         ratio = cap
     elif ratio < -cap:
         ratio = -cap
+    beta = 1.0 + ratio
     if surface_point:
         s = radius / dist
         sx = vel[0] + s * (omega[1] * nz - omega[2] * ny)
         sy = vel[1] + s * (omega[2] * nx - omega[0] * nz)
         sz = vel[2] + s * (omega[0] * ny - omega[1] * nx)
-        beta = 1.0 + ratio
-        return beta * (vi[0] - sx), beta * (vi[1] - sy), beta * (vi[2] - sz)
+        ux, uy, uz = beta * (vi[0] - sx), beta * (vi[1] - sy), beta * (vi[2] - sz)
+        return ux, uy, uz, ux, uy, uz
     # relative velocity w_A = v_A - u(r_A); v_A - v_B = w_A + u(r_A) - u(r_B) + ratio w_A
     wx = vi[0] - (vel[0] + omega[1] * nz - omega[2] * ny)
     wy = vi[1] - (vel[1] + omega[2] * nx - omega[0] * nz)
     wz = vi[2] - (vel[2] + omega[0] * ny - omega[1] * nx)
-    return (vi[0] - ubx + ratio * wx, vi[1] - uby + ratio * wy, vi[2] - ubz + ratio * wz)
+    return (vi[0] - ubx + ratio * wx, vi[1] - uby + ratio * wy, vi[2] - ubz + ratio * wz,
+            beta * wx, beta * wy, beta * wz)

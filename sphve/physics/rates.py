@@ -211,14 +211,17 @@ def sorted_inputs(perm, v, pd2, inv_d, taud2, us, vs, ws, pd2s, id2, idd, S):
 
 @njit(cache=True, parallel=True)
 def boundary_pairs(acc, sf, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, v, kind, body, pd2, inv_d,
-                   taud2, c, r_cut, hinv, dw_norm, visc, mvisc, wall_point, wall_normal, wall_vel, ratio_cap,
-                   wall_floor, sph):
+                   taud2, c, r_cut, hinv, dw_norm, visc, bmvisc, grad_full, wall_point, wall_normal, wall_vel,
+                   ratio_cap, wall_floor, sph):
     """Add the fluid-boundary pairs to the per-thread sums of `fluid_pairs` (rows: sorted fluid).
 
     Each fluid particle (sorted by the cells ``fstart``/``fperm``) visits the boundary particles of
     its full stencil (``bstart``/``bperm``), so every fluid-boundary pair is seen once. Indices into
     x, v, ... are rows of the rank's owned + ghost arrays. Fills the per-thread sf (nt, nb, 3; no rows
-    without spheres) with the reaction forces on the sorted boundary particles.
+    without spheres) with the reaction forces on the sorted boundary particles. ``bmvisc`` is None for the
+    Hu-Adams viscous form in these pairs, else eta_s of Morris's form (``fluid.boundary_viscous_form``);
+    ``grad_full`` selects v_A - v_B (True) or the rotation-free pair velocity for a sphere's pairs in
+    the velocity gradient (``fluid.boundary_gradient``).
     """
     rc2 = r_cut * r_cut
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
@@ -251,8 +254,9 @@ def boundary_pairs(acc, sf, fstart, fperm, bstart, bperm, ncell, k, n_owned, x, 
                             r2 = rx * rx + ry * ry + rz * rz
                             if r2 < rc2:
                                 _fluid_boundary(f, w, kf, kb, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2,
-                                                inv_d, taud2, c, hinv, dw_norm, visc, mvisc, wall_point,
-                                                wall_normal, wall_vel, ratio_cap, wall_floor, sph, A, SF)
+                                                inv_d, taud2, c, hinv, dw_norm, visc, bmvisc, grad_full,
+                                                wall_point, wall_normal, wall_vel, ratio_cap, wall_floor, sph,
+                                                A, SF)
 
 
 @njit(cache=True, parallel=True)
@@ -293,8 +297,8 @@ def finish_rates(acc, fperm, n_owned, inv_mass, body_force, c, inv_lam, sf, bper
 
 @njit(inline="always", cache=True)
 def _fluid_boundary(f, w, kf, kb, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2, inv_d, taud2, c, hinv,
-                    dw_norm, visc, mvisc, wall_point, wall_normal, wall_vel, ratio_cap, wall_floor, sph, A,
-                    SF):
+                    dw_norm, visc, bmvisc, grad_full, wall_point, wall_normal, wall_vel, ratio_cap,
+                    wall_floor, sph, A, SF):
     """One fluid (row f, sorted kf) - boundary (row w, sorted kb) pair, r = x_f - x_w: force and velocity
     gradient on the fluid particle, and the opposite force on a sphere's particle (Eq. 7)."""
     on_sphere = kind[w] == 2
@@ -306,29 +310,35 @@ def _fluid_boundary(f, w, kf, kb, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2
     ez = rz / r
     dw = dw_quintic(r, hinv, dw_norm)
     k = body[w]
-    # Morris no-slip: relative velocity v_f - v_w(artificial); the boundary takes d_f and the stress of f.
-    ux = uy = uz = 0.0
+    # Morris no-slip: relative velocity u = v_f - v_w(artificial), and q the same without the rigid
+    # rotation across the pair (they differ for a rotating sphere only); the boundary takes d_f and the
+    # stress of f.
+    ux = uy = uz = qx = qy = qz = 0.0
     if on_sphere:
         if sph is not None:
-            ux, uy, uz = sphere_relative_velocity(x[f], x[w], v[f], sph[0][k], sph[1][k], sph[2][k],
-                                                  sph[3][k], sph[4][k], sph[8][k], sph[5][k], sph[6], sph[7])
+            ux, uy, uz, qx, qy, qz = sphere_relative_velocity(x[f], x[w], v[f], sph[0][k], sph[1][k],
+                                                              sph[2][k], sph[3][k], sph[4][k], sph[8][k],
+                                                              sph[5][k], sph[6], sph[7])
     elif wall_point is not None:
         ux, uy, uz = wall_relative_velocity(x[f], x[w], v[f], wall_point[k], wall_normal[k], wall_vel[k],
                                             ratio_cap, wall_floor)
+        qx, qy, qz = ux, uy, uz
     idf = inv_d[f]
     # Eq. (1), pressure and Hu-Adams viscous terms with d_w := d_f, P_w := P_f
     s = -2.0 * pd2[f] * dw
-    if mvisc is None:
+    if bmvisc is None:
+        # (e.u = e.q: the rigid rotation across the pair is normal to e)
         s += visc * 2.0 * idf * idf * (ex * ux + ey * uy + ez * uz) / r * dw
         fx = s * ex
         fy = s * ey
         fz = s * ez
     else:
-        # Eq. (1), Morris et al. (1997)'s viscous form (option), with d_w := d_f
-        mv = mvisc * 2.0 * idf * idf * dw / r
-        fx = s * ex + mv * ux
-        fy = s * ey + mv * uy
-        fz = s * ez + mv * uz
+        # Eq. (1), Morris et al. (1997)'s viscous form (sphve's default here), with d_w := d_f and the
+        # rotation-free pair velocity q, so that rigid co-rotation of fluid and sphere is force-free
+        mv = bmvisc * 2.0 * idf * idf * dw / r
+        fx = s * ex + mv * qx
+        fy = s * ey + mv * qy
+        fz = s * ez + mv * qz
     if taud2 is not None:
         # Eq. (1), polymer term with tau_w := tau_f
         t0 = 2.0 * taud2[f, 0] * dw
@@ -353,7 +363,10 @@ def _fluid_boundary(f, w, kf, kb, rx, ry, rz, r2, n_owned, x, v, kind, body, pd2
     A[2, kf] += fz
     if c is not None:
         # Eq. (5) with the artificial velocity and d_w := d_f
-        _add_gradient(A, kf, -idf * dw, ux, uy, uz, ex, ey, ez)
+        if grad_full:
+            _add_gradient(A, kf, -idf * dw, ux, uy, uz, ex, ey, ez)
+        else:
+            _add_gradient(A, kf, -idf * dw, qx, qy, qz, ex, ey, ez)
 
 
 @njit(inline="always", cache=True)

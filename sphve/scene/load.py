@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .schema import (
+    DEFAULT_MODEL,
     MODELS,
     Domain,
     Fluid,
@@ -98,10 +99,10 @@ def _convert(key: str, value: Any, kind: str, allow_inf: bool = False) -> Any:
         )
 
     if kind == "float":
+        if allow_inf and (value == "inf" or (_is_number(value) and float(value) == math.inf)):
+            return math.inf  # "inf" as a string: how strict JSON (the H5MD scene_json) writes it
         if not _is_number(value):
             raise wrong("a number")
-        if allow_inf and float(value) == math.inf:
-            return math.inf
         return _finite(key, value)
     if kind == "int":
         if not isinstance(value, int) or isinstance(value, bool):
@@ -189,13 +190,14 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         elif required:
             raise SceneError(f"missing required table [{table}]", table)
     domain = Domain(**tables["domain"])
-    model = _convert("model", data.get("model", "paper"), "str")
+    model = _convert("model", data.get("model", DEFAULT_MODEL), "str")
     if model not in MODELS:
         raise out_of_range("model", model, "one of " + ", ".join(map(repr, MODELS)))
     preset = MODELS[model]
     fluid_values = tables["fluid"]
     fluid_values.setdefault("rho0", 0.9 * fluid_values.get("rho", _default(Fluid, "rho")))
     fluid_values.setdefault("viscous_form", preset["viscous_form"])
+    fluid_values.setdefault("boundary_viscous_form", preset["boundary_viscous_form"])
     fluid = Fluid(**fluid_values)
     walls = None
     if "walls" in tables:
@@ -378,6 +380,18 @@ def _table(obj: Any) -> dict[str, Any]:
     """One dataclass as a flat dict, leaving out unset optional (None) fields."""
     values = ((f.name, getattr(obj, f.name)) for f in dataclasses.fields(obj))
     return {name: _plain(value) for name, value in values if value is not None}
+
+
+def json_safe(value: Any) -> Any:
+    """A scene dict for strict JSON: +inf (an uncapped ratio_cap) as the string "inf", which the loader
+    reads back; everything else unchanged."""
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [json_safe(v) for v in value]
+    if isinstance(value, float) and math.isinf(value) and value > 0:
+        return "inf"
+    return value
 
 
 def scene_to_dict(scene: Scene) -> dict[str, Any]:

@@ -19,12 +19,24 @@ NOSLIP_FORMS = ("rigid-frame", "surface-point")
 VISCOUS_FORMS = ("hu-adams", "morris")
 #: Field metadata of the float keys where +inf is a value (no cap); the loader refuses inf everywhere else.
 INF_ALLOWED = {"allow_inf": True}
-#: Top-level ``model`` presets: the defaults they give the keys a scene leaves out. "paper": the paper's
-#: Hu-Adams term and Morris's cap 0.5 (beta_max = 1.5); "morris": Morris et al. (1997)'s full-vector viscous
-#: term and the uncapped artificial velocity, with a floor dx/4 on d_A (without it a free sphere's run is
-#: unsteady and differs between rank counts; docs/validation.md measures both presets).
-MODELS = {"paper": {"viscous_form": "hu-adams", "ratio_cap": 0.5, "d_floor": 0.0},
-          "morris": {"viscous_form": "morris", "ratio_cap": math.inf, "d_floor": 0.25}}
+#: Velocity difference of the conformation equation's gradient (Eq. 5) in fluid-sphere pairs: the full
+#: v_A - v_B of the artificial velocity ("full", default: a rigidly co-rotating fluid then has the rigid
+#: velocity gradient), or the pair velocity without the rigid rotation across the pair ("rotation-free").
+BOUNDARY_GRADIENTS = ("full", "rotation-free")
+#: Top-level ``model`` presets: the defaults they give the keys a scene leaves out (explicit keys win).
+#: "sphve" (the default): the paper's central Hu-Adams term in fluid-fluid pairs (angular momentum), Morris
+#: et al. (1997)'s full-vector form in fluid-boundary pairs, the artificial velocity uncapped with a floor
+#: dx/2 on d_A: slip-free walls and spheres (docs/validation.md has the measurements behind it).
+#: "paper": the paper exactly, Hu-Adams everywhere and Morris's cap 0.5 (beta_max = 1.5), no floor.
+#: "morris": Morris's form everywhere, uncapped, floor dx/4: for solvent-only flows (its pair forces are
+#: not central, so free spheres turn too fast).
+MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
+                    "d_floor": 0.5},
+          "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
+                    "d_floor": 0.0},
+          "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
+                     "d_floor": 0.25}}
+DEFAULT_MODEL = "sphve"
 MULTIPLE_RTOL = 1e-9  # relative tolerance for "size is an integer multiple of dx"
 
 # Vector aliases; the loader maps these annotation names to "list of 3 numbers/integers" in the file.
@@ -138,13 +150,17 @@ class Fluid:
     c_s: float
     rho0: float  # the loader defaults it to 0.9 * rho (background pressure)
     body_force: Vec3 = ZERO3
-    viscous_form: str = "hu-adams"
+    viscous_form: str = "hu-adams"  # fluid-fluid pairs; the model preset sets it when the scene does not
+    boundary_viscous_form: str = "morris"  # fluid-boundary (wall, sphere) pairs; set by the model preset too
+    boundary_gradient: str = "full"  # BOUNDARY_GRADIENTS
 
     def __post_init__(self) -> None:
         _tuple3(self, "body_force", "fluid.body_force")
-        if self.viscous_form not in VISCOUS_FORMS:
-            raise out_of_range("fluid.viscous_form", self.viscous_form,
-                               "one of " + ", ".join(map(repr, VISCOUS_FORMS)))
+        for key, allowed in (("viscous_form", VISCOUS_FORMS), ("boundary_viscous_form", VISCOUS_FORMS),
+                             ("boundary_gradient", BOUNDARY_GRADIENTS)):
+            if getattr(self, key) not in allowed:
+                rule = "one of " + ", ".join(map(repr, allowed))
+                raise out_of_range(f"fluid.{key}", getattr(self, key), rule)
         if not self.rho > 0:
             raise out_of_range("fluid.rho", self.rho, "> 0")
         if not self.eta > 0:
@@ -188,10 +204,11 @@ class Walls:
     velocity_low: Vec3 = ZERO3
     velocity_high: Vec3 = ZERO3
     layers: int  # boundary-particle layers per wall; the loader resolves 0 to auto_wall_layers(r_cut)
-    # Morris (1997) cap on d_B/d_A in the artificial velocity (beta_max = 1 + cap = 1.5 there and in MCF).
-    ratio_cap: float = field(default=0.5, metadata=INF_ALLOWED)
+    # cap on d_B/d_A in the artificial velocity; inf (the default model's) = none; 0.5 in Morris (1997) and
+    # the authors' code (beta_max = 1.5, model = "paper"). The loader takes both from the model preset.
+    ratio_cap: float = field(default=math.inf, metadata=INF_ALLOWED)
     # floor on d_A in units of dx (ratio d_B / max(d_A, d_floor dx)); 0 = none, as in Morris (1997)
-    d_floor: float = 0.0
+    d_floor: float = 0.5
 
     def __post_init__(self) -> None:
         if not self.ratio_cap > 0:
@@ -234,9 +251,9 @@ class Sphere:
     omega: Vec3 = ZERO3  # initial (free) or imposed (prescribed) angular velocity; zero when fixed
     density: float  # the loader defaults it to fluid.rho (neutrally buoyant): mass rho_s 4/3 pi a^3
     force: Vec3 = ZERO3  # constant external force on the sphere only, e.g. (rho_s - rho) V g
-    # Morris cap on d_B/d_A for this sphere's boundary particles (physics.md 3.2); inf = no cap
-    ratio_cap: float = field(default=0.5, metadata=INF_ALLOWED)
-    d_floor: float = 0.0  # floor on d_A in units of dx: ratio d_B / max(d_A, d_floor dx); 0 = none
+    # cap on d_B/d_A for this sphere's boundary particles (physics.md 3.2: 0.5); inf = no cap (default model)
+    ratio_cap: float = field(default=math.inf, metadata=INF_ALLOWED)
+    d_floor: float = 0.5  # floor on d_A in units of dx: ratio d_B / max(d_A, d_floor dx); 0 = none
     all_shells: bool = False  # keep shells deeper than r_cut below the surface (no fluid pair reaches them)
     # Morris artificial velocity: mirror the velocity relative to the rigid-body field ("rigid-frame") or
     # relative to the surface point facing the fluid particle ("surface-point", physics.md 3.2); the latter
@@ -319,7 +336,7 @@ class Scene:
 
     name: str
     description: str = ""
-    model: str = "paper"  # the preset that supplied the viscous form and no-slip caps not set (MODELS)
+    model: str = DEFAULT_MODEL  # the preset that supplied the viscous forms and no-slip keys not set (MODELS)
     domain: Domain
     fluid: Fluid
     walls: Walls | None = None

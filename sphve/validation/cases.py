@@ -50,10 +50,10 @@ def _result(case, quantity, errors, tol, sim, t0, params):
                        {"errors_at_times": {f"{t:g}": e for t, e in errors.items()}})
 
 
-def _startup_case(case, comm, quick, overrides, kind):
+def _startup_case(case, comm, quick, overrides, kind, nz=None):
     """Start-up Couette (walls at -V, +V) or body-force Poiseuille of Oldroyd-B vs Waters & King series."""
     p = STARTUP[case]
-    nz = p["nz"]
+    nz = nz or p["nz"]
     rho, eta, beta, lam, c_s = 1.0, p["eta"], p["beta"], p["lam"], p["c_s"]
     eta_s, eta_p = (1 - beta) * eta, beta * eta
     times = p["quick_times"] if quick else p["times"]
@@ -93,8 +93,8 @@ def _startup_case(case, comm, quick, overrides, kind):
 
 
 STARTUP = {
-    # L/dx = 40: the Morris wall (ratio cap 0.5) slips by ~0.2 dx, a first-order error (README).
-    "couette-startup": dict(nz=40, eta=1.0, beta=0.7, lam=0.5, c_s=10.0, V=1.0, tol=0.02,
+    # tolerances of the default model at L/dx = 40 (issue 11); model = "paper" slips at its walls (README)
+    "couette-startup": dict(nz=40, eta=1.0, beta=0.7, lam=0.5, c_s=10.0, V=1.0, tol=0.01,
                             times=[0.1, 0.2, 0.3, 0.5, 1.0], quick_times=[0.1, 0.2, 0.3]),
     "poiseuille-startup": dict(nz=40, eta=1.0, beta=0.9, lam=0.5, c_s=20.0, U0=1.0, tol=0.02,
                                times=[0.1, 0.2, 0.4, 0.6, 1.0], quick_times=[0.1, 0.2]),
@@ -168,10 +168,45 @@ def _couette_steady(case, comm, quick, overrides):
         params["error_at_core_Wi"] = _conformation_error(sim, core(), 1 + 2 * Wl**2, Wl)
         params["reference"] = "steady homogeneous shear at the imposed Wi = 2 V lambda / L, physics.md 8.3"
         quantity = "max rel. error of c_xx and c_xz in the core"
-    return _result(case, quantity, errors, p["tol"], sim, t0, params)
+    res = _result(case, quantity, errors, p["tol_quick"] if quick else p["tol"], sim, t0, params)
+    if not quick:  # no wall slip: the core shears at the imposed rate
+        res["core_shear_rate_error"] = abs(g / gamma - 1)
+        res["passed"] = bool(res["passed"] and res["core_shear_rate_error"] <= p["shear_rate_tol"])
+    return res
 
 
-STEADY = dict(nz=60, nz_quick=20, V=1.0, lam=0.25, beta=0.8, eta=1.0, c_s=10.0, tol=0.01)
+STEADY = dict(nz=60, nz_quick=20, V=1.0, lam=0.25, beta=0.8, eta=1.0, c_s=10.0, tol=0.005, tol_quick=0.01,
+              shear_rate_tol=0.002)
+
+
+def _resolution_study(case, comm, quick, overrides):
+    """Report only: poiseuille-newtonian at L/dx = 20, 40 and 80 (10 and 20 in the quick form), to show
+    whether the error of the default model converges or is a cancellation at one resolution (issue 11)."""
+    levels = (10, 20) if quick else (20, 40, 80)
+    t0 = time.perf_counter()
+    rows = []
+    for nz in levels:
+        res = _startup_case("poiseuille-newtonian", comm, quick, overrides, "pois", nz=nz)
+        rows.append({"L/dx": nz, "error": res["error"], "errors_at_times": res["errors_at_times"],
+                     "n_particles": res["n_particles"], "steps": res["steps"], "wall_s": res["wall_s"]})
+    sim_like = _Summary(res, comm)
+    params = dict(res["parameters"], resolution="L/dx = " + ", ".join(map(str, levels)))
+    out = case_result(case, "max |u - u_exact| / U0 at each L/dx (report only)", rows[-1]["error"], None,
+                      sim_like, t0, params, {"levels": rows, "report_only": True})
+    out["passed"] = True
+    return out
+
+
+class _Summary:
+    """The fields of a finished case's result that `case_result` reads from a simulation."""
+
+    def __init__(self, res, comm):
+        self._n, self.step_count, self.dt = res["n_particles"], res["steps"], res["dt"]
+        self.decomp = type("D", (), {"size": res["ranks"]})
+        self.timestep = type("T", (), {"binding": res["dt_limit"]})
+
+    def n_total(self):
+        return self._n
 
 
 def _case(name, func, *extra):
@@ -183,6 +218,7 @@ CASES = {
     "poiseuille-startup": _case("poiseuille-startup", _startup_case, "pois"),
     "couette-steady": _case("couette-steady", _couette_steady),
     "poiseuille-newtonian": _case("poiseuille-newtonian", _startup_case, "pois"),
+    "poiseuille-newtonian-resolution": _case("poiseuille-newtonian-resolution", _resolution_study),
     **SPHERE_CASES,
 }
 

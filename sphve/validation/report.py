@@ -16,7 +16,7 @@ def case_result(case, quantity, error, tol, sim, t0, params, extra=None):
         "quantity": quantity,
         "error": float(error),
         "tolerance": tol,
-        "passed": bool(error <= tol),
+        "passed": bool(tol is None or error <= tol),  # tol None: a report-only case
         "wall_s": round(time.perf_counter() - t0, 3),
         "n_particles": sim.n_total(),
         "ranks": sim.decomp.size,

@@ -25,7 +25,7 @@ def _fluid_mean_velocity(sim):
 # --- sphere-rotation-newtonian --------------------------------------------------------------------------
 
 ROTATION = dict(res=5, box=8, res_quick=4, box_quick=6, gamma=1.0, re=0.05, ma=0.05, t_end=2.0,
-                t_end_quick=1.0, tol=0.02, tol_quick=0.03, lateral_tol=0.01)
+                t_end_quick=1.0, tol=0.01, tol_quick=0.03, lateral_tol=0.01)
 
 
 def rotation_scene(res, box, gamma=1.0, re=0.05, ma=0.05, t_end=2.0, name="sphere-rotation-newtonian",
@@ -96,8 +96,9 @@ def _rotation(case, comm, quick, overrides):
 
 # --- periodic-array-drag and sphere-settling ------------------------------------------------------------
 
-DRAG = dict(phis=(0.064, 0.125), cells=(20, 16), cells_fine=(30, 24), quick_phi=0.125, quick_cells=16,
-            U=0.05, ma=0.01, t_end=0.45, t_end_quick=0.3, tol=0.03)
+# cells per box side at a/dx ~ 5, 7.5 and 10 for each phi, and the tolerance at each level (issue 11)
+DRAG = dict(phis=(0.064, 0.125), levels={0.064: (20, 30, 40), 0.125: (16, 24, 32)}, tols=(0.04, 0.02, 0.02),
+            quick_phi=0.125, quick_cells=16, U=0.05, ma=0.01, t_end=0.45, t_end_quick=0.3)
 
 
 def array_scene(phi, cells, name, motion="fixed", U=0.05, ma=0.02, t_end=0.3):
@@ -156,7 +157,7 @@ def drag_run(case, comm, phi, cells, overrides, t_end):
     body = scene.fluid.body_force[0] * n_fluid * sim.mass
     K_ref = analytic.cubic_array_drag(phi)
     return sim, {"phi": phi, "L/dx": cells, "a/dx": round(1.0 / sim.dx, 3), "K": history[-1], "K_ref": K_ref,
-                 "error": abs(history[-1] / K_ref - 1),
+                 "error": abs(history[-1] / K_ref - 1), "signed_error": history[-1] / K_ref - 1,
                  "K_drift_last_20pct": abs(history[-1] / history[0] - 1),
                  "force_balance": float(sim.spheres.force[0, 0] / body), "Re": float(U),
                  "n_particles": sim.n_total(), "steps": sim.step_count,
@@ -166,33 +167,31 @@ def drag_run(case, comm, phi, cells, overrides, t_end):
 def _array_drag(case, comm, quick, overrides):
     """Fixed sphere in a periodic cube, fluid driven by a body force: K vs Zick & Homsy (physics.md 8.4).
 
-    Run at two volume fractions at the default resolution (a/dx ~ 5) and, in the full case, once more at
-    a/dx ~ 7.5 to show the convergence; the pass mark (3%) applies to the default resolution.
+    Run at two volume fractions, each at a/dx ~ 5, 7.5 and 10 (the quick form: phi = 0.125 at 5). Every run
+    has its level's tolerance (4% at a/dx ~ 5, 2% finer); the case's error is the largest error divided by
+    its tolerance, times the coarse tolerance, so it passes exactly when every run does.
     """
     p = DRAG
     t0 = time.perf_counter()
     runs = []
-    if quick:
-        sim, r = drag_run(case, comm, p["quick_phi"], p["quick_cells"], overrides, p["t_end_quick"])
+    plan = ([(p["quick_phi"], p["quick_cells"], p["tols"][0], p["t_end_quick"])] if quick else
+            [(phi, cells, tol, p["t_end"]) for phi in p["phis"]
+             for cells, tol in zip(p["levels"][phi], p["tols"], strict=True)])
+    for phi, cells, tol, t_end in plan:
+        sim, r = drag_run(case, comm, phi, cells, overrides, t_end)
+        r["tolerance"] = tol
+        r["passed"] = bool(r["error"] <= tol)
         runs.append(r)
-    else:
-        for phi, cells in zip(p["phis"], p["cells"], strict=True):
-            sim, r = drag_run(case, comm, phi, cells, overrides, p["t_end"])
-            runs.append(r)
-        for phi, cells in zip(p["phis"], p["cells_fine"], strict=True):
-            sim_f, r = drag_run(case, comm, phi, cells, overrides, p["t_end"])
-            r["fine"] = True
-            runs.append(r)
-    err = max(r["error"] for r in runs if not r.get("fine"))
-    params = {"Re": p["U"], "Ma": p["ma"], "resolution": "a/dx ~ 5 (fine: ~7.5)",
+    worst = max(r["error"] / r["tolerance"] for r in runs)
+    params = {"Re": p["U"], "Ma": p["ma"], "resolution": "a/dx ~ 5, 7.5, 10" if not quick else "a/dx ~ 5",
               "t_end": f"{p['t_end']} L^2/nu",
               "reference": "Zick & Homsy (1982) / Sangani & Acrivos (1982) K(phi), physics.md 8.4"}
-    return case_result(case, "max |K / K_ZH - 1| at the default resolution", err, p["tol"], sim, t0, params,
-                   {"runs": runs})
+    return case_result(case, "max |K / K_ZH - 1| scaled to the a/dx ~ 5 tolerance (4%; 2% finer)",
+                       worst * p["tols"][0], p["tols"][0], sim, t0, params, {"runs": runs})
 
 
 SETTLING = dict(phi=0.064, cells=20, quick_cells=16, quick_phi=0.125, U=0.05, ma=0.01, t_end=0.45,
-                t_end_quick=0.3, tol=0.05)
+                t_end_quick=0.3, tol=0.02)
 
 
 def _settling(case, comm, quick, overrides):

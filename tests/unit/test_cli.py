@@ -1,5 +1,6 @@
 """Command line: one-line errors with exit status 2, built-in list, info, and a short run's H5MD file."""
 
+import json
 import subprocess
 import sys
 
@@ -9,6 +10,7 @@ import pytest
 
 from sphve.cli import main
 from sphve.io.h5md import read_frame
+from sphve.scene import load_scene
 
 
 def _sphve(*args, cwd=None):
@@ -58,6 +60,10 @@ def test_run_writes_h5md(tmp_path, capsys):
                  "--set", "output.every=0.003", "--set", "output.log_every=3"]) == 0
     log = capsys.readouterr().out
     assert "set by the" in log and "step       6/6" in log
+    first = log.splitlines()[0]
+    model = ("model 'sphve': viscous hu-adams (fluid pairs), morris (boundary pairs); "
+             "walls cap inf floor 0.5 dx")
+    assert model in first, first
     path = tmp_path / "sphve.h5"
     with h5py.File(path, "r") as f:
         assert tuple(f["h5md"].attrs["version"]) == (1, 1)
@@ -67,7 +73,14 @@ def test_run_writes_h5md(tmp_path, capsys):
         ids = f["particles/all/id/value"][-1]
         assert len(np.unique(ids)) == n
         assert f["particles/all/conformation/value"].shape == (n_frames, n, 6)
-        assert "scene_json" in f["parameters"].attrs
+        par = f["parameters"].attrs
+        # the resolved model keys, and the scene as strict JSON (inf written as "inf") that loads back
+        assert par["model"] == "sphve" and par["fluid.boundary_viscous_form"] == "morris"
+        assert np.isinf(par["walls.ratio_cap"]) and par["walls.d_floor"] == 0.5
+        scene = json.loads(par["scene_json"], parse_constant=lambda c: pytest.fail(f"non-JSON {c}"))
+        assert scene["walls"]["ratio_cap"] == "inf"
+        same = load_scene("couette-startup", ["output.every=0.003", "output.log_every=3"])
+        assert load_scene(scene) == same
     fr = read_frame(path, -1)
     assert fr["step"] == 6
     walls = fr["species"] == 1

@@ -71,10 +71,13 @@ def _brute(sim):
                 vij[wall] = beta[:, None] * (v[i] - vw)
             f = (-(P[i] / d[i] ** 2 + Pj / dj**2) * g)[:, None] * e
             ev = np.einsum("jk,jk->j", e, vij)
-            if fl.viscous_form == "morris":  # eta_s (1/d_i^2 + 1/d_j^2) v_ij W'/r
-                f += (fl.eta_s * (1 / d[i] ** 2 + 1 / dj**2) / rr * g)[:, None] * vij
-            else:  # (D+2) eta_s (1/d_i^2 + 1/d_j^2) (e.v_ij)/r W' e
-                f += (5 * fl.eta_s * (1 / d[i] ** 2 + 1 / dj**2) * ev / rr * g)[:, None] * e
+            # the fluid-fluid pairs take fluid.viscous_form, the wall pairs fluid.boundary_viscous_form
+            morris = np.where(wall, fl.boundary_viscous_form == "morris", fl.viscous_form == "morris")
+            # Morris: eta_s (1/d_i^2 + 1/d_j^2) v_ij W'/r
+            fm = (fl.eta_s * (1 / d[i] ** 2 + 1 / dj**2) / rr * g)[:, None] * vij
+            # Hu-Adams: (D+2) eta_s (1/d_i^2 + 1/d_j^2) (e.v_ij)/r W' e
+            fh = (5 * fl.eta_s * (1 / d[i] ** 2 + 1 / dj**2) * ev / rr * g)[:, None] * e
+            f += np.where(morris[:, None], fm, fh)
             if tau is not None:
                 tj = np.where(wall[:, None, None], tau[i], tau[js])
                 f += np.einsum("jab,jb->ja", tau[i] / d[i] ** 2 + tj / dj[:, None, None] ** 2, e) * g[:, None]
@@ -90,11 +93,15 @@ def _brute(sim):
     return d, acc, cdot
 
 
+CHANNEL_PAPER = {**CHANNEL, "model": "paper"}
 MORRIS = {**CHANNEL, "fluid": {**CHANNEL["fluid"], "viscous_form": "morris"},
-          "walls": {**CHANNEL["walls"], "ratio_cap": 1e9, "d_floor": 0.5}}
+          "walls": {**CHANNEL["walls"], "ratio_cap": 1e9, "d_floor": 0.25}}
 
 
-@pytest.mark.parametrize("scene", [BOX, CHANNEL, MORRIS], ids=["periodic", "walls", "morris-floor"])
+# CHANNEL: the default model (Hu-Adams in the fluid, Morris's form at the walls, uncapped, floor dx/2);
+# CHANNEL_PAPER: Hu-Adams everywhere, cap 0.5; MORRIS: Morris's form everywhere with another floor
+@pytest.mark.parametrize("scene", [BOX, CHANNEL, CHANNEL_PAPER, MORRIS],
+                         ids=["periodic", "walls", "walls-paper", "morris-floor"])
 def test_kernels_match_direct_sum(scene):
     sim = Simulation(load_scene(scene), MPI.COMM_SELF)
     gid = sim.p["gid"]

@@ -427,8 +427,11 @@ def test_direct_construction_is_validated():
 
 
 def test_ratio_cap_default_and_range():
-    # Morris (1997) cap 0.5 is the default; a non-positive cap is refused with the key named
-    assert load_scene(with_walls(normal="z")).walls.ratio_cap == 0.5
+    # the default model is uncapped (floor dx/2), model = "paper" takes Morris (1997)'s cap 0.5; a
+    # non-positive cap is refused with the key named
+    walls = load_scene(with_walls(normal="z")).walls
+    assert math.isinf(walls.ratio_cap) and walls.d_floor == 0.5
+    assert load_scene({**with_walls(normal="z"), "model": "paper"}).walls.ratio_cap == 0.5
     msg = error(with_walls(normal="z", ratio_cap=0.0))
     assert "walls.ratio_cap = 0.0 is out of range" in msg
 
@@ -487,7 +490,7 @@ def test_spheres_defaults_and_round_trip(tmp_path):
     # density defaults to fluid.rho (neutrally buoyant); the rest to the schema defaults
     assert first == Sphere(centre=(1.0, 1.0, 1.0), radius=0.75, density=2.0)
     assert first.motion == "free" and first.velocity == first.omega == first.force == (0.0, 0.0, 0.0)
-    assert first.ratio_cap == 0.5 and first.all_shells is False
+    assert math.isinf(first.ratio_cap) and first.d_floor == 0.5 and first.all_shells is False
     assert first.mass == pytest.approx(2.0 * 4.0 / 3.0 * math.pi * 0.75**3)
     assert second == Sphere(
         centre=(3.0, 3.0, 3.0),
@@ -668,25 +671,38 @@ def test_direct_sphere_construction_is_validated():
 def test_model_preset_supplies_defaults_and_explicit_keys_win():
     data = with_walls(normal="z")
     data["spheres"] = [{"centre": [0.2, 0.2, 0.2], "radius": 0.1}]
-    paper = load_scene(data)
-    assert paper.model == "paper" and paper.fluid.viscous_form == "hu-adams"
+    default = load_scene(data)
+    assert default.model == "sphve" and default.fluid.viscous_form == "hu-adams"
+    assert default.fluid.boundary_viscous_form == "morris" and default.fluid.boundary_gradient == "full"
+    assert math.isinf(default.walls.ratio_cap) and math.isinf(default.spheres[0].ratio_cap)
+    assert default.walls.d_floor == default.spheres[0].d_floor == 0.5
+    paper = load_scene(data, ["model=paper"])
+    assert paper.model == "paper"
+    assert paper.fluid.viscous_form == paper.fluid.boundary_viscous_form == "hu-adams"
     assert paper.walls.ratio_cap == 0.5 and paper.spheres[0].ratio_cap == 0.5
     morris = load_scene(data, ["model=morris"])
-    assert morris.fluid.viscous_form == "morris"
+    assert morris.fluid.viscous_form == morris.fluid.boundary_viscous_form == "morris"
     assert math.isinf(morris.walls.ratio_cap) and math.isinf(morris.spheres[0].ratio_cap)
     assert morris.walls.d_floor == morris.spheres[0].d_floor == 0.25 and paper.walls.d_floor == 0.0
     mixed = load_scene(data, ["model=morris", "walls.ratio_cap=0.5", "fluid.viscous_form=hu-adams"])
     assert mixed.walls.ratio_cap == 0.5 and mixed.fluid.viscous_form == "hu-adams"
     assert math.isinf(mixed.spheres[0].ratio_cap)
     assert load_scene(scene_to_dict(morris)) == morris
+    assert load_scene(scene_to_dict(default)) == default and load_scene(scene_to_dict(paper)) == paper
+    # the dataclass defaults are the default model's, so a scene built in code gets the same discretisation
+    assert Walls(layers=5) == default.walls
 
 
 @pytest.mark.parametrize(
     ("overrides", "expected"),
     [
-        (["model=morrs"], "model = 'morrs' is out of range: must be one of 'paper', 'morris'"),
+        (["model=morrs"], "model = 'morrs' is out of range: must be one of 'sphve', 'paper', 'morris'"),
         (["fluid.viscous_form=espanol"],
          "fluid.viscous_form = 'espanol' is out of range: must be one of 'hu-adams', 'morris'"),
+        (["fluid.boundary_viscous_form=full"],
+         "fluid.boundary_viscous_form = 'full' is out of range: must be one of 'hu-adams', 'morris'"),
+        (["fluid.boundary_gradient=half"],
+         "fluid.boundary_gradient = 'half' is out of range: must be one of 'full', 'rotation-free'"),
         (["walls.d_floor=-0.1"], "walls.d_floor = -0.1 is out of range: must be in [0, 1] (fraction of dx)"),
         (["spheres.0.d_floor=2"],
          "spheres[0].d_floor = 2.0 is out of range: must be in [0, 1] (fraction of dx)"),

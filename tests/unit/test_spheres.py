@@ -105,11 +105,17 @@ def test_local_force_torque_uses_minimum_image():
     assert np.allclose(ft[0], [0, 1, 0, 0, 0, -0.5])
 
 
-def _rel(form, xa, xb, va, V, W, cap=0.5):
+def _rel_both(form, xa, xb, va, V, W, cap=0.5, floor=0.0):
+    """(v_A - v_B, rotation-free pair velocity) of the sphere no-slip rule, sphere of radius 1 at 0."""
     f = np.asarray
-    return np.array(sphere_relative_velocity(f(xa, float), f(xb, float), f(va, float),
-                                             np.zeros(3), 1.0, f(V, float), f(W, float), cap, 0.0,
-                                             form == "surface-point", np.full(3, 10.0), np.ones(3, np.bool_)))
+    out = np.array(sphere_relative_velocity(f(xa, float), f(xb, float), f(va, float),
+                                            np.zeros(3), 1.0, f(V, float), f(W, float), cap, floor,
+                                            form == "surface-point", np.full(3, 10.0), np.ones(3, np.bool_)))
+    return out[:3], out[3:]
+
+
+def _rel(form, xa, xb, va, V, W, cap=0.5):
+    return _rel_both(form, xa, xb, va, V, W, cap)[0]
 
 
 def test_noslip_forms_agree_without_rotation():
@@ -137,6 +143,23 @@ def test_rigid_frame_is_force_free_in_corotation():
     e = (xa - xb) / np.linalg.norm(xa - xb)
     assert abs(np.dot(e, rf)) < 1e-14
     assert abs(np.dot(e, sp)) > 1e-3
+
+
+def test_rotation_free_pair_velocity_is_the_mirrored_relative_velocity():
+    """The velocity Morris's viscous form uses at a sphere (issue 11): (1 + ratio)(v_A - u(r_A)), i.e.
+    v_A - v_B without the rigid rotation Omega x (r_A - r_B) across the pair; zero in rigid co-rotation,
+    uncapped (ratio = d_B / max(d_A, floor)) in the default model."""
+    W, V = np.array([0.1, -0.3, 0.7]), np.array([0.2, 0.0, -0.1])
+    xa, xb = np.array([1.2, 0.3, 0.1]), np.array([0.6, -0.5, 0.2])
+    va = np.array([0.3, -0.2, 0.5])
+    full, q = _rel_both("rigid-frame", xa, xb, va, V, W, cap=np.inf, floor=0.5)
+    n = xa / np.linalg.norm(xa)
+    ratio = (1.0 - np.dot(xb, n)) / max(np.linalg.norm(xa) - 1.0, 0.5)
+    w = va - (V + np.cross(W, xa))
+    assert np.allclose(q, (1 + ratio) * w)
+    assert np.allclose(full, q + np.cross(W, xa - xb))
+    full, q = _rel_both("rigid-frame", xa, xb, V + np.cross(W, xa), V, W, cap=np.inf, floor=0.5)
+    assert np.allclose(q, 0.0, atol=1e-15) and np.allclose(full, np.cross(W, xa - xb))
 
 
 def test_penetrated_fluid_particle_sees_rigid_velocity():
