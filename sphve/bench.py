@@ -66,7 +66,7 @@ def _count_pairs(sim):
 
     halo = Halo(sim.decomp, sim.p["x"])
     cols = sim.grid.columns(halo.x, sim.n_owned)
-    pairs = count_pairs(cols.table, cols.xs, cols.ys, cols.zs, sim.r_cut)
+    pairs = count_pairs(cols.table, cols.pos, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 
 

@@ -7,8 +7,7 @@ jitter is a hash of the global id, so the initial state does not depend on the n
 import numpy as np
 
 from .bodies import spheres
-
-FLUID, WALL, SPHERE = 0, 1, 2
+from .state import FLUID, SPHERE, WALL
 
 _M1 = np.uint64(0x9E3779B97F4A7C15)
 _M2 = np.uint64(0xBF58476D1CE4E5B9)
@@ -121,17 +120,3 @@ def _with_spheres(scene, out, sub_lo, sub_hi, n_sites):
     n = len(sp["x"])
     sp["kind"] = np.full(n, SPHERE, dtype=np.int8)
     return {k: np.concatenate([out[k], sp[k]]) for k in out}
-
-
-def wall_table(scene):
-    """Per-wall plane point, unit normal into the fluid and velocity, as (2, 3) arrays (low, high)."""
-    if scene.walls is None:
-        return None, None, None
-    ax = normal_axis(scene)
-    point = np.zeros((2, 3))
-    point[1, ax] = scene.domain.size[ax]
-    normal = np.zeros((2, 3))
-    normal[0, ax] = 1.0
-    normal[1, ax] = -1.0
-    vel = np.array([scene.walls.velocity_low, scene.walls.velocity_high], dtype=np.float64)
-    return point, normal, vel

@@ -9,10 +9,19 @@ to the z-interval that can hold neighbours (about half the candidates are neighb
 quarter), and the inner loop over the range is branch-free and contiguous, so LLVM vectorises it.
 """
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit, prange
 
 from .kernel import pos
+
+#: The cell table the pair kernels read: cell starts in sorted order, whether a cell holds an owned
+#: particle, the x/y bounding box of each cell's particles (4 rows: x0, x1, y0, y1), the home cells (those
+#: with owned particles), the grid shape and the stencil half-width k (cells of at least r_cut/k).
+CellTable = namedtuple("CellTable", "start owned box home ncell k")
+#: Sorted particle coordinates, one array per axis.
+Positions = namedtuple("Positions", "xs ys zs")
 
 
 class CellGrid:
@@ -69,17 +78,16 @@ class CellGrid:
 class Columns:
     """Sorted positions (xs, ys, zs), perm (sorted -> row) and the cell table the pair kernels read.
 
-    ``table`` = (start, owned, box, home, ncell, k): cell starts in sorted order, whether a cell holds
-    an owned particle, the x/y bounding box of each cell's particles (4 rows: x0, x1, y0, y1), the
-    home cells (those with owned particles) and the grid shape. Each kernel derives a home cell's
-    column segments from it on the fly (`home_segments`), so no per-segment table is stored.
+    ``table`` is the `CellTable`; each kernel derives a home cell's column segments from it on the fly
+    (`home_segments`), so no per-segment table is stored. ``pos`` holds xs, ys, zs as `Positions`.
     """
 
     def __init__(self, start, perm, xs, ys, zs, ncell, k, n_owned):
         self.start, self.perm, self.xs, self.ys, self.zs = start, perm, xs, ys, zs
         self.n_owned = n_owned
         owned, box, home = cell_table(start, perm, n_owned, xs, ys)
-        self.table = (start, owned, box, home, ncell, k)
+        self.table = CellTable(start, owned, box, home, ncell, k)
+        self.pos = Positions(xs, ys, zs)
 
     def select(self, keep):
         """The columns of the sorted particles with keep[k] true (e.g. the fluid only).
@@ -87,9 +95,9 @@ class Columns:
         Selection keeps the cell order and the z order inside each cell, so no new sort is needed.
         """
         count = np.concatenate(([0], np.cumsum(keep)))
-        start, ncell, k = self.table[0], self.table[4], self.table[5]
-        return Columns(count[start], self.perm[keep], self.xs[keep], self.ys[keep], self.zs[keep], ncell, k,
-                       self.n_owned)
+        t = self.table
+        return Columns(count[t.start], self.perm[keep], self.xs[keep], self.ys[keep], self.zs[keep], t.ncell,
+                       t.k, self.n_owned)
 
     def unsort(self, values):
         """Owned rows of a per-sorted-particle array, back in row order."""
@@ -208,7 +216,7 @@ def home_segments(c, table, seg):
     home cell on (from the next particle: ``own``), and lower-half columns keep only the runs of
     non-empty cells without owned particles. Each segment carries the x/y box of its particles.
     """
-    start, owned, box, ncell, k = table[0], table[1], table[2], table[4], table[5]
+    start, owned, box, ncell, k = table.start, table.owned, table.box, table.ncell, table.k
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
     cz = c % nz
     cy = (c // nz) % ny
@@ -297,17 +305,18 @@ def segment_range(i, s, seg, xi, yi, zi, zs, rc2):
 
 
 @njit(cache=True)
-def count_pairs(table, xs, ys, zs, r_cut):
+def count_pairs(table, pos, r_cut):
     """Pairs closer than r_cut that one pair pass evaluates (each with an owned particle, except the rare
     ghost-ghost pairs of a cell that holds both)."""
+    xs, ys, zs = pos.xs, pos.ys, pos.zs
     rc2 = r_cut * r_cut
-    home = table[3]
-    seg = new_segments(table[5])
+    home = table.home
+    seg = new_segments(table.k)
     total = 0
     for h in range(home.shape[0]):
         c = home[h]
         ns = home_segments(c, table, seg)
-        for i in range(table[0][c], table[0][c + 1]):
+        for i in range(table.start[c], table.start[c + 1]):
             for s in range(ns):
                 b, e = segment_range(i, s, seg, xs[i], ys[i], zs[i], zs, rc2)
                 for j in range(b, e):

@@ -6,6 +6,7 @@ import h5py
 import numpy as np
 
 from .io.h5md import read_frame
+from .state import FLUID
 from .validation import analytic
 
 
@@ -55,7 +56,7 @@ def profile_plot(path, png, frames=None, nbins=None):
     worst = 0.0
     for k, fr in enumerate(frames):
         d = read_frame(path, fr)
-        fluid = d["species"] == 0
+        fluid = d["species"] == FLUID
         z, u = d["position"][fluid, 2], d["velocity"][fluid, 0]
         edges = np.linspace(0, L, nbins + 1)
         idx = np.clip(np.digitize(z, edges) - 1, 0, nbins - 1)

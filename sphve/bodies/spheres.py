@@ -8,6 +8,8 @@ per-particle offset array is stored or migrated. They are placed from the state 
 
 import numpy as np
 
+from ..model import SphereTable
+from ..state import SPHERE
 from .rigid import advance_orientation, body_positions, minimum_image, sphere_mass_inertia, surface_velocity
 from .shells import fluid_inside, sphere_shell_offsets
 
@@ -95,6 +97,16 @@ class SphereSet:
         self.torque = np.zeros((self.n, 3))
         self.free = self.motion == FREE
         self.moving = self.motion != FIXED
+        self.rows = np.zeros(0, np.int64)  # this rank's sphere particles: valid until the next migration
+
+    def refresh(self, p):
+        """Find this rank's sphere particles among the rows of ``p`` (after every migration)."""
+        self.rows = np.nonzero(p["kind"] == SPHERE)[0]
+
+    def table(self):
+        """The `model.SphereTable` the boundary pass reads (views of the current state)."""
+        return SphereTable(self.centre, self.radius, self.velocity, self.omega, self.cap, self.floor,
+                           self.surface_point, self.box_length, self.periodic)
 
     def kick(self, dt_half):
         """V += dt/2 (F + F_ext)/M and Omega += dt/2 T/I for the free spheres."""
@@ -157,3 +169,32 @@ class SphereSet:
             return 0.0
         a = (self.force[self.free] + self.f_ext[self.free]) / self.mass[self.free, None]
         return float(np.sqrt(np.einsum("ij,ij->i", a, a).max()))
+
+
+class SphereGroup:
+    """The spheres' share of the integrator's step (`integrator.VelocityVerlet`): the rigid bodies take
+    the fluid's split, half kick, drift (their particles placed from the new state), half kick."""
+
+    def __init__(self, spheres):
+        self.spheres = spheres
+
+    def kick(self, sim, h):
+        with sim.timers("rigid bodies"):
+            self.spheres.kick(h)
+
+    def drift(self, sim, dt):
+        s, p = self.spheres, sim.p
+        with sim.timers("rigid bodies"):
+            s.drift(dt)
+            s.place(p["x"], p["v"], p["body"], p["gid"], s.rows)  # predicted V, Omega
+
+    def settle(self, sim):
+        s, p = self.spheres, sim.p
+        with sim.timers("rigid bodies"):
+            s.set_velocities(p["x"], p["v"], p["body"], s.rows)
+
+    def refresh(self, sim):
+        self.spheres.refresh(sim.p)
+
+    def max_acceleration(self, sim):
+        return self.spheres.max_acceleration()

@@ -8,23 +8,28 @@ from ..neighbours import home_segments, new_segments, segment_range
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def number_density(xs, ys, zs, table, r_cut, hinv, w_norm, part):
+def number_density(pos, table, kern, part):
     """Number density d_i = sum_j W_ij, self included, of every sorted particle (paper Eq. 2).
+
+    ``pos`` are the sorted `neighbours.Positions`, ``table`` the `neighbours.CellTable`, ``kern`` the
+    `model.KernelCoef`.
 
     Each unordered pair is evaluated once and added to both particles (rows of ghosts are partial
     and dropped by the caller); thread t of part.shape[0] takes a range of home cells and sums into
     part[t] (zeroed here); the total is left in part[0]. The kernel is written branch-free
     (W = 0 beyond r_cut through the clamps) so the loop over a column range vectorises.
     """
-    rc2 = r_cut * r_cut
+    xs, ys, zs = pos.xs, pos.ys, pos.zs
+    hinv, w_norm = kern.hinv, kern.w_norm
+    rc2 = kern.r_cut * kern.r_cut
     nt = part.shape[0]
-    start, home = table[0], table[3]
+    start, home = table.start, table.home
     nh = home.shape[0]
     w0 = w_norm * w_spline(0.0)
     for t in prange(nt):
         d = part[t]
         d[:] = 0.0  # each thread zeroes its own sums
-        seg = new_segments(table[5])
+        seg = new_segments(table.k)
         for h in range(t * nh // nt, (t + 1) * nh // nt):
             c = home[h]
             ns = home_segments(c, table, seg)

@@ -5,12 +5,14 @@ from numba import njit
 
 
 @njit(inline="always", cache=True)
-def wall_relative_velocity(xi, xj, vi, point, normal, vw, cap, floor):
+def wall_relative_velocity(xi, xj, vi, walls, k):
     """v_A - v_B = beta (v_A - v_w), beta = 1 + min(cap, d_B/max(d_A, floor)) (cap 0.5, no floor in
     Morris 1997; Sec. II.B).
 
-    beta = 1 if A has entered the wall (d_A <= 0).
+    beta = 1 if A has entered the wall (d_A <= 0). ``walls`` is the `model.WallTable`, k the wall's row.
     """
+    point, normal, vw = walls.point[k], walls.normal[k], walls.vel[k]
+    cap, floor = walls.cap, walls.floor
     da = (xi[0] - point[0]) * normal[0] + (xi[1] - point[1]) * normal[1] + (xi[2] - point[2]) * normal[2]
     if da <= 0.0:
         beta = 1.0
@@ -41,8 +43,7 @@ def _image_of_centre(xj, centre, box_length, periodic):
 
 
 @njit(inline="always", cache=True)
-def sphere_relative_velocity(xi, xj, vi, centre, radius, vel, omega, cap, floor, surface_point, box_length,
-                             periodic):
+def sphere_relative_velocity(xi, xj, vi, sph, k):
     """v_A - v_B for fluid A and boundary particle B of a sphere (Morris 1997 extended to rigid bodies).
 
     ratio = min(d_B/max(d_A, floor), cap) (also >= -cap), d_A = |r_A - R| - a, d_B = a - (r_B - R).n.
@@ -56,9 +57,12 @@ def sphere_relative_velocity(xi, xj, vi, centre, radius, vel, omega, cap, floor,
     Returns v_A - v_B and the pair velocity without the rigid rotation across the pair,
     (1 + ratio)(v_A - u(r_A)) = v_A - v_B - Omega x (r_A - r_B) in the rigid-frame form (the same as
     v_A - v_B in the surface-point form): the velocity that Morris's full-vector viscous force uses, so
-    that rigid co-rotation of fluid and sphere is force-free under it too (issue 11).
+    that rigid co-rotation of fluid and sphere is force-free under it too (issue 11). ``sph`` is the
+    `model.SphereTable`, k the sphere's row.
     """
-    rx, ry, rz = _image_of_centre(xj, centre, box_length, periodic)
+    centre, radius, vel, omega = sph.centre[k], sph.radius[k], sph.vel[k], sph.omega[k]
+    cap, floor, surface_point = sph.cap[k], sph.floor[k], sph.surface_point[k]
+    rx, ry, rz = _image_of_centre(xj, centre, sph.box_length, sph.periodic)
     bx = xj[0] - rx
     by = xj[1] - ry
     bz = xj[2] - rz

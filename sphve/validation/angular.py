@@ -12,9 +12,10 @@ torque (Eq. 7) closes the balance, and the residual measures the fluid-boundary 
 
 import numpy as np
 
-from ..lattice import SPHERE, splitmix_uniform
+from ..lattice import splitmix_uniform
 from ..scene import load_scene
 from ..simulation import Simulation
+from ..state import FLUID, SPHERE
 
 BOX = 2.4  # periodic box side; the blob's radius 0.6 leaves 1.2 > 2 r_cut = 0.8 between images
 BLOB = 0.6
@@ -49,7 +50,7 @@ def blob_simulation(comm, model="sphve", polymer=False, sphere=False, shear=None
     r = p["x"] - BOX / 2
     keep = (np.einsum("ij,ij->i", r, r) < BLOB**2) | (p["kind"] == SPHERE)
     sim.p = p = {k: a[keep] for k, a in p.items()}
-    fluid = p["kind"] == 0
+    fluid = p["kind"] == FLUID
     u = 0.3 * _random(p["gid"], 11, 3)
     if shear is not None:
         u = 0.05 * u
@@ -69,7 +70,7 @@ def torque_residual(sim):
     last rate evaluation (fluid accelerations and the spheres' Eq. 7 torques; the sphere sits at the
     centre, so its force has no arm)."""
     p = sim.p
-    fluid = p["kind"] == 0
+    fluid = p["kind"] == FLUID
     r = p["x"][fluid] - BOX / 2
     f = sim.mass * p["a"][fluid]
     local = np.concatenate([np.cross(r, f).sum(axis=0),

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
-from sphve import lattice
 from sphve.bodies.rigid import quat_rotate
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
+from sphve.state import SPHERE
 from sphve.validation.sphere_cases import rotation_scene, start_linear_shear
 
 
@@ -31,7 +31,7 @@ def test_rotation_case_one_vs_n_ranks_100_steps():
     xs = par.spheres.centre[0]
     assert par.decomp.size == world.size
     # the sphere straddles a rank boundary: boundary particles of sphere 0 are owned by more than one rank
-    owners = world.allgather(int((par.p["kind"] == lattice.SPHERE).sum()))
+    owners = world.allgather(int((par.p["kind"] == SPHERE).sum()))
     assert sum(1 for n in owners if n > 0) >= 2, owners
     gamma, a = 1.0, 1.0
     dv = np.max(np.abs(par.spheres.velocity - ser.spheres.velocity)) / (gamma * a)
@@ -56,10 +56,10 @@ def test_moving_sphere_crosses_periodic_and_rank_boundaries_without_losing_parti
                                      "velocity": [5.0, 0.0, 0.0], "omega": [0.0, 0.0, 2.0]}],
                         "time": {"t_end": 1.0}})
     sim = Simulation(scene, world)
-    n0 = sim.decomp.sum_int(int((sim.p["kind"] == lattice.SPHERE).sum()))
+    n0 = sim.decomp.sum_int(int((sim.p["kind"] == SPHERE).sum()))
     for _ in range(40):
         sim.step()
-        mask = sim.p["kind"] == lattice.SPHERE
+        mask = sim.p["kind"] == SPHERE
         gids = np.concatenate(world.allgather(sim.p["gid"][mask]))
         assert len(gids) == n0 and len(np.unique(gids)) == n0
         # positions are the minimum image of R + rot(q) r0

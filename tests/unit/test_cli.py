@@ -11,6 +11,7 @@ import pytest
 from sphve.cli import main
 from sphve.io.h5md import read_frame
 from sphve.scene import load_scene
+from sphve.state import WALL
 
 
 def _sphve(*args, cwd=None):
@@ -83,7 +84,7 @@ def test_run_writes_h5md(tmp_path, capsys):
         assert load_scene(scene) == same
     fr = read_frame(path, -1)
     assert fr["step"] == 6
-    walls = fr["species"] == 1
+    walls = fr["species"] == WALL
     assert np.allclose(np.abs(fr["velocity"][walls, 0]), 1.0)
 
 
@@ -140,7 +141,6 @@ def test_bench_repeat_reports_the_median_run(monkeypatch):
 
 def test_morris_form_with_free_spheres_warns():
     from sphve.runner import model_warning
-    from sphve.scene import load_scene
 
     assert model_warning(load_scene("sphere-in-shear")) is None
     note = model_warning(load_scene("sphere-in-shear", ["model=morris"]))

@@ -7,7 +7,7 @@ images: the grid covers the points, as it covers a rank's owned + ghost particle
 import numpy as np
 import pytest
 
-from sphve.neighbours import CellGrid, count_pairs
+from sphve.neighbours import CellGrid, CellTable, count_pairs
 from sphve.physics.rates import BUF, check_buffer
 
 
@@ -26,7 +26,7 @@ def test_columns_visit_each_pair_once(seed):
     r_cut = 0.17
     grid = CellGrid.covering(np.zeros(3), np.array([1.0, 0.8, 1.3]), r_cut)
     cols = grid.columns(x, len(x))
-    assert count_pairs(cols.table, cols.xs, cols.ys, cols.zs, r_cut) == _direct(x, r_cut, len(x))
+    assert count_pairs(cols.table, cols.pos, r_cut) == _direct(x, r_cut, len(x))
 
 
 def test_columns_with_ghosts_cover_every_owned_pair():
@@ -40,7 +40,7 @@ def test_columns_with_ghosts_cover_every_owned_pair():
     r_cut = 0.2
     grid = CellGrid.covering(np.full(3, -0.2), np.full(3, 1.2), r_cut)
     cols = grid.columns(x, n_owned)
-    visited = count_pairs(cols.table, cols.xs, cols.ys, cols.zs, r_cut)
+    visited = count_pairs(cols.table, cols.pos, r_cut)
     needed = _direct(x, r_cut, n_owned)
     ghost_pairs = _direct(x[n_owned:], r_cut, len(x) - n_owned)
     assert needed <= visited <= needed + ghost_pairs
@@ -59,10 +59,10 @@ def test_buffer_overflow_is_an_error():
     ncell = np.array([1, 1, 7])
     counts = np.array([0, 0, 200, BUF - 400, 200, 0, 0])
     start = np.concatenate([[0], np.cumsum(counts)])
-    table = (start, None, None, None, ncell, 2)
+    table = CellTable(start, None, None, None, ncell, 2)
     check_buffer(table)
     counts[5] = 1
-    table = (np.concatenate([[0], np.cumsum(counts)]), None, None, None, ncell, 2)
+    table = CellTable(np.concatenate([[0], np.cumsum(counts)]), None, None, None, ncell, 2)
     with pytest.raises(RuntimeError, match=f"holds {BUF + 1} particles, more than the pair buffer"):
         check_buffer(table)
 

@@ -16,6 +16,7 @@ from sphve.kernel import dw_quintic, w_quintic
 from sphve.lattice import splitmix_uniform
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
+from sphve.state import FLUID
 
 BOX = {"domain": {"size": [0.7, 0.8, 0.9], "dx": 0.1, "jitter": 0.3},
        "fluid": {"eta": 0.3, "beta": 0.6, "relaxation_time": 0.2, "c_s": 5.0}, "time": {"t_end": 1.0}}
@@ -26,7 +27,7 @@ CHANNEL = {"domain": {"size": [0.8, 0.8, 0.9], "dx": 0.1, "jitter": 0.3},
 
 
 def _brute(sim):
-    p, fl = sim.p, sim.scene.fluid
+    p, fl, coef = sim.p, sim.scene.fluid, sim.coef
     x, v, kind, body = p["x"], p["v"], p["kind"], p["body"]
     n = len(x)
     L = sim.decomp.length
@@ -40,34 +41,35 @@ def _brute(sim):
     for r in rij:
         rr = np.linalg.norm(r, axis=2)
         m = rr < sim.r_cut
-        d += np.where(m, w(np.where(m, rr, 0.0), sim.hinv, sim.w_norm), 0.0).sum(axis=1)
+        d += np.where(m, w(np.where(m, rr, 0.0), coef.hinv, coef.w_norm), 0.0).sum(axis=1)
     P = fl.c_s**2 * (sim.mass * d - fl.rho0)
     c = p.get("c")
     tau = None
     if c is not None:
         full = np.stack([c[:, [0, 1, 2]], c[:, [1, 3, 4]], c[:, [2, 4, 5]]], axis=1)
-        tau = sim.modulus * (full - np.eye(3))
+        tau = coef.modulus * (full - np.eye(3))
     acc = np.zeros((n, 3))
     kap = np.zeros((n, 3, 3))
     dwv = np.vectorize(dw_quintic, otypes=[float])
-    for i in np.flatnonzero(kind == 0):
+    for i in np.flatnonzero(kind == FLUID):
         for r in rij:
             rr = np.linalg.norm(r[i], axis=1)
             js = np.flatnonzero((rr < sim.r_cut) & (rr > 0))
             rr = rr[js]
             e = r[i, js] / rr[:, None]
-            g = dwv(rr, sim.hinv, sim.dw_norm)
-            wall = kind[js] != 0
+            g = dwv(rr, coef.hinv, coef.dw_norm)
+            wall = kind[js] != FLUID
             dj = np.where(wall, d[i], d[js])
             Pj = np.where(wall, P[i], P[js])
             vij = v[i] - v[js]
             if wall.any():  # Neumann copy + Morris artificial velocity (physics.md 3.1, 3.3)
                 b = body[js[wall]]
-                pt, nrm, vw = sim.wall_point[b], sim.wall_normal[b], sim.wall_vel[b]
+                walls = coef.walls
+                pt, nrm, vw = walls.point[b], walls.normal[b], walls.vel[b]
                 da = np.einsum("k,jk->j", x[i], nrm) - np.einsum("jk,jk->j", pt, nrm)
                 db = np.einsum("jk,jk->j", pt - x[js[wall]], nrm)
-                da_f = np.where(da > 0, np.maximum(da, sim.wall_floor), 1.0)  # d_B / max(d_A, floor)
-                beta = np.where(da <= 0, 1.0, 1.0 + np.clip(db / da_f, -sim.ratio_cap, sim.ratio_cap))
+                da_f = np.where(da > 0, np.maximum(da, walls.floor), 1.0)  # d_B / max(d_A, floor)
+                beta = np.where(da <= 0, 1.0, 1.0 + np.clip(db / da_f, -walls.cap, walls.cap))
                 vij[wall] = beta[:, None] * (v[i] - vw)
             f = (-(P[i] / d[i] ** 2 + Pj / dj**2) * g)[:, None] * e
             ev = np.einsum("jk,jk->j", e, vij)
@@ -87,8 +89,8 @@ def _brute(sim):
     cdot = None
     if c is not None:
         full = np.stack([c[:, [0, 1, 2]], c[:, [1, 3, 4]], c[:, [2, 4, 5]]], axis=1)
-        rate = kap @ full + full @ np.transpose(kap, (0, 2, 1)) + (np.eye(3) - full) * sim.inv_lam
-        rate[kind != 0] = 0
+        rate = kap @ full + full @ np.transpose(kap, (0, 2, 1)) + (np.eye(3) - full) * coef.inv_lam
+        rate[kind != FLUID] = 0
         cdot = rate[:, [0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]]
     return d, acc, cdot
 
@@ -105,13 +107,13 @@ MORRIS = {**CHANNEL, "fluid": {**CHANNEL["fluid"], "viscous_form": "morris"},
 def test_kernels_match_direct_sum(scene):
     sim = Simulation(load_scene(scene), MPI.COMM_SELF)
     gid = sim.p["gid"]
-    fluid = sim.p["kind"] == 0
+    fluid = sim.p["kind"] == FLUID
     sim.p["v"][fluid] = 0.5 * np.stack([splitmix_uniform(3 * gid + k, 3) for k in range(3)], axis=1)[fluid]
     sim.p["c"][:] += 0.1 * np.stack([splitmix_uniform(6 * gid + k, 4) for k in range(6)], axis=1)
     sim.p["c"][~fluid] = [1, 0, 0, 1, 0, 1]
     sim.evaluate_rates()  # migrates and reorders the arrays; compare afterwards in the new order
     d, acc, cdot = _brute(sim)
-    m = sim.p["kind"] == 0
+    m = sim.p["kind"] == FLUID
     assert np.max(np.abs(sim.p["d"][m] - d[m])) <= 1e-12 * np.max(d)
     assert np.max(np.abs(sim.p["a"] - acc)) <= 1e-9 * np.max(np.abs(acc))
     assert np.max(np.abs(sim.p["cdot"] - cdot)) <= 1e-9 * np.max(np.abs(cdot))

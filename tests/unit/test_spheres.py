@@ -6,9 +6,11 @@ from mpi4py import MPI
 
 from sphve import lattice
 from sphve.bodies.spheres import SphereSet
+from sphve.model import SphereTable
 from sphve.physics.noslip import sphere_relative_velocity
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
+from sphve.state import FLUID, SPHERE
 
 BOX = {"domain": {"size": [4.0, 4.0, 4.0], "dx": 0.25}, "fluid": {"eta": 1.0, "c_s": 10.0},
        "time": {"t_end": 1.0}}
@@ -23,14 +25,14 @@ def test_fluid_inside_removed_and_shells_added():
     """No fluid particle within a of the centre; boundary shells of the expected count replace them."""
     sc = _scene({"centre": [2.0, 2.0, 2.0], "radius": 1.25})
     p = lattice.build_particles(sc, np.zeros(3), np.full(3, 4.0))
-    fluid = p["kind"] == lattice.FLUID
+    fluid = p["kind"] == FLUID
     r = np.linalg.norm(p["x"][fluid] - 2.0, axis=1)
     assert r.min() > 1.25
     n_sites = 16**3
     inside = n_sites - fluid.sum()
     sites = (np.indices((16,) * 3).reshape(3, -1).T + 0.5) * 0.25
     assert inside == np.sum(np.linalg.norm(sites - 2.0, axis=1) <= 1.25)
-    sph = p["kind"] == lattice.SPHERE
+    sph = p["kind"] == SPHERE
     assert sph.sum() > 0 and np.all(p["body"][sph] == 0)
     s = SphereSet(sc, np.zeros(3), np.full(3, 4.0), lattice.n_lattice_sites(sc))
     assert np.allclose(p["x"][sph] - 2.0, s.offsets_of(p["gid"][sph]))
@@ -53,7 +55,8 @@ def test_all_shells_keeps_deep_shells():
     a = 1.5  # 6 dx: shells at 5.5 ... 0.5 dx; r_cut = 4 dx keeps 5.5, 4.5, 3.5, 2.5
     few = _scene({"centre": [2.0, 2.0, 2.0], "radius": a})
     every = _scene({"centre": [2.0, 2.0, 2.0], "radius": a, "all_shells": True})
-    n = [(lattice.build_particles(s, np.zeros(3), np.full(3, 4.0))["kind"] == 2).sum() for s in (few, every)]
+    n = [(lattice.build_particles(s, np.zeros(3), np.full(3, 4.0))["kind"] == SPHERE).sum()
+         for s in (few, every)]
     assert n[0] < n[1]
     # a filled sphere holds about its volume in dx^3 (the paper's counts): 4/3 pi 6^3 = 905
     assert n[1] == pytest.approx(4 / 3 * np.pi * 6**3, rel=0.02)
@@ -108,9 +111,10 @@ def test_local_force_torque_uses_minimum_image():
 def _rel_both(form, xa, xb, va, V, W, cap=0.5, floor=0.0):
     """(v_A - v_B, rotation-free pair velocity) of the sphere no-slip rule, sphere of radius 1 at 0."""
     f = np.asarray
-    out = np.array(sphere_relative_velocity(f(xa, float), f(xb, float), f(va, float),
-                                            np.zeros(3), 1.0, f(V, float), f(W, float), cap, floor,
-                                            form == "surface-point", np.full(3, 10.0), np.ones(3, np.bool_)))
+    sph = SphereTable(np.zeros((1, 3)), np.ones(1), f([V], float), f([W], float), np.array([cap], float),
+                      np.array([floor], float), np.array([form == "surface-point"]), np.full(3, 10.0),
+                      np.ones(3, np.bool_))
+    out = np.array(sphere_relative_velocity(f(xa, float), f(xb, float), f(va, float), sph, 0))
     return out[:3], out[3:]
 
 

@@ -45,4 +45,4 @@ def test_initial_acceleration_tightens_automatic_dt():
     sim.initialise()
     assert sim.timestep.binding == "acceleration"
     assert sim.dt < before
-    assert sim.dt <= 0.25 * (sim.h / sim.max_accel) ** 0.5 * (1 + 1e-12)
+    assert sim.dt <= 0.25 * (sim.coef.h / sim.max_accel) ** 0.5 * (1 + 1e-12)

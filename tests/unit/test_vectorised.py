@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from numba import njit
 
+from sphve.model import KernelCoef, PairCoef
 from sphve.neighbours import CellGrid
 from sphve.physics import density, rates
 
@@ -34,7 +35,7 @@ def _packed_sqrt(dispatcher):
 def test_density_loop_is_vectorised():
     cols = _table()
     f = njit(fastmath=True, parallel=True)(density.number_density.py_func)  # as in density.py
-    f(cols.xs, cols.ys, cols.zs, cols.table, 0.25, 12.0, 1.0, np.zeros((1, len(cols.xs))))
+    f(cols.pos, cols.table, KernelCoef(0.25, 12.0, 1.0), np.zeros((1, len(cols.xs))))
     assert _packed_sqrt(f) > 0
 
 
@@ -45,6 +46,7 @@ def test_force_loop_is_vectorised(polymer):
     one = np.ones(n)
     S = np.zeros((6, n)) if polymer else None
     f = njit(fastmath=True, parallel=True)(rates.fluid_pairs.py_func)  # as in rates.py
-    f(cols.table, cols.xs, cols.ys, cols.zs, one, one, one, one, one, one, S, 0.25, 12.0, -1.0, 0.1, None,
-      np.zeros((1, 12 if polymer else 3, n)))
+    inp = rates.FluidInputs(one, one, one, one, one, one)
+    coef = PairCoef(0.25, 12.0, -1.0, 0.1, 0.02, True, True)
+    f(cols.table, cols.pos, inp, S, coef, None, np.zeros((1, 12 if polymer else 3, n)))
     assert _packed_sqrt(f) > 0

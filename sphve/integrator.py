@@ -1,0 +1,72 @@
+"""The modified velocity Verlet of Groot & Warren with lambda = 1/2 (physics.md 7.1), for fluid and bodies.
+
+One step of every registered group (the fluid particles, the rigid spheres):
+  kick(dt/2); split operators (e.g. lubrication, issue 13); drift(dt); [rates at the new positions with
+  the predicted velocities]; kick(dt/2); settle.
+For the fluid: v~ = v + dt/2 a, c~ = c + dt/2 cdot, r += dt v~, rates at (r, v~, c~), v = v~ + dt/2 a,
+c = c~ + dt/2 cdot. The bodies take the same split and place their boundary particles after the drift.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, parallel=True)
+def advance(y, h, rate):
+    """y += h * rate, row by row in parallel (half kicks of v and c, the drift of x); no temporaries."""
+    for i in prange(y.shape[0]):
+        for m in range(y.shape[1]):
+            y[i, m] += h * rate[i, m]
+
+
+class FluidGroup:
+    """The SPH particles' share of the step: half kicks of v (and c), the drift of x."""
+
+    def __init__(self, polymer):
+        self.polymer = polymer
+
+    def kick(self, sim, h):
+        p = sim.p
+        advance(p["v"], h, p["a"])
+        if self.polymer:
+            advance(p["c"], h, p["cdot"])
+
+    def drift(self, sim, dt):
+        advance(sim.p["x"], dt, sim.p["v"])
+
+    def settle(self, sim):
+        """Nothing depends on the fluid's new velocities."""
+
+    def refresh(self, sim):
+        """Nothing to find again after a migration."""
+
+    def max_acceleration(self, sim):
+        """Largest |a| of this rank's particles (the acceleration limit of dt; reduced by the caller)."""
+        a = sim.p["a"]
+        return float(np.sqrt(np.einsum("ij,ij->i", a, a).max())) if len(a) else 0.0
+
+
+class VelocityVerlet:
+    """Steps a simulation's groups (objects with kick, drift and settle) and its split operators."""
+
+    def __init__(self, groups, splits=()):
+        self.groups = list(groups)
+        self.splits = list(splits)
+
+    def step(self, sim, dt):
+        """One step of size dt; ``sim.evaluate_rates`` computes the rates at the predicted state."""
+        with sim.timers("integrate"):
+            for g in self.groups:
+                g.kick(sim, 0.5 * dt)
+        for op in self.splits:
+            op.split(sim, dt)
+        with sim.timers("integrate"):
+            for g in self.groups:
+                g.drift(sim, dt)
+        sim.advance_clock(dt)
+        sim.evaluate_rates()
+        with sim.timers("integrate"):
+            for g in self.groups:
+                g.kick(sim, 0.5 * dt)
+            for g in self.groups:
+                g.settle(sim)

@@ -1,0 +1,102 @@
+"""The coefficients a scene's discretisation derives once (kernel, EOS, viscosities, no-slip tables), and
+the named tuples the numba kernels take them in.
+
+Everything here is fixed for a run, so it lives in one frozen object (:class:`Coefficients`) that the
+terms of the step read; the per-step sphere state is packed by :meth:`SphereSet.table` into a
+:data:`SphereTable` of the same style.
+"""
+
+from collections import namedtuple
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kernel import kernel_constants
+
+DIM = 3.0  # D in the (D+2) factor of the Hu-Adams viscous term (Eq. 1)
+
+#: Scalars of the summation density (Eq. 2): cut-off, 1/h, W normalisation.
+KernelCoef = namedtuple("KernelCoef", "r_cut hinv w_norm")
+#: Scalars of the pair forces (Eq. 1, 5): cut-off, 1/h, W' normalisation, (D+2) eta_s of the Hu-Adams term,
+#: eta_s of Morris's form; and for the fluid-boundary pairs, whether they take Morris's form and whether
+#: the velocity gradient takes the full v_A - v_B (fluid.boundary_viscous_form, fluid.boundary_gradient).
+PairCoef = namedtuple("PairCoef", "r_cut hinv dw_norm visc eta_s boundary_morris grad_full")
+#: The two planar walls (rows: low, high): a point of each plane, the unit normal into the fluid, the wall
+#: velocity, and the no-slip cap and floor (length) of the artificial velocity (physics.md 3.1).
+WallTable = namedtuple("WallTable", "point normal vel cap floor")
+#: The spheres (rows: sphere index): centre, radius, velocity, angular velocity, cap, floor (length),
+#: surface-point form flag, and the box length and periodic flags for minimum images (physics.md 3.2).
+SphereTable = namedtuple("SphereTable", "centre radius vel omega cap floor surface_point box_length periodic")
+
+
+def wall_table(scene):
+    """The scene's :data:`WallTable`, or None without walls."""
+    w = scene.walls
+    if w is None:
+        return None
+    ax = "xyz".index(w.normal)
+    point = np.zeros((2, 3))
+    point[1, ax] = scene.domain.size[ax]
+    normal = np.zeros((2, 3))
+    normal[0, ax] = 1.0
+    normal[1, ax] = -1.0
+    vel = np.array([w.velocity_low, w.velocity_high], dtype=np.float64)
+    return WallTable(point, normal, vel, float(w.ratio_cap), float(w.d_floor * scene.domain.dx))
+
+
+def max_surface_speed(scene):
+    """The fastest solid surface of the scene at the start (walls, prescribed or initial sphere motion),
+    for the sound-speed limit of dt."""
+    speed = 0.0
+    if scene.walls is not None:
+        speed = float(np.abs(np.array([scene.walls.velocity_low, scene.walls.velocity_high])).max())
+    for sp in scene.spheres:
+        speed = max(speed, float(np.linalg.norm(sp.velocity) + np.linalg.norm(sp.omega) * sp.radius))
+    return speed
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """The constants of one run's discretisation, derived from its scene (see the module docstring)."""
+
+    dx: float
+    r_cut: float  # length units
+    h: float
+    mass: float  # particle mass rho dx^3
+    c_s2: float
+    rho0: float
+    polymer: bool
+    modulus: float  # eta_p / lambda (0 without a polymer)
+    inv_lam: float  # 1 / lambda (0 without a polymer)
+    body_force: np.ndarray
+    fluid_morris: bool  # Morris's viscous form in the fluid-fluid pairs (fluid.viscous_form)
+    kernel: KernelCoef
+    pair: PairCoef
+    walls: WallTable | None
+    surface_speed: float
+
+    @classmethod
+    def from_scene(cls, scene):
+        dom, fl = scene.domain, scene.fluid
+        r_cut = dom.r_cut * dom.dx
+        h, hinv, w_norm, dw_norm = kernel_constants(r_cut)
+        pair = PairCoef(r_cut, hinv, dw_norm, (DIM + 2.0) * fl.eta_s, fl.eta_s,
+                        fl.boundary_viscous_form == "morris", fl.boundary_gradient == "full")
+        return cls(dx=dom.dx, r_cut=r_cut, h=h, mass=fl.rho * dom.dx**3, c_s2=fl.c_s**2, rho0=fl.rho0,
+                   polymer=fl.polymer, modulus=fl.eta_p / fl.relaxation_time if fl.polymer else 0.0,
+                   inv_lam=1.0 / fl.relaxation_time if fl.polymer else 0.0,
+                   body_force=np.asarray(fl.body_force, dtype=np.float64),
+                   fluid_morris=fl.viscous_form == "morris", kernel=KernelCoef(r_cut, hinv, w_norm),
+                   pair=pair, walls=wall_table(scene), surface_speed=max_surface_speed(scene))
+
+    @property
+    def hinv(self):
+        return self.kernel.hinv
+
+    @property
+    def w_norm(self):
+        return self.kernel.w_norm
+
+    @property
+    def dw_norm(self):
+        return self.pair.dw_norm
