@@ -188,8 +188,9 @@ def fluid_pairs(table, pos, inp, S, coef, mvisc, acc):
 def sorted_inputs(perm, v, fac, taud2, out, S):
     """Gather the inputs of `fluid_pairs` into sorted order from the per-row v and `Factors`: ``out``
     (6, n) gets the rows of `FluidInputs` (u, v, w, P/d^2, 1/d^2, 1/d), S = tau/d^2 as six rows from taud2
-    (with a polymer). Outputs are plain array arguments: numba loses writes made inside a prange through
-    arrays held in a tuple of four or more fields (numba 0.68; tests/unit/test_kernels_fill_outputs.py)."""
+    (with a polymer). Outputs are plain array arguments in every kernel: numba can lose writes made inside a
+    prange through arrays held in a named tuple (numba issues 5872, 7135; seen here with 4+ fields;
+    tests/unit/test_rates_bruteforce.py catches it)."""
     pd2, inv_d = fac.pd2, fac.inv_d
     for k in prange(perm.shape[0]):
         i = perm[k]
