@@ -5,6 +5,8 @@ import json
 import os
 import sys
 
+from . import logs
+
 
 def _comm():
     from mpi4py import MPI
@@ -14,8 +16,7 @@ def _comm():
 
 def _fail(comm, msg, code=2):
     """Report a user error on rank 0 as one line and exit with `code` on every rank."""
-    if comm.Get_rank() == 0:
-        print(f"sphve: error: {msg}", file=sys.stderr, flush=True)
+    logs.configure(comm).error(f"sphve: error: {msg}")
     sys.exit(code)
 
 
@@ -36,11 +37,10 @@ def cmd_scenes(args, comm):
     """List the built-in scenes, one line each."""
     from .scene import builtin_scenes
 
-    if comm.Get_rank() == 0:
-        scenes = builtin_scenes()
-        width = max(len(n) for n in scenes)
-        for name, desc in sorted(scenes.items()):
-            print(f"{name:<{width}}  {desc}")
+    scenes = builtin_scenes()
+    width = max(len(n) for n in scenes)
+    for name, desc in sorted(scenes.items()):
+        logs.get().info(f"{name:<{width}}  {desc}")
     return 0
 
 
@@ -54,15 +54,15 @@ def cmd_info(args, comm):
 
     from . import __version__
 
-    if comm.Get_rank() == 0:
-        lib = MPI.Get_library_version().replace("\x00", "").splitlines()[0]
-        print(f"sphve {__version__}")
-        print(f"python {sys.version.split()[0]}, numpy {numpy.__version__}, numba {numba.__version__}, "
-              f"mpi4py {mpi4py.__version__}, h5py {h5py.__version__} (HDF5 {h5py.version.hdf5_version})")
-        print(f"MPI: {lib}; vendor {MPI.get_vendor()}; size {comm.Get_size()}")
-        print(f"h5py MPI (parallel HDF5): {bool(h5py.get_config().mpi)}")
-        print(f"numba threads: {numba.get_num_threads()} (layer {numba.config.THREADING_LAYER}, "
-              f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', 'unset')})")
+    lib = MPI.Get_library_version().replace("\x00", "").splitlines()[0]
+    log = logs.get()
+    log.info(f"sphve {__version__}")
+    log.info(f"python {sys.version.split()[0]}, numpy {numpy.__version__}, numba {numba.__version__}, "
+             f"mpi4py {mpi4py.__version__}, h5py {h5py.__version__} (HDF5 {h5py.version.hdf5_version})")
+    log.info(f"MPI: {lib}; vendor {MPI.get_vendor()}; size {comm.Get_size()}")
+    log.info(f"h5py MPI (parallel HDF5): {bool(h5py.get_config().mpi)}")
+    log.info(f"numba threads: {numba.get_num_threads()} (layer {numba.config.THREADING_LAYER}, "
+             f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', 'unset')})")
     return 0
 
 
@@ -78,15 +78,14 @@ def cmd_validate(args, comm):
     for name in names:
         res = run_case(name, comm, quick=args.quick, overrides=args.set or ())
         ok &= bool(res["passed"])
-        if comm.Get_rank() == 0:
-            if args.json:
-                print(json.dumps(res), flush=True)
-            else:
-                print(f"{res['case']}: {res['quantity']} error {res['error']:.3%} (tolerance "
-                      f"{res['tolerance']:.1%}) -> {'PASS' if res['passed'] else 'FAIL'}  "
-                      f"[{res['n_particles']} particles, {res['ranks']} ranks, {res['steps']} steps, "
-                      f"{res['wall_s']:.1f} s]" + (f" with {' '.join(args.set)}" if args.set else ""),
-                      flush=True)
+        if args.json:
+            logs.get().info(json.dumps(res))
+        else:
+            tol = "report only" if res["tolerance"] is None else f"tolerance {res['tolerance']:.1%}"
+            logs.get().info(f"{res['case']}: {res['quantity']} error {res['error']:.3%} ({tol}) -> "
+                            f"{'PASS' if res['passed'] else 'FAIL'}  [{res['n_particles']} particles, "
+                            f"{res['ranks']} ranks, {res['steps']} steps, {res['wall_s']:.1f} s]"
+                            + (f" with {' '.join(args.set)}" if args.set else ""))
     return 0 if ok else 1
 
 
@@ -94,9 +93,9 @@ def cmd_profile(args, comm):
     """Plot the channel velocity profile of an output file against the analytic solution."""
     from .post import profile_plot
 
-    if comm.Get_rank() == 0:
+    if comm.Get_rank() == 0:  # a serial post-processing step: rank 0 reads and plots
         worst = profile_plot(args.file, args.png)
-        print(f"wrote {args.png}; max |u - u_exact| over the plotted snapshots = {worst:.4g}")
+        logs.get().info(f"wrote {args.png}; max |u - u_exact| over the plotted snapshots = {worst:.4g}")
     return 0
 
 
@@ -187,6 +186,7 @@ def main(argv=None):
     """Entry point of the `sphve` script."""
     args = build_parser().parse_args(argv)
     comm = _comm()
+    logs.configure(comm)
     from decomposition import DecompositionError
 
     from .scene import SceneError

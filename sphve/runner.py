@@ -1,13 +1,19 @@
-"""`sphve run`: step a scene to its end time, log progress on rank 0 and write the H5MD trajectory."""
+"""`sphve run`: step a scene to its end time; output and logging are actions on triggers.
+
+The runner holds a list of actions (the H5MD snapshot writer, the progress line, the acceleration watch);
+each has a trigger (`triggers.Every`) and is called when it is due, after every step. New writers and
+checkpoints are new actions in that list (`default_actions`).
+"""
 
 import math
 import os
 import time
 
-from . import lattice
+from . import lattice, logs
 from .io.h5md import H5MDWriter, parallel_hdf5_available
 from .scene import scene_to_dict
 from .simulation import Simulation
+from .triggers import Every
 
 
 def resolved_model(scene):
@@ -57,12 +63,6 @@ def model_warning(scene):
             "momentum (docs/validation.md)")
 
 
-def rank0_print(comm, *args):
-    """Print on rank 0 only (the only output sphve makes outside the decomposition layer)."""
-    if comm.Get_rank() == 0:
-        print(*args, flush=True)
-
-
 def snapshot_fields(sim):
     """The per-particle arrays the writer stores, for this rank's owned particles."""
     p = sim.p
@@ -82,8 +82,85 @@ def sphere_observables(sim):
             "force": s.force, "torque": s.torque}
 
 
+class Snapshots:
+    """Write H5MD frames on a trigger (default: every output.every of simulated time) and at the end."""
+
+    def __init__(self, path, sim, trigger):
+        scene = sim.scene
+        lo, hi = lattice.global_box(scene)
+        self.path, self.trigger, self.last_step = path, trigger, None
+        self.writer = H5MDWriter(path, sim.decomp, sim.n_total(), lo, hi, scene.periodic,
+                                 scene_to_dict(scene), sim.polymer, n_spheres=len(scene.spheres),
+                                 model=resolved_model(scene))
+
+    def __call__(self, sim):
+        self.writer.write(sim.step_count, sim.t, snapshot_fields(sim), sphere_observables(sim))
+        self.last_step = sim.step_count
+
+    def finish(self, sim):
+        if self.last_step != sim.step_count:  # the final state, on schedule or not
+            self(sim)
+
+    def close(self):
+        self.writer.close()
+
+
+class Progress:
+    """A progress line every N steps (output.log_every) and at the last step."""
+
+    def __init__(self, nsteps, trigger):
+        self.nsteps, self.trigger, self.t0, self.last_step = nsteps, trigger, time.perf_counter(), 0
+
+    def __call__(self, sim):
+        if sim.step_count == 0:
+            return
+        wall = time.perf_counter() - self.t0
+        eta = wall / sim.step_count * (self.nsteps - sim.step_count)
+        logs.get().info(f"step {sim.step_count:7d}/{self.nsteps}  t={sim.t:.5g}  dt={sim.dt:.3e}  "
+                        f"wall={wall:8.1f}s  eta={eta:8.1f}s")
+        self.last_step = sim.step_count
+
+    def finish(self, sim):
+        if self.last_step != sim.step_count:
+            self(sim)
+
+    def close(self):
+        pass
+
+
+class AccelerationWatch:
+    """Warn (once) when a step's accelerations would need a smaller dt than the run's."""
+
+    def __init__(self):
+        self.trigger = Every(steps=1, at_start=False)
+        self.warned = False
+
+    def __call__(self, sim):
+        if not self.warned and sim.acceleration_limit() < sim.dt:
+            self.warned = True
+            logs.get().warning(f"warning: step {sim.step_count}: max |a| = {sim.max_accel:.4g} sets an "
+                               f"acceleration limit {sim.acceleration_limit():.4e} below dt = {sim.dt:.4e} "
+                               "(reported once)")
+
+    def finish(self, sim):
+        pass
+
+    def close(self):
+        pass
+
+
+def default_actions(sim, path, nsteps, log=True):
+    """The actions of a plain `sphve run`: snapshots, and with ``log`` the progress line and the watch."""
+    out = sim.scene.output
+    actions = [Snapshots(path, sim, Every(time=out.every))]
+    if log:
+        actions += [Progress(nsteps, Every(steps=out.log_every, at_start=False)), AccelerationWatch()]
+    return actions
+
+
 def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
     """Run `scene` on `comm` and write `<out_dir>/<output.file>`; returns (simulation, path)."""
+    log_ = logs.configure(comm)
     sim = Simulation(scene, comm)
     sim.initialise()
     t_end = scene.time.t_end if t_end is None else t_end
@@ -94,47 +171,42 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
     n_total = sim.n_total()
     if log:
         d = sim.decomp
-        rank0_print(comm, f"sphve {scene.name}: {model_line(scene)}; {n_total} particles on {d.size} "
-                    "rank(s), "
-                    f"dims {d.dims}, polymer={'yes' if sim.polymer else 'no'}, "
-                    f"walls={'yes' if scene.walls else 'no'}, spheres={len(scene.spheres)}, "
-                    f"parallel HDF5={'yes' if parallel_hdf5_available() else 'no'}")
-        rank0_print(comm, sim.timestep.describe())
+        log_.info(f"sphve {scene.name}: {model_line(scene)}; {n_total} particles on {d.size} rank(s), "
+                  f"dims {d.dims}, polymer={'yes' if sim.polymer else 'no'}, "
+                  f"walls={'yes' if scene.walls else 'no'}, spheres={len(scene.spheres)}, "
+                  f"parallel HDF5={'yes' if parallel_hdf5_available() else 'no'}")
+        log_.info(sim.timestep.describe())
         note = model_warning(scene)
         if note:
-            rank0_print(comm, note)
+            log_.warning(note)
     if sim.decomp.rank == 0:
         os.makedirs(out_dir, exist_ok=True)
     sim.decomp.barrier()
     path = os.path.join(out_dir, scene.output.file)
-    lo, hi = lattice.global_box(scene)
-    writer = H5MDWriter(path, sim.decomp, n_total, lo, hi, scene.periodic, scene_to_dict(scene), sim.polymer,
-                        n_spheres=len(scene.spheres), model=resolved_model(scene))
-    every = scene.output.every
-    next_out = 0.0
-    t0 = time.perf_counter()
-    warned = False
+    actions = default_actions(sim, path, nsteps, log)
     try:
-        for k in range(nsteps + 1):
-            if sim.t >= next_out - 1e-9 * sim.dt or k == nsteps:
-                writer.write(sim.step_count, sim.t, snapshot_fields(sim), sphere_observables(sim))
-                while next_out <= sim.t + 1e-9 * sim.dt:
-                    next_out += every
-            if k == nsteps:
-                break
-            sim.step()
-            if not warned and sim.acceleration_limit() < sim.dt:
-                warned = True
-                rank0_print(comm, f"warning: step {sim.step_count}: max |a| = {sim.max_accel:.4g} sets an "
-                            f"acceleration limit {sim.acceleration_limit():.4e} below dt = {sim.dt:.4e} "
-                            "(reported once)")
-            if log and (sim.step_count % scene.output.log_every == 0 or sim.step_count == nsteps):
-                wall = time.perf_counter() - t0
-                eta = wall / sim.step_count * (nsteps - sim.step_count)
-                rank0_print(comm, f"step {sim.step_count:7d}/{nsteps}  t={sim.t:.5g}  dt={sim.dt:.3e}  "
-                            f"wall={wall:8.1f}s  eta={eta:8.1f}s")
+        run_actions(sim, actions, nsteps)
     finally:
-        writer.close()
+        for a in actions:
+            a.close()
     if log:
-        rank0_print(comm, f"wrote {path} ({writer.frames} snapshots)")
+        log_.info(f"wrote {path} ({actions[0].writer.frames} snapshots)")
     return sim, path
+
+
+def run_actions(sim, actions, nsteps):
+    """Step to ``nsteps``, calling every action whose trigger is due (at the start and after each step),
+    then let each finish (e.g. the final snapshot)."""
+
+    def due():
+        for a in actions:
+            if a.trigger.due(sim):
+                a(sim)
+                a.trigger.fired(sim)
+
+    due()
+    while sim.step_count < nsteps:
+        sim.step()
+        due()
+    for a in actions:
+        a.finish(sim)
