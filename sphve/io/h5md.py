@@ -65,6 +65,8 @@ class H5MDWriter:
         cr = h.create_group("creator")
         cr.attrs["name"] = "sphve"
         cr.attrs["version"] = __version__
+        # how the rows were written: the HDF5 driver of this file and the rank count (provenance)
+        cr.attrs["io"] = f"{f.driver}, {self.decomp.size} rank(s)"
         part = f.create_group("particles/all")
         box = part.create_group("box")
         box.attrs["dimension"] = 3

@@ -6,6 +6,7 @@ from mpi4py import MPI
 
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
+from sphve.state import FLUID
 
 COUETTE = {"domain": {"size": [0.5, 0.5, 1.0], "dx": 1 / 12, "jitter": 0.1},
            "fluid": {"eta": 1.0, "beta": 0.7, "relaxation_time": 0.2, "c_s": 10.0},
@@ -33,13 +34,15 @@ def _rel(a, b):
 def test_one_vs_n_ranks_100_steps(name, scene, gather):
     sc = load_scene(scene)
     world = MPI.COMM_WORLD
-    par = gather(_run(sc, world, 100), ["x", "v", "c"])
-    ser = gather(_run(sc, MPI.COMM_SELF, 100), ["x", "v", "c"])
+    par = gather(_run(sc, world, 100), ["x", "v", "c", "kind"])
+    ser = gather(_run(sc, MPI.COMM_SELF, 100), ["x", "v", "c", "kind"])
     assert np.array_equal(par["gid"], ser["gid"])
     errs = {k: _rel(par[k], ser[k]) for k in ("x", "v", "c")}
     if world.rank == 0:
         print(f"\n{name}: 1 vs {world.size} ranks after 100 steps, max relative differences {errs}")
     assert max(errs.values()) <= 1e-10, errs
-    # The run must have done something: the walls dragged the fluid / the body force accelerated it.
-    fluid = par["v"][:, 0][np.abs(par["v"][:, 0]) > 0]
-    assert fluid.size > 0
+    # The run must have done something to the fluid (the wall particles move at -+1 anyway): the walls
+    # dragged it / the body force accelerated it, and its conformation left c = I.
+    fluid = par["kind"] == FLUID
+    assert np.abs(par["v"][fluid, 0]).max() > 0.05
+    assert np.abs(par["c"][fluid] - [1, 0, 0, 1, 0, 1]).max() > 1e-4

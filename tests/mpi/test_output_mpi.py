@@ -1,10 +1,11 @@
 """An N-rank run writes the same H5MD content as a 1-rank run (rows matched by the id element)."""
 
+import h5py
 import numpy as np
 import pytest
 from mpi4py import MPI
 
-from sphve.io.h5md import read_frame
+from sphve.io.h5md import parallel_hdf5_available, read_frame
 from sphve.runner import run_scene
 from sphve.scene import load_scene
 
@@ -24,6 +25,11 @@ def test_parallel_output_matches_serial(tmp_path_factory):
         run_scene(sc, MPI.COMM_SELF, out_dir=base + "/ser", log=False)
         a = read_frame(base + "/par/sphve.h5", -1)
         b = read_frame(base + "/ser/sphve.h5", -1)
+        with h5py.File(base + "/par/sphve.h5", "r") as f:
+            io = f["h5md/creator"].attrs["io"]
+        # with parallel h5py every rank wrote its rows through the mpio driver (not a gather to rank 0)
+        driver = "mpio" if parallel_hdf5_available() else "sec2"
+        assert io == f"{driver}, {world.size} rank(s)", io
         assert a["step"] == b["step"] == 10
         assert np.array_equal(a["id"], b["id"]) and np.array_equal(a["species"], b["species"])
         for k in ("position", "velocity"):

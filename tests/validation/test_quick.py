@@ -40,16 +40,16 @@ def test_quick_sphere_rotation_passes():
     assert abs(res["omega_ratio"] - 1) <= 0.03 and res["lateral_force"] <= 0.01
 
 
-def test_quick_periodic_array_drag_force_balance():
-    """Fixed sphere in a periodic cube driven by a body force (phi = 0.125, a/dx = 5): at steady state the
-    SPH force on the sphere (Eq. 7, summed over its boundary particles) balances the body force on all
-    the fluid, within 1% (momentum balance: the reference is exact). K itself is reported, not asserted
-    here: it misses Zick & Homsy by ~30% with the Morris cap (docs/validation.md); the full case fails."""
+def test_quick_periodic_array_drag():
+    """Fixed sphere in a periodic cube driven by a body force (phi = 0.125, a/dx = 5, 0.3 L^2/nu): at steady
+    state the SPH force on the sphere (Eq. 7) balances the body force on all the fluid within 1% (momentum
+    balance: exact), and K is within the a/dx ~ 5 tolerance of the full case, 4% of Zick & Homsy (1982)
+    (physics.md 8.4; measured -3.0% here, -2.7% after the full case's longer run)."""
     res = run_case("periodic-array-drag", MPI.COMM_SELF, quick=True)
     print(res)
     run = res["runs"][0]
     assert abs(run["force_balance"] - 1) <= 0.01, run
-    assert run["K_drift_last_20pct"] <= 0.005 and 1.0 < run["K"] < run["K_ref"] * 1.03
+    assert run["K_drift_last_20pct"] <= 0.005 and abs(run["K"] / run["K_ref"] - 1) <= 0.04, run
 
 
 def test_quick_sphere_settling_conserves_momentum():
@@ -61,11 +61,13 @@ def test_quick_sphere_settling_conserves_momentum():
     assert res["v_rel"] > 0 and res["v_drift_last_20pct"] <= 0.01
 
 
-def test_quick_couette_steady_without_slip_under_the_morris_preset():
-    """model = "morris" (uncapped artificial velocity): steady Couette at L/dx = 20 has the imposed shear
-    rate 2V/L in its core to 0.2% (measured 1.99946 of 2; the paper's cap slips by ~0.2 dx and gives 1.945
-    here, docs/validation.md), and the conformation meets the homogeneous-shear solution (physics.md 8.3)."""
-    res = run_case("couette-steady", MPI.COMM_SELF, quick=True, overrides=["model=morris"])
+@pytest.mark.parametrize("model", ["sphve", "morris"])
+def test_quick_couette_steady_without_slip(model):
+    """The uncapped artificial velocity (the default model and "morris"): steady Couette at L/dx = 20 has
+    the imposed shear rate 2V/L in its core to 0.2%, the full case's bar (measured 2.0039 and 1.99946 of 2;
+    the paper's cap slips by ~0.2 dx and gives 1.945 here, docs/validation.md), and the conformation meets
+    the homogeneous-shear solution (physics.md 8.3)."""
+    res = run_case("couette-steady", MPI.COMM_SELF, quick=True, overrides=[f"model={model}"])
     print(res)
     assert res["passed"], res
     assert abs(res["parameters"]["core_shear_rate"] / res["parameters"]["gamma_dot"] - 1) <= 2e-3, res
