@@ -1,6 +1,8 @@
-"""Physics-free parallel layer: Cartesian domain decomposition, ghost halos and particle migration.
+"""sphve's parallel layer, physics-free: Cartesian domain decomposition, ghost halos and particle migration.
 
-Everything works on plain numpy arrays and an explicit communicator, so the physics reads like serial code.
+A top-level package of the sphve distribution (installed with it), kept apart from `sphve` so that it knows
+nothing about SPH, in the spirit of PPM/OpenFPM: everything works on plain numpy arrays and an explicit
+communicator, so the physics reads like serial code and never calls MPI itself.
 """
 
 from .domain import Decomposition, DecompositionError

@@ -54,9 +54,8 @@ def _exchange(comm, rank, size, dest, values):
     send_counts = np.bincount(dest[leave], minlength=size).astype(np.int64)
     recv_counts = np.empty(size, dtype=np.int64)
     comm.Alltoall(send_counts, recv_counts)
-    if leave.shape[0] == 0 and not recv_counts.any():
-        return [a.copy() for a in values]  # nothing moves: skip packing (still new arrays, as documented)
-
+    # Every rank calls the Alltoallv, also one that neither sends nor receives: skipping it there (a local
+    # "nothing moves" shortcut) deadlocks as soon as two other ranks do exchange rows (3+ ranks).
     rb = sum(row_bytes(a) for a in values)
     send = pack_rows(values, leave, rb)
     recv = np.empty((int(recv_counts.sum()), rb), dtype=np.uint8)

@@ -8,8 +8,10 @@ cd "$(dirname "$0")/.."
 VENV="${VENV:-$PWD/.venv}"
 PYTHON="${PYTHON:-python3}"
 H5PY_VERSION="${H5PY_VERSION:-3.16.0}"
-PINS=(numpy==2.4.6 numba==0.68.1 llvmlite==0.50.0 mpi4py==4.1.2 pytest==9.2.0 pytest-mpi==0.6
-      Cython==3.3.2 pkgconfig==1.6.0 setuptools==84.2.1 packaging==26.4 matplotlib ruff)
+PINS=(numpy==2.4.6 numba==0.68.1 llvmlite==0.50.0 mpi4py==4.1.2 Cython==3.3.2 pkgconfig==1.6.0
+      setuptools==84.2.1 packaging==26.4)
+# the optional extras of pyproject.toml, [test] and [plot], pinned here, and the linter `make lint` runs
+EXTRAS=(pytest==9.2.0 pytest-mpi==0.6 matplotlib==3.11.2 ruff==0.17.7)
 APT_PKGS=(openmpi-bin libopenmpi-dev libhdf5-openmpi-dev pkgconf)
 PARALLEL_HDF5=1
 
@@ -32,7 +34,7 @@ echo "[setup] system packages ok (${SECONDS}s)"
 # 2. venv + binary wheels.
 [ -x "$VENV/bin/python" ] || "$PYTHON" -m venv "$VENV"
 PY="$VENV/bin/python"
-"$PY" -m pip install -q "${PINS[@]}"
+"$PY" -m pip install -q "${PINS[@]}" "${EXTRAS[@]}"
 echo "[setup] venv + wheels ok (${SECONDS}s)"
 
 # 3. h5py against parallel HDF5, cached in a wheelhouse keyed by MPI flavour and HDF5 version.
@@ -54,7 +56,7 @@ else
 fi
 
 # 4. sphve itself.
-"$PY" -m pip install -q --no-deps --no-build-isolation -e .
+"$PY" -m pip install -q --no-deps --no-build-isolation -e ".[test,plot]"
 "$PY" - <<'PY'
 import h5py, mpi4py, numba, numpy
 from mpi4py import MPI

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from decomp_guard import collective, world_comm  # noqa: F401  (world_comm: the fixture comm)
 from mpi4py import MPI
 
 from decomposition import Decomposition, DecompositionError
@@ -129,7 +128,6 @@ def test_owner_serial_and_image_shift():
 @pytest.mark.mpi(min_size=1)
 @pytest.mark.parametrize("kwargs", [dict(layout="slab"), dict(layout="box"), dict(layout="auto"),
                                     dict(dims=(1, 0, 1))])
-@collective
 def test_subdomains_tile_the_box(comm, kwargs):
     """Reference: the box volume, the spec's rules for dims, and cart coordinates -> rank from MPI."""
     d = Decomposition(comm, [-1.0, 0.0, 0.5], [1.0, 1.0, 1.5], [T, F, T], 0.2, **kwargs)
@@ -155,7 +153,6 @@ def test_subdomains_tile_the_box(comm, kwargs):
 
 
 @pytest.mark.mpi(min_size=2)
-@collective
 def test_owner_clamps_outside_walls(comm):
     """Reference: the cart rank of the edge coordinates, from MPI's Get_cart_rank."""
     d = Decomposition(comm, [0, 0, 0], [1, 1, 1], [T, T, F], 0.1, dims=(1, 1, 0))
@@ -168,7 +165,6 @@ def test_owner_clamps_outside_walls(comm):
 
 
 @pytest.mark.mpi(min_size=2)
-@collective
 def test_thin_slab_raises_on_every_rank(comm):
     """4 ranks in a box of length 1 (here 0.25 per rank for any size) with ghost width 0.3 must fail."""
     n = comm.Get_size()
@@ -179,7 +175,6 @@ def test_thin_slab_raises_on_every_rank(comm):
 
 
 @pytest.mark.mpi(min_size=2)
-@collective
 def test_auto_does_not_split_thin_direction(comm):
     d = Decomposition(comm, [0, 0, 0], [1.0, 1.0, 0.3], [T, T, T], 0.2, layout="auto")
     assert d.dims[2] == 1

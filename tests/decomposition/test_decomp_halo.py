@@ -4,7 +4,6 @@ import itertools
 
 import numpy as np
 import pytest
-from decomp_guard import collective, world_comm  # noqa: F401  (world_comm: the fixture comm)
 from mpi4py import MPI
 
 from decomposition import Decomposition, DecompositionError, Halo
@@ -216,13 +215,11 @@ def test_empty_and_nonperiodic_serial():
 
 @pytest.mark.mpi(min_size=1)
 @pytest.mark.parametrize("case", sorted(CASES))
-@collective
 def test_pairs_mpi(comm, case):
     check_pairs_and_ghosts(comm, case)
 
 
 @pytest.mark.mpi(min_size=1)
-@collective
 def test_pairs_mpi_narrow_halo(comm):
     """A halo narrower than the decomposition's ghost width finds exactly the pairs within its own width."""
     check_pairs_and_ghosts(comm, "zwall-box", width=0.15, ghost_width=0.25)
@@ -230,13 +227,11 @@ def test_pairs_mpi_narrow_halo(comm):
 
 @pytest.mark.mpi(min_size=1)
 @pytest.mark.parametrize("case", ["periodic-box", "zwall-slab", "thin-periodic"])
-@collective
 def test_get_and_get_many(comm, case):
     check_get(comm, case)
 
 
 @pytest.mark.mpi(min_size=1)
 @pytest.mark.parametrize("case", ["periodic-box", "zwall-dims-z", "thin-periodic", "thin-xwall"])
-@collective
 def test_put(comm, case):
     check_put(comm, case)

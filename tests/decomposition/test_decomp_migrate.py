@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from decomp_guard import collective, world_comm  # noqa: F401  (world_comm: the fixture comm)
 from mpi4py import MPI
 
 from decomposition import Decomposition, DecompositionError, migrate
@@ -111,13 +110,11 @@ def test_migrate_bad_fields():
 @pytest.mark.mpi(min_size=1)
 @pytest.mark.parametrize("periodic", [(T, T, T), (T, T, F)])
 @pytest.mark.parametrize("layout", ["box", "slab"])
-@collective
 def test_migrate_random_displacements(comm, periodic, layout):
     check_random_migration(comm, periodic, layout, seed=11)
 
 
 @pytest.mark.mpi(min_size=1)
-@collective
 def test_migrate_from_root_and_idempotent(comm):
     """All particles start on rank 0 (N = 0 elsewhere), then each rank holds owner == rank; again: no-op."""
     dec = Decomposition(comm, LO, HI, (T, F, T), 0.05, layout="box")

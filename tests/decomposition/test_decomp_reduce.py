@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from decomp_guard import collective, world_comm  # noqa: F401  (world_comm: the fixture comm)
 from mpi4py import MPI
 
 from decomposition import Decomposition
@@ -48,6 +47,5 @@ def test_reductions_serial():
 
 
 @pytest.mark.mpi(min_size=1)
-@collective
 def test_reductions_mpi(comm):
     check_reductions(comm)
