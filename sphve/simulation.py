@@ -178,9 +178,11 @@ class Simulation:
                 fluid = rows["kind"][cols.perm] == state.FLUID
                 bcols, fcols = cols.select(~fluid), cols.select(fluid)
         del cols
-        sums = self.scratch.array("sums", (self.threads, 12 if coef.polymer else 3, len(fcols.perm)))
-        return PairWork(halo=halo, rows=rows, fcols=fcols, bcols=bcols, fac=fac, taud2=taud2, sums=sums,
-                        sf=np.zeros((self.threads, 0, 3)), n=n)
+        # the pair sums are allocated by the first term that adds to them (after it has released what it
+        # no longer needs: a lower memory peak than allocating them here)
+        shape = (self.threads, 12 if coef.polymer else 3, len(fcols.perm))
+        return PairWork(halo=halo, rows=rows, fcols=fcols, bcols=bcols, fac=fac, taud2=taud2, sums=None,
+                        sums_shape=shape, scratch=self.scratch, sf=np.zeros((self.threads, 0, 3)), n=n)
 
     def _finish(self, work):
         """Acceleration and dc/dt of the owned fluid from the pair sums; the SPH force on each owned

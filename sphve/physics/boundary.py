@@ -71,7 +71,9 @@ def boundary_pairs(sums, sf, cells, rows, fac, poly, coef, walls, sph):
                             on_sphere = rows.kind[w] == SPHERE
                             if f >= n_owned and not (on_sphere and w < n_owned):
                                 continue
-                            fx, fy, fz, gs, o = _pair(f, w, rx, ry, rz, rows, fac, poly, coef, walls, sph)
+                            ux, uy, uz, qx, qy, qz = _noslip(f, w, rows, walls, sph)
+                            fx, fy, fz, gx, gy, gz = _pair_force(f, rx, ry, rz, ux, uy, uz, qx, qy, qz, fac,
+                                                                 poly, coef)
                             if on_sphere and w < n_owned:
                                 # Eq. (7): the sphere particle feels the opposite of the force on the fluid
                                 SF[kb, 0] -= fx
@@ -82,22 +84,28 @@ def boundary_pairs(sums, sf, cells, rows, fac, poly, coef, walls, sph):
                                 A[1, kf] += fy
                                 A[2, kf] += fz
                                 if poly is not None:
-                                    for m in range(9):
-                                        A[3 + m, kf] += gs * o[m]
+                                    # Eq. (5) with the artificial velocity and d_w := d_f
+                                    if not coef.grad_full:
+                                        ux, uy, uz = qx, qy, qz
+                                    o0, o1, o2, o3, o4, o5, o6, o7, o8 = terms.gradient(ux, uy, uz,
+                                                                                        gx, gy, gz)
+                                    gs = -fac.inv_d[f]
+                                    A[3, kf] += gs * o0
+                                    A[4, kf] += gs * o1
+                                    A[5, kf] += gs * o2
+                                    A[6, kf] += gs * o3
+                                    A[7, kf] += gs * o4
+                                    A[8, kf] += gs * o5
+                                    A[9, kf] += gs * o6
+                                    A[10, kf] += gs * o7
+                                    A[11, kf] += gs * o8
 
 
-@njit(cache=True)  # not inlined at numba IR level: the parfor analysis of the caller rejects its 9-tuple
-def _pair(f, w, rx, ry, rz, rows, fac, poly, coef, walls, sph):
-    """Force on fluid particle f from boundary particle w (r = x_f - x_w) and, with a polymer, f's
-    velocity-gradient contribution gs * o, gs = -1/d_f and o = u (x) W' e (row-major; zeros without one)."""
-    r = np.sqrt(rx * rx + ry * ry + rz * rz)
-    fw = dw_quintic(r, coef.hinv, coef.dw_norm) / r  # W'/r
-    gx = fw * rx
-    gy = fw * ry
-    gz = fw * rz
+@njit(inline="always", cache=True)
+def _noslip(f, w, rows, walls, sph):
+    """Morris no-slip: u = v_f - v_w (artificial velocity of boundary particle w), and q, the same without
+    the rigid rotation across the pair (they differ for a rotating sphere only)."""
     b = rows.body[w]
-    # Morris no-slip: u = v_f - v_w(artificial), and q the same without the rigid rotation across the
-    # pair (they differ for a rotating sphere only)
     ux = uy = uz = qx = qy = qz = 0.0
     if rows.kind[w] == SPHERE:
         if sph is not None:
@@ -105,6 +113,18 @@ def _pair(f, w, rx, ry, rz, rows, fac, poly, coef, walls, sph):
     elif walls is not None:
         ux, uy, uz = wall_relative_velocity(rows.x[f], rows.x[w], rows.v[f], walls, b)
         qx, qy, qz = ux, uy, uz
+    return ux, uy, uz, qx, qy, qz
+
+
+@njit(inline="always", cache=True)
+def _pair_force(f, rx, ry, rz, ux, uy, uz, qx, qy, qz, fac, poly, coef):
+    """Force on fluid particle f from a boundary particle at r = x_f - x_w seen with the no-slip velocities
+    u and q (`_noslip`), and g = W' e; the boundary particle takes f's d, P and tau (physics.md 3.3)."""
+    r = np.sqrt(rx * rx + ry * ry + rz * rz)
+    fw = dw_quintic(r, coef.hinv, coef.dw_norm) / r  # W'/r
+    gx = fw * rx
+    gy = fw * ry
+    gz = fw * rz
     pd2 = fac.pd2[f]
     idf = fac.inv_d[f]
     id2 = idf * idf
@@ -122,8 +142,6 @@ def _pair(f, w, rx, ry, rz, rows, fac, poly, coef, walls, sph):
         fx = sc * gx
         fy = sc * gy
         fz = sc * gz
-    gs = 0.0
-    o = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if poly is not None:
         t = poly.taud2
         px, py, pz = terms.polymer(2.0 * t[f, 0], 2.0 * t[f, 1], 2.0 * t[f, 2], 2.0 * t[f, 3], 2.0 * t[f, 4],
@@ -131,10 +149,4 @@ def _pair(f, w, rx, ry, rz, rows, fac, poly, coef, walls, sph):
         fx += px
         fy += py
         fz += pz
-        # Eq. (5) with the artificial velocity and d_w := d_f
-        if coef.grad_full:
-            o = terms.gradient(ux, uy, uz, gx, gy, gz)
-        else:
-            o = terms.gradient(qx, qy, qz, gx, gy, gz)
-        gs = -idf
-    return fx, fy, fz, gs, o
+    return fx, fy, fz, gx, gy, gz

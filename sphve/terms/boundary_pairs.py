@@ -19,5 +19,5 @@ class BoundaryPairs:
         ext = Rows(work.halo.x, rows["v"], rows["kind"], rows["body"])
         poly = PolymerRows(work.taud2, rows["c"]) if coef.polymer else None
         sph = spheres.table() if spheres is not None else None
-        boundary_pairs(work.sums, work.sf, cells, ext, work.fac, poly, coef.pair, coef.walls, sph)
+        boundary_pairs(work.pair_sums(), work.sf, cells, ext, work.fac, poly, coef.pair, coef.walls, sph)
         work.release()

@@ -20,4 +20,4 @@ class FluidPairs:
         inp = FluidInputs(*gathered)  # contiguous row views
         work.release()
         mvisc = coef.pair.eta_s if coef.fluid_morris else None  # None: the paper's Hu-Adams term
-        fluid_pairs(cols.table, cols.pos, inp, S, coef.pair, mvisc, work.sums)
+        fluid_pairs(cols.table, cols.pos, inp, S, coef.pair, mvisc, work.pair_sums())

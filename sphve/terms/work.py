@@ -10,14 +10,21 @@ class PairWork:
     Entries: ``halo`` (the `decomposition.Halo`), ``rows`` (ghost-extended fields by name), ``fcols`` and
     ``bcols`` (fluid and boundary `neighbours.Columns`; bcols None without boundaries), ``fac``
     (`rates.Factors`), ``taud2`` (tau/d^2 per row, None without a polymer), ``sums`` (per-thread pair
-    sums over the sorted fluid), ``sf`` (per-thread reactions on the sorted boundary particles) and
-    ``n`` (owned rows). `release` drops the shared inputs no later term uses, so the pass's memory peak
-    stays low (a periodic box frees its ghost fields before its only pair kernel runs).
+    sums over the sorted fluid, see `pair_sums`), ``sf`` (per-thread reactions on the sorted boundary
+    particles) and ``n`` (owned rows). `release` drops the shared inputs no later term uses, so the
+    pass's memory peak stays low (a periodic box frees its ghost fields before its only pair kernel runs).
     """
 
     def __init__(self, **entries):
         self.__dict__.update(entries)
         self._pending = []  # the ``uses`` of the pair terms still to release, in order
+
+    def pair_sums(self):
+        """The per-thread pair sums, allocated (from the scratch buffers) on first use; the first pair term
+        zeroes them."""
+        if self.sums is None:
+            self.sums = self.scratch.array("sums", self.sums_shape)
+        return self.sums
 
     def schedule(self, terms):
         """Record the pair terms that will run, in order."""
