@@ -72,8 +72,8 @@ def boundary_pairs(sums, sf, cells, rows, fac, poly, coef, walls, sph):
                             if f >= n_owned and not (on_sphere and w < n_owned):
                                 continue
                             ux, uy, uz, qx, qy, qz = _noslip(f, w, rows, walls, sph)
-                            fx, fy, fz, gx, gy, gz = _pair_force(f, rx, ry, rz, ux, uy, uz, qx, qy, qz, fac,
-                                                                 poly, coef)
+                            fx, fy, fz, gx, gy, gz = _pair_force(f, (rx, ry, rz), (ux, uy, uz), (qx, qy, qz),
+                                                                 fac, poly, coef)
                             if on_sphere and w < n_owned:
                                 # Eq. (7): the sphere particle feels the opposite of the force on the fluid
                                 SF[kb, 0] -= fx
@@ -117,9 +117,12 @@ def _noslip(f, w, rows, walls, sph):
 
 
 @njit(inline="always", cache=True)
-def _pair_force(f, rx, ry, rz, ux, uy, uz, qx, qy, qz, fac, poly, coef):
-    """Force on fluid particle f from a boundary particle at r = x_f - x_w seen with the no-slip velocities
+def _pair_force(f, rv, u, q, fac, poly, coef):
+    """Force on fluid particle f from a boundary particle at rv = x_f - x_w seen with the no-slip velocities
     u and q (`_noslip`), and g = W' e; the boundary particle takes f's d, P and tau (physics.md 3.3)."""
+    rx, ry, rz = rv
+    ux, uy, uz = u
+    qx, qy, qz = q
     r = np.sqrt(rx * rx + ry * ry + rz * rz)
     fw = dw_quintic(r, coef.hinv, coef.dw_norm) / r  # W'/r
     gx = fw * rx
