@@ -1,8 +1,10 @@
 """The modified velocity Verlet of Groot & Warren with lambda = 1/2 (physics.md 7.1), for fluid and bodies.
 
 One step of every registered group (the fluid particles, the rigid spheres):
-  kick(dt/2); split operators (e.g. lubrication, issue 13); drift(dt); [rates at the new positions with
-  the predicted velocities]; kick(dt/2); settle.
+  kick(dt/2); split(dt/2); drift(dt); split(dt/2); [rates at the new positions with the predicted
+  velocities]; kick(dt/2); settle.
+The split operators (e.g. the lubrication of the short-range term) act between the half kicks, half before
+and half after the drift, so the composition stays symmetric (Strang).
 For the fluid: v~ = v + dt/2 a, c~ = c + dt/2 cdot, r += dt v~, rates at (r, v~, c~), v = v~ + dt/2 a,
 c = c~ + dt/2 cdot. The bodies take the same split and place their boundary particles after the drift.
 """
@@ -59,10 +61,12 @@ class VelocityVerlet:
             for g in self.groups:
                 g.kick(sim, 0.5 * dt)
         for op in self.splits:
-            op.split(sim, dt)
+            op.split(sim, 0.5 * dt)
         with sim.timers("integrate"):
             for g in self.groups:
                 g.drift(sim, dt)
+        for op in self.splits:
+            op.split(sim, 0.5 * dt)
         sim.advance_clock(dt)
         sim.evaluate_rates()
         with sim.timers("integrate"):

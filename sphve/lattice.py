@@ -25,26 +25,18 @@ def splitmix_uniform(keys, seed):
 
 
 def wall_layers(scene):
-    """Number of boundary-particle layers per wall (the loader fills the default ceil(1.05 r_cut/dx))."""
-    return 0 if scene.walls is None else scene.walls.layers
-
-
-def normal_axis(scene):
-    """Index of the wall-normal direction (or -1 without walls)."""
-    return -1 if scene.walls is None else "xyz".index(scene.walls.normal)
+    """Boundary-particle layers per axis (0 along an axis without walls)."""
+    layers = np.zeros(3, dtype=np.int64)
+    for w in scene.walls:
+        layers[w.axis] = w.layers
+    return layers
 
 
 def global_box(scene):
-    """(lo, hi) of the whole simulated box: the fluid region plus the wall layers along the normal."""
+    """(lo, hi) of the whole simulated box: the fluid region plus the wall layers along each wall axis."""
     size = np.asarray(scene.domain.size, dtype=np.float64)
-    lo = np.zeros(3)
-    hi = size.copy()
-    ax = normal_axis(scene)
-    if ax >= 0:
-        thick = wall_layers(scene) * scene.domain.dx
-        lo[ax] -= thick
-        hi[ax] += thick
-    return lo, hi
+    thick = wall_layers(scene) * scene.domain.dx
+    return -thick.astype(np.float64), size + thick
 
 
 def lattice_counts(scene):
@@ -55,24 +47,21 @@ def lattice_counts(scene):
 
 def n_lattice_sites(scene):
     """Lattice sites of the whole box, fluid and wall layers (ids below this are lattice particles)."""
-    n = lattice_counts(scene)
-    ax = normal_axis(scene)
-    if ax >= 0:
-        n[ax] += 2 * wall_layers(scene)
-    return int(np.prod(n))
+    return int(np.prod(lattice_counts(scene) + 2 * wall_layers(scene)))
 
 
 def build_particles(scene, sub_lo, sub_hi):
-    """Owned particles of the subdomain [sub_lo, sub_hi) as a dict of arrays (positions, kinds, ids, ...)."""
+    """Owned particles of the subdomain [sub_lo, sub_hi) as a dict of arrays (positions, kinds, ids, ...).
+
+    Lattice sites beyond a wall plane are wall particles. A site beyond two or three planes (an edge or
+    corner of a closed box) belongs to the nearest plane, the one it is least deep behind: its body index
+    is that plane's (2 k for the low and 2 k + 1 for the high wall of scene.walls[k]), and it moves with it.
+    """
     dx = scene.domain.dx
     n = lattice_counts(scene)
-    ax = normal_axis(scene)
     layers = wall_layers(scene)
-    ext = n.copy()
-    first = np.zeros(3, dtype=np.int64)
-    if ax >= 0:
-        ext[ax] += 2 * layers
-        first[ax] = -layers
+    ext = n + 2 * layers
+    first = -layers
     idx = []
     for d in range(3):
         k = np.arange(first[d], first[d] + ext[d])
@@ -87,14 +76,19 @@ def build_particles(scene, sub_lo, sub_hi):
     kind = np.full(len(x), FLUID, dtype=np.int8)
     body = np.full(len(x), -1, dtype=np.int32)
     v = np.zeros_like(x)
-    if ax >= 0:
-        low = lat[:, ax] < 0
-        high = lat[:, ax] >= n[ax]
-        kind[low | high] = WALL
-        body[low] = 0
-        body[high] = 1
-        v[low] = scene.walls.velocity_low
-        v[high] = scene.walls.velocity_high
+    if scene.walls:
+        # depth behind each plane (in lattice units, >= 1 for a wall site; 0 in front of it)
+        depth = np.zeros((len(x), 2 * len(scene.walls)), dtype=np.int64)
+        for k, w in enumerate(scene.walls):
+            ax = w.axis
+            depth[:, 2 * k] = np.maximum(0, -lat[:, ax])
+            depth[:, 2 * k + 1] = np.maximum(0, lat[:, ax] - n[ax] + 1)
+        wall = depth.max(axis=1) > 0
+        nearest = np.argmin(np.where(depth > 0, depth, np.iinfo(np.int64).max), axis=1)
+        kind[wall] = WALL
+        body[wall] = nearest[wall]
+        vel = np.array([u for w in scene.walls for u in (w.velocity_low, w.velocity_high)], dtype=np.float64)
+        v[wall] = vel[nearest[wall]]
     amp = scene.domain.jitter * dx
     if amp > 0:
         fluid = kind == FLUID

@@ -21,8 +21,9 @@ KernelCoef = namedtuple("KernelCoef", "r_cut hinv w_norm")
 #: eta_s of Morris's form; and for the fluid-boundary pairs, whether they take Morris's form and whether
 #: the velocity gradient takes the full v_A - v_B (fluid.boundary_viscous_form, fluid.boundary_gradient).
 PairCoef = namedtuple("PairCoef", "r_cut hinv dw_norm visc eta_s boundary_morris grad_full")
-#: The two planar walls (rows: low, high): a point of each plane, the unit normal into the fluid, the wall
-#: velocity, and the no-slip cap and floor (length) of the artificial velocity (physics.md 3.1).
+#: The wall planes (rows: 2 k the low and 2 k + 1 the high wall of scene.walls[k]): a point of each plane,
+#: the unit normal into the fluid, the wall velocity, and the no-slip cap and floor (length) of the
+#: artificial velocity (physics.md 3.1).
 WallTable = namedtuple("WallTable", "point normal vel cap floor")
 #: The spheres (rows: sphere index): centre, radius, velocity, angular velocity, cap, floor (length),
 #: surface-point form flag, and the box length and periodic flags for minimum images (physics.md 3.2).
@@ -31,25 +32,28 @@ SphereTable = namedtuple("SphereTable", "centre radius vel omega cap floor surfa
 
 def wall_table(scene):
     """The scene's :data:`WallTable`, or None without walls."""
-    w = scene.walls
-    if w is None:
+    if not scene.walls:
         return None
-    ax = "xyz".index(w.normal)
-    point = np.zeros((2, 3))
-    point[1, ax] = scene.domain.size[ax]
-    normal = np.zeros((2, 3))
-    normal[0, ax] = 1.0
-    normal[1, ax] = -1.0
-    vel = np.array([w.velocity_low, w.velocity_high], dtype=np.float64)
-    return WallTable(point, normal, vel, float(w.ratio_cap), float(w.d_floor * scene.domain.dx))
+    m = 2 * len(scene.walls)
+    point, normal, vel = np.zeros((m, 3)), np.zeros((m, 3)), np.zeros((m, 3))
+    cap, floor = np.zeros(m), np.zeros(m)
+    for k, w in enumerate(scene.walls):
+        ax = w.axis
+        point[2 * k + 1, ax] = scene.domain.size[ax]
+        normal[2 * k, ax] = 1.0
+        normal[2 * k + 1, ax] = -1.0
+        vel[2 * k], vel[2 * k + 1] = w.velocity_low, w.velocity_high
+        cap[2 * k:2 * k + 2] = w.ratio_cap
+        floor[2 * k:2 * k + 2] = w.d_floor * scene.domain.dx
+    return WallTable(point, normal, vel, cap, floor)
 
 
 def max_surface_speed(scene):
     """The fastest solid surface of the scene at the start (walls, prescribed or initial sphere motion),
     for the sound-speed limit of dt."""
     speed = 0.0
-    if scene.walls is not None:
-        speed = float(np.abs(np.array([scene.walls.velocity_low, scene.walls.velocity_high])).max())
+    for w in scene.walls:
+        speed = max(speed, float(np.abs(np.array([w.velocity_low, w.velocity_high])).max()))
     for sp in scene.spheres:
         speed = max(speed, float(np.linalg.norm(sp.velocity) + np.linalg.norm(sp.omega) * sp.radius))
     return speed

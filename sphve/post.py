@@ -17,8 +17,10 @@ def channel_exact(scene, z, t):
     Oldroyd-B because unidirectional channel flow is linear in u.
     """
     fl, dom, walls = scene["fluid"], scene["domain"], scene.get("walls")
+    if isinstance(walls, list):  # [[walls]] entries: a channel has exactly one wall pair
+        walls = walls[0] if len(walls) == 1 else None
     if not walls or walls.get("normal", "z") != "z":
-        raise ValueError("channel_exact needs a scene with walls normal to z")
+        raise ValueError("channel_exact needs a scene with one wall pair, normal to z")
     L = dom["size"][2]
     rho, eta, beta = fl["rho"], fl["eta"], fl.get("beta", 0.0)
     lam = fl.get("relaxation_time", 0.0)

@@ -23,9 +23,10 @@ def resolved_model(scene):
     keys = {"model": scene.model, "fluid.viscous_form": fl.viscous_form,
             "fluid.boundary_viscous_form": fl.boundary_viscous_form,
             "fluid.boundary_gradient": fl.boundary_gradient}
-    if scene.walls is not None:
-        keys["walls.ratio_cap"] = scene.walls.ratio_cap
-        keys["walls.d_floor"] = scene.walls.d_floor
+    for i, w in enumerate(scene.walls):
+        prefix = "walls" if len(scene.walls) == 1 else f"walls.{i}"
+        keys[f"{prefix}.ratio_cap"] = w.ratio_cap
+        keys[f"{prefix}.d_floor"] = w.d_floor
     for i, sp in enumerate(scene.spheres):
         keys[f"spheres.{i}.ratio_cap"] = sp.ratio_cap
         keys[f"spheres.{i}.d_floor"] = sp.d_floor
@@ -36,7 +37,7 @@ def resolved_model(scene):
 def model_line(scene):
     """One line naming the resolved model: the preset, both viscous forms and the no-slip cap and floor."""
     fl = scene.fluid
-    solids = [("walls", scene.walls)] if scene.walls is not None else []
+    solids = [(scene.wall_key(i), w) for i, w in enumerate(scene.walls)]
     solids += [(f"spheres[{i}]", sp) for i, sp in enumerate(scene.spheres)]
     parts = [f"model {scene.model!r}: viscous {fl.viscous_form} (fluid pairs), {fl.boundary_viscous_form} "
              "(boundary pairs)"]

@@ -47,12 +47,12 @@ class Simulation:
         self.p = state.complete(lattice.build_particles(scene, self.decomp.sub_lo, self.decomp.sub_hi),
                                 coef.polymer)
         self.spheres = None
+        self.boundaries = bool(scene.walls) or bool(scene.spheres)  # any fluid-boundary pairs
+        self.terms = build_terms(scene, coef)
         groups = [FluidGroup(coef.polymer)]
         if scene.spheres:
             self.spheres = SphereSet(scene, lo, hi - lo, lattice.n_lattice_sites(scene))
-            groups.append(SphereGroup(self.spheres))
-        self.boundaries = scene.walls is not None or bool(scene.spheres)  # any fluid-boundary pairs
-        self.terms = build_terms(scene)
+            groups.append(SphereGroup(self.spheres, [t for t in self.terms if hasattr(t, "position_forces")]))
         self.pair_terms = [t for t in self.terms if hasattr(t, "pairs")]
         self.body_terms = [t for t in self.terms if hasattr(t, "bodies")]
         self.integrator = VelocityVerlet(groups, [t for t in self.terms if hasattr(t, "split")])

@@ -173,19 +173,45 @@ class SphereSet:
 
 class SphereGroup:
     """The spheres' share of the integrator's step (`integrator.VelocityVerlet`): the rigid bodies take
-    the fluid's split, half kick, drift (their particles placed from the new state), half kick."""
+    the fluid's split, half kick, drift (their particles placed from the new state), half kick.
 
-    def __init__(self, spheres):
+    ``position_terms`` are terms with position-dependent forces on the spheres (the repulsion of Eq. 9):
+    the drift then integrates them by velocity-Verlet sub-steps, as many as the terms ask for.
+    """
+
+    def __init__(self, spheres, position_terms=()):
         self.spheres = spheres
+        self.position_terms = list(position_terms)
+        self._f = np.zeros((spheres.n, 3))
+        self._g = np.zeros((spheres.n, 3))
 
     def kick(self, sim, h):
         with sim.timers("rigid bodies"):
             self.spheres.kick(h)
 
+    def _position_forces(self, sim):
+        self._f[:] = 0.0
+        for t in self.position_terms:
+            t.position_forces(sim, self.spheres.centre, self._g)
+            self._f += self._g
+        return self._f
+
     def drift(self, sim, dt):
         s, p = self.spheres, sim.p
         with sim.timers("rigid bodies"):
-            s.drift(dt)
+            if self.position_terms:
+                n = max(t.substeps(sim, dt) for t in self.position_terms)
+                h = dt / n
+                free = s.free
+                inv_m = 1.0 / s.mass[free, None]
+                f = self._position_forces(sim)
+                for _ in range(n):  # velocity Verlet in the position forces
+                    s.velocity[free] += 0.5 * h * f[free] * inv_m
+                    s.drift(h)
+                    f = self._position_forces(sim)
+                    s.velocity[free] += 0.5 * h * f[free] * inv_m
+            else:
+                s.drift(dt)
             s.place(p["x"], p["v"], p["body"], p["gid"], s.rows)  # predicted V, Omega
 
     def settle(self, sim):

@@ -12,7 +12,7 @@ def wall_relative_velocity(xi, xj, vi, walls, k):
     beta = 1 if A has entered the wall (d_A <= 0). ``walls`` is the `model.WallTable`, k the wall's row.
     """
     point, normal, vw = walls.point[k], walls.normal[k], walls.vel[k]
-    cap, floor = walls.cap, walls.floor
+    cap, floor = walls.cap[k], walls.floor[k]
     da = (xi[0] - point[0]) * normal[0] + (xi[1] - point[1]) * normal[1] + (xi[2] - point[2]) * normal[2]
     if da <= 0.0:
         beta = 1.0

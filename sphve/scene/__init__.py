@@ -4,13 +4,28 @@ Everything the solver needs to set up a run comes from a :class:`Scene`; see ``l
 """
 
 from .load import apply_overrides, builtin_scenes, load_scene, scene_data, scene_to_dict
-from .schema import MOTIONS, Domain, Fluid, Output, Scene, SceneError, Sphere, Time, Walls, auto_wall_layers
+from .schema import (
+    MOTIONS,
+    Domain,
+    Fluid,
+    Lubrication,
+    Output,
+    Repulsion,
+    Scene,
+    SceneError,
+    Sphere,
+    Time,
+    Walls,
+    auto_wall_layers,
+)
 
 __all__ = [
     "MOTIONS",
     "Domain",
     "Fluid",
+    "Lubrication",
     "Output",
+    "Repulsion",
     "Scene",
     "SceneError",
     "Sphere",

@@ -21,7 +21,9 @@ from .schema import (
     MODELS,
     Domain,
     Fluid,
+    Lubrication,
     Output,
+    Repulsion,
     Scene,
     SceneError,
     Sphere,
@@ -44,13 +46,16 @@ except ModuleNotFoundError:  # Python 3.10
 _TABLES: dict[str, tuple[type, bool]] = {
     "domain": (Domain, True),
     "fluid": (Fluid, True),
-    "walls": (Walls, False),
+    "lubrication": (Lubrication, False),
+    "repulsion": (Repulsion, False),
     "time": (Time, True),
     "output": (Output, False),
 }
 _TOP_SCALARS = ("name", "description", "model")
 # The array of tables [[spheres]]: one Sphere per entry, read as tables spheres[0], spheres[1], ...
 _ARRAYS: dict[str, type] = {"spheres": Sphere}
+# A table or an array of tables: [walls] is one wall pair, [[walls]] one entry per wall axis.
+_TABLE_OR_ARRAY: dict[str, type] = {"walls": Walls}
 # Dataclass fields that are required in code but optional in the file (the loader derives them).
 _DERIVED = {(Fluid, "rho0"), (Output, "every"), (Walls, "layers"), (Sphere, "density")}
 # Field annotation (as written in schema.py) -> value kind in the file.
@@ -180,9 +185,26 @@ def _read_array(name: str, raw: Any, cls: type) -> list[dict[str, Any]]:
     return [_read_table(f"{name}[{index}]", entry, cls) for index, entry in enumerate(raw)]
 
 
+def _read_table_or_array(name: str, raw: Any, cls: type) -> list[dict[str, Any]]:
+    """A ``[name]`` table (one entry, errors keyed ``name.key``) or a ``[[name]]`` array (``name[i].key``)."""
+    if raw is None:
+        return []
+    if isinstance(raw, Mapping):
+        return [_read_table(name, raw, cls)]
+    if not isinstance(raw, (list, tuple)):
+        raise SceneError(
+            f"{name} = {format_value(raw)} has type {_type_name(raw)}; expected a table ([{name}]) or an "
+            f"array of tables ([[{name}]] entries)",
+            name,
+        )
+    if len(raw) == 1:
+        return [_read_table(name, raw[0], cls)]
+    return _read_array(name, raw, cls)
+
+
 def _build(data: Mapping[str, Any], default_name: str) -> Scene:
     """Validate a parsed scene mapping and turn it into a :class:`Scene`."""
-    _check_keys(data, [*_TOP_SCALARS, *_TABLES, *_ARRAYS], "")
+    _check_keys(data, [*_TOP_SCALARS, *_TABLES, *_TABLE_OR_ARRAY, *_ARRAYS], "")
     tables: dict[str, dict[str, Any]] = {}
     for table, (cls, required) in _TABLES.items():
         if table in data:
@@ -199,14 +221,13 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
     fluid_values.setdefault("viscous_form", preset["viscous_form"])
     fluid_values.setdefault("boundary_viscous_form", preset["boundary_viscous_form"])
     fluid = Fluid(**fluid_values)
-    walls = None
-    if "walls" in tables:
-        wall_values = tables["walls"]
+    walls = []
+    for wall_values in _read_table_or_array("walls", data.get("walls"), Walls):
         if wall_values.get("layers", 0) == 0:
             wall_values["layers"] = auto_wall_layers(domain.r_cut)
         wall_values.setdefault("ratio_cap", preset["ratio_cap"])
         wall_values.setdefault("d_floor", preset["d_floor"])
-        walls = Walls(**wall_values)
+        walls.append(Walls(**wall_values))
     spheres = []
     for sphere_values in _read_array("spheres", data.get("spheres", []), Sphere):
         sphere_values.setdefault("density", fluid.rho)
@@ -225,8 +246,10 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         model=model,
         domain=domain,
         fluid=fluid,
-        walls=walls,
+        walls=tuple(walls),
         spheres=tuple(spheres),
+        lubrication=Lubrication(**tables.get("lubrication", {})),
+        repulsion=Repulsion(**tables.get("repulsion", {})),
         time=time,
         output=output,
     )
@@ -401,6 +424,12 @@ def scene_to_dict(scene: Scene) -> dict[str, Any]:
         obj = getattr(scene, table)
         if obj is not None:
             out[table] = _table(obj)
+    for name in _TABLE_OR_ARRAY:
+        entries = getattr(scene, name)
+        if len(entries) == 1:
+            out[name] = _table(entries[0])
+        elif entries:
+            out[name] = [_table(entry) for entry in entries]
     for name in _ARRAYS:
         entries = getattr(scene, name)
         if entries:

@@ -198,7 +198,11 @@ class Fluid:
 
 @dataclass(frozen=True, kw_only=True)
 class Walls:
-    """Two planar walls at 0 and ``size[normal]`` along ``normal``, each moving tangentially."""
+    """Two planar walls at 0 and ``size[normal]`` along ``normal``, each moving tangentially.
+
+    A scene has one such pair per wall axis (``[[walls]]`` entries; a single ``[walls]`` table is one
+    entry). The checks that name the entry (``walls.normal`` or ``walls[i].normal``) run in :class:`Scene`.
+    """
 
     normal: str = "z"
     velocity_low: Vec3 = ZERO3
@@ -211,24 +215,27 @@ class Walls:
     d_floor: float = 0.5
 
     def __post_init__(self) -> None:
-        if not self.ratio_cap > 0:
-            raise out_of_range("walls.ratio_cap", self.ratio_cap, "> 0")
-        if not 0 <= self.d_floor <= 1:
-            raise out_of_range("walls.d_floor", self.d_floor, "in [0, 1] (fraction of dx)")
         _tuple3(self, "velocity_low", "walls.velocity_low")
         _tuple3(self, "velocity_high", "walls.velocity_high")
+
+    def _check(self, key: str) -> None:
+        """The checks that need only this wall pair; ``key`` is its place, ``walls`` or ``walls[i]``."""
+        if not self.ratio_cap > 0:
+            raise out_of_range(f"{key}.ratio_cap", self.ratio_cap, "> 0")
+        if not 0 <= self.d_floor <= 1:
+            raise out_of_range(f"{key}.d_floor", self.d_floor, "in [0, 1] (fraction of dx)")
         if self.normal not in AXES:
-            raise out_of_range("walls.normal", self.normal, "one of " + ", ".join(map(repr, AXES)))
-        for key in ("velocity_low", "velocity_high"):
-            velocity = getattr(self, key)
+            raise out_of_range(f"{key}.normal", self.normal, "one of " + ", ".join(map(repr, AXES)))
+        for name in ("velocity_low", "velocity_high"):
+            velocity = getattr(self, name)
             if velocity[self.axis] != 0:
                 raise SceneError(
-                    f"walls.{key} = {format_value(velocity)} has a component along the wall normal "
+                    f"{key}.{name} = {format_value(velocity)} has a component along the wall normal "
                     f"{self.normal!r}; walls may only move tangentially",
-                    f"walls.{key}",
+                    f"{key}.{name}",
                 )
         if not self.layers >= 1:
-            raise out_of_range("walls.layers", self.layers, ">= 1")
+            raise out_of_range(f"{key}.layers", self.layers, ">= 1")
 
     @property
     def axis(self) -> int:
@@ -295,6 +302,72 @@ class Sphere:
                     raise out_of_range(f"{key}.{name}", value, f"[0.0, 0.0, 0.0] when {key}.motion = 'fixed'")
 
 
+LUBRICATION_VISCOSITIES = ("total", "solvent")
+CUTOFF_UNITS = ("dx", "radius")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Lubrication:
+    """Sphere-sphere (and optionally sphere-wall) lubrication of Eq. 8 (paper Sec. II.C, physics.md 4).
+
+    Defaults as recommended in physics.md 4.2 (the authors' 2014 configurations): normal cut-off 2 dx (0.4 a
+    at a/dx = 5), tangential cut-off a quarter of it, gap floor 1e-5 a, viscosity eta_t (the paper's
+    "Oldroyd-B viscosity"; the authors' code reads the solvent's: "solvent"). Sphere-wall lubrication is
+    off, as in the paper.
+    """
+
+    enabled: bool = True
+    cutoff: float = 2.0  # normal cut-off s_c^n, in units of cutoff_unit
+    cutoff_unit: str = "dx"  # "dx" or "radius" (the mean sphere radius)
+    tangential_fraction: float = 0.25  # s_c^t / s_c^n
+    s_min: float = 1e-5  # gap floor, in units of the pair's mean radius
+    viscosity: str = "total"
+    walls: bool = False  # sphere-wall lubrication (Brenner's normal and the log tangential resistance)
+    tolerance: float = 1e-3  # relative change of the sphere velocities between sweep counts
+    max_sweeps: int = 1024
+
+    def __post_init__(self) -> None:
+        if not self.cutoff > 0:
+            raise out_of_range("lubrication.cutoff", self.cutoff, "> 0")
+        if self.cutoff_unit not in CUTOFF_UNITS:
+            raise out_of_range("lubrication.cutoff_unit", self.cutoff_unit,
+                               "one of " + ", ".join(map(repr, CUTOFF_UNITS)))
+        if not 0 < self.tangential_fraction <= 1:
+            raise out_of_range("lubrication.tangential_fraction", self.tangential_fraction, "in (0, 1]")
+        if not 0 < self.s_min < 1:
+            raise out_of_range("lubrication.s_min", self.s_min, "in (0, 1) (fraction of the radius)")
+        if self.viscosity not in LUBRICATION_VISCOSITIES:
+            raise out_of_range("lubrication.viscosity", self.viscosity,
+                               "one of " + ", ".join(map(repr, LUBRICATION_VISCOSITIES)))
+        if not 0 < self.tolerance < 1:
+            raise out_of_range("lubrication.tolerance", self.tolerance, "in (0, 1)")
+        if not self.max_sweeps >= 2:
+            raise out_of_range("lubrication.max_sweeps", self.max_sweeps, ">= 2")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Repulsion:
+    """The exponential repulsion of Eq. 9, F = force tau e^{-tau s}/(1 - e^{-tau s}), shifted to zero and cut
+    at s = cut/tau (the authors' code), s clipped at s_min a; between spheres and, with ``walls``, between a
+    sphere and a wall. force = 0 turns it off (the default)."""
+
+    force: float = 0.0  # F_rep
+    tau: float = 1000.0  # 1/length
+    cut: float = 5.0  # cut-off in units of 1/tau
+    s_min: float = 1e-6  # gap floor, in units of the radius
+    walls: bool = True
+
+    def __post_init__(self) -> None:
+        if not self.force >= 0:
+            raise out_of_range("repulsion.force", self.force, ">= 0 (0 = no repulsion)")
+        if not self.tau > 0:
+            raise out_of_range("repulsion.tau", self.tau, "> 0 (1/length)")
+        if not self.cut > 0:
+            raise out_of_range("repulsion.cut", self.cut, "> 0 (in units of 1/tau)")
+        if not 0 < self.s_min < 1:
+            raise out_of_range("repulsion.s_min", self.s_min, "in (0, 1) (fraction of the radius)")
+
+
 @dataclass(frozen=True, kw_only=True)
 class Time:
     """Run length and step control; ``dt = 0`` means choose it from the stability limits."""
@@ -332,35 +405,51 @@ class Output:
 
 @dataclass(frozen=True, kw_only=True)
 class Scene:
-    """A complete, validated scene; ``walls = None`` means a fully periodic box."""
+    """A complete, validated scene; ``walls`` holds one wall pair per wall axis (none: a periodic box)."""
 
     name: str
     description: str = ""
     model: str = DEFAULT_MODEL  # the preset that supplied the viscous forms and no-slip keys not set (MODELS)
     domain: Domain
     fluid: Fluid
-    walls: Walls | None = None
+    walls: tuple[Walls, ...] = ()
     spheres: tuple[Sphere, ...] = ()
+    lubrication: Lubrication = field(default_factory=Lubrication)
+    repulsion: Repulsion = field(default_factory=Repulsion)
     time: Time
     output: Output
 
     def __post_init__(self) -> None:
+        walls = () if self.walls is None else (self.walls,) if isinstance(self.walls, Walls) else self.walls
+        object.__setattr__(self, "walls", tuple(walls))
         object.__setattr__(self, "spheres", tuple(self.spheres))
-        for sphere in self.spheres:
-            if not isinstance(sphere, Sphere):
-                raise TypeError(f"Scene.spheres holds a {type(sphere).__name__}, not a Sphere")
-        if self.walls is not None:
-            self._check_walls(self.walls)
+        for name, cls in (("walls", Walls), ("spheres", Sphere)):
+            for entry in getattr(self, name):
+                if not isinstance(entry, cls):
+                    raise TypeError(f"Scene.{name} holds a {type(entry).__name__}, not a {cls.__name__}")
+        seen: dict[str, str] = {}
+        for index, walls in enumerate(self.walls):
+            key = self.wall_key(index)
+            walls._check(key)
+            self._check_walls(key, walls)
+            if walls.normal in seen:
+                raise SceneError(f"{key}.normal = {walls.normal!r} repeats {seen[walls.normal]}.normal: "
+                                 "one wall pair per axis", f"{key}.normal")
+            seen[walls.normal] = key
         for index, sphere in enumerate(self.spheres):
             self._check_sphere(f"spheres[{index}]", sphere)
         self._check_sphere_overlaps()
 
-    def _check_walls(self, walls: Walls) -> None:
+    def wall_key(self, index: int) -> str:
+        """How errors name wall pair ``index``: ``walls`` when there is one, else ``walls[index]``."""
+        return "walls" if len(self.walls) == 1 else f"walls[{index}]"
+
+    def _check_walls(self, key: str, walls: Walls) -> None:
         """Wall checks that need the domain: thick enough for the cut-off, channel at least two cut-offs."""
         domain = self.domain
         if walls.layers < domain.r_cut:
             raise out_of_range(
-                "walls.layers",
+                f"{key}.layers",
                 walls.layers,
                 f">= domain.r_cut = {domain.r_cut!r} (wall thinner than the cut-off)",
             )
@@ -394,14 +483,15 @@ class Scene:
                     f"{2 * radius!r} >= periodic {AXES[axis]} extent {length!r}",
                     f"{key}.radius",
                 )
-        if self.walls is not None:
-            axis = self.walls.axis
+        for index, walls in enumerate(self.walls):
+            axis = walls.axis
             centre, length = sphere.centre[axis], domain.size[axis]
             for wall, gap in ((0.0, centre - radius), (length, length - centre - radius)):
                 if not gap > 0:
                     raise SceneError(
                         f"{key}.centre = {format_value(sphere.centre)} with {key}.radius = {radius!r} "
-                        f"overlaps the wall at {AXES[axis]} = {wall!r} (walls.normal = {AXES[axis]!r})",
+                        f"overlaps the wall at {AXES[axis]} = {wall!r} "
+                        f"({self.wall_key(index)}.normal = {AXES[axis]!r})",
                         f"{key}.centre",
                     )
 
@@ -428,6 +518,6 @@ class Scene:
 
     @property
     def periodic(self) -> tuple[bool, bool, bool]:
-        """Periodicity per axis: everything periodic except the wall normal, if there are walls."""
-        wall_axis = None if self.walls is None else self.walls.axis
-        return tuple(axis != wall_axis for axis in range(3))  # type: ignore[return-value]
+        """Periodicity per axis: every axis without a wall pair is periodic."""
+        wall_axes = {w.axis for w in self.walls}
+        return tuple(axis not in wall_axes for axis in range(3))  # type: ignore[return-value]

@@ -287,3 +287,41 @@ def cubic_array_drag(phi: float) -> float:
                          "Zick & Homsy")
     s = phi ** (1.0 / 3.0)
     return 1.0 / (1 - 1.7601 * s + phi - 1.5593 * phi**2 + 3.9799 * phi ** (8 / 3) - 3.0734 * phi ** (10 / 3))
+
+
+def _brenner_sum(alpha: float, term, n_max: int = 400) -> float:
+    """(4/3) sinh(alpha) sum_n n(n+1)/((2n-1)(2n+3)) [term(n) - 1], summed until the terms vanish."""
+    total = 0.0
+    for n in range(1, n_max + 1):
+        t = n * (n + 1) / ((2 * n - 1) * (2 * n + 3)) * (term(n) - 1.0)
+        total += t
+        if abs(t) < 1e-15 * abs(total):
+            break
+    return 4.0 / 3.0 * math.sinh(alpha) * total
+
+
+def squeeze_wall_factor(h: float, a: float = 1.0) -> float:
+    """Brenner (1961)'s exact resistance of a sphere approaching a plane wall, F = 6 pi eta a U lambda_w,
+    with h the centre-to-wall distance (physics.md 8.5; -> 1 + 9a/(8h) far away)."""
+    al = math.acosh(h / a)
+
+    def term(n):
+        k = n + 0.5
+        return ((2 * math.sinh((2 * n + 1) * al) + (2 * n + 1) * math.sinh(2 * al))
+                / (4 * math.sinh(k * al) ** 2 - (2 * n + 1) ** 2 * math.sinh(al) ** 2))
+
+    return _brenner_sum(al, term)
+
+
+def squeeze_pair_factor(d: float, a: float = 1.0) -> float:
+    """Exact resistance of two equal spheres approaching along their line of centres with -+U (relative
+    speed 2U), F = 6 pi eta a U lambda_f, d half the centre distance: the mid-plane is a free surface
+    (Brenner-type series, physics.md 8.5; -> 1 + 3a/(4d) far away, -> a/(4 delta) near contact)."""
+    al = math.acosh(d / a)
+
+    def term(n):
+        k = n + 0.5
+        return ((4 * math.cosh(k * al) ** 2 + (2 * n + 1) ** 2 * math.sinh(al) ** 2)
+                / (2 * math.sinh((2 * n + 1) * al) - (2 * n + 1) * math.sinh(2 * al)))
+
+    return _brenner_sum(al, term)

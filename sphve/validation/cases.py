@@ -13,6 +13,7 @@ from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
 from .report import advance_to, case_result
+from .shortrange_cases import SHORTRANGE_CASES
 from .sphere_cases import SPHERE_CASES
 
 # Channel of width L = 1 between walls normal to z; x and y periodic (8 dx wide: 2 cut-offs).
@@ -220,6 +221,7 @@ CASES = {
     "poiseuille-newtonian": _case("poiseuille-newtonian", _startup_case, "pois"),
     "poiseuille-newtonian-resolution": _case("poiseuille-newtonian-resolution", _resolution_study),
     **SPHERE_CASES,
+    **SHORTRANGE_CASES,
 }
 
 

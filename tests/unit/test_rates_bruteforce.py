@@ -68,8 +68,9 @@ def _brute(sim):
                 pt, nrm, vw = walls.point[b], walls.normal[b], walls.vel[b]
                 da = np.einsum("k,jk->j", x[i], nrm) - np.einsum("jk,jk->j", pt, nrm)
                 db = np.einsum("jk,jk->j", pt - x[js[wall]], nrm)
-                da_f = np.where(da > 0, np.maximum(da, walls.floor), 1.0)  # d_B / max(d_A, floor)
-                beta = np.where(da <= 0, 1.0, 1.0 + np.clip(db / da_f, -walls.cap, walls.cap))
+                da_f = np.where(da > 0, np.maximum(da, walls.floor[b]), 1.0)  # d_B / max(d_A, floor)
+                cap = walls.cap[b]
+                beta = np.where(da <= 0, 1.0, 1.0 + np.clip(db / da_f, -cap, cap))
                 vij[wall] = beta[:, None] * (v[i] - vw)
             f = (-(P[i] / d[i] ** 2 + Pj / dj**2) * g)[:, None] * e
             ev = np.einsum("jk,jk->j", e, vij)
@@ -100,10 +101,17 @@ MORRIS = {**CHANNEL, "fluid": {**CHANNEL["fluid"], "viscous_form": "morris"},
           "walls": {**CHANNEL["walls"], "ratio_cap": 1e9, "d_floor": 0.25}}
 
 
+# a box closed along x and z (edges where the wall slabs meet; each corner particle takes its nearest plane)
+CLOSED = {**CHANNEL, "domain": {**CHANNEL["domain"], "size": [0.9, 0.8, 0.9]},
+          "walls": [CHANNEL["walls"], {"normal": "x", "velocity_low": [0, 0, 0.7],
+                                       "velocity_high": [0, -0.3, 0], "ratio_cap": 0.5, "d_floor": 0.0}]}
+
+
 # CHANNEL: the default model (Hu-Adams in the fluid, Morris's form at the walls, uncapped, floor dx/2);
-# CHANNEL_PAPER: Hu-Adams everywhere, cap 0.5; MORRIS: Morris's form everywhere with another floor
-@pytest.mark.parametrize("scene", [BOX, CHANNEL, CHANNEL_PAPER, MORRIS],
-                         ids=["periodic", "walls", "walls-paper", "morris-floor"])
+# CHANNEL_PAPER: Hu-Adams everywhere, cap 0.5; MORRIS: Morris's form everywhere with another floor;
+# CLOSED: two wall pairs with different no-slip keys
+@pytest.mark.parametrize("scene", [BOX, CHANNEL, CHANNEL_PAPER, MORRIS, CLOSED],
+                         ids=["periodic", "walls", "walls-paper", "morris-floor", "closed-x-z"])
 def test_kernels_match_direct_sum(scene):
     sim = Simulation(load_scene(scene), MPI.COMM_SELF)
     gid = sim.p["gid"]

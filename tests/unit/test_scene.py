@@ -88,9 +88,9 @@ def test_file_values_and_defaults(tmp_path):
     assert (fluid.rho, fluid.eta, fluid.beta, fluid.relaxation_time, fluid.c_s) == (1.0, 1.0, 0.9, 0.5, 10.0)
     assert fluid.eta_s == pytest.approx(0.1) and fluid.eta_p == pytest.approx(0.9) and fluid.polymer
     assert fluid.rho0 == pytest.approx(0.9) and fluid.body_force == (0.0, 0.0, 0.0)
-    assert scene.walls == Walls(
+    assert scene.walls == (Walls(
         normal="z", velocity_low=(-1.0, 0.0, 0.0), velocity_high=(1.0, 0.0, 0.0), layers=5
-    )
+    ),)
     assert scene.periodic == (True, True, False)
     assert scene.time == Time(t_end=2.0)
     assert scene.output == Output(every=0.2)
@@ -120,7 +120,7 @@ def test_builtin_scene_file_by_path_uses_stem_as_default_name(tmp_path):
 
 def test_defaults_of_minimal_scene():
     scene = load_scene(minimal())
-    assert scene.walls is None and scene.periodic == (True, True, True)
+    assert scene.walls == () and scene.periodic == (True, True, True)
     assert scene.fluid.beta == 0.0 and not scene.fluid.polymer and scene.fluid.eta_s == 1.0
     assert scene.fluid.rho0 == pytest.approx(0.9)
     assert scene.output.every == pytest.approx(0.1) and scene.output.log_every == 100
@@ -277,12 +277,12 @@ def test_size_smaller_than_dx_rejected():
 
 def test_walls_defaults_and_auto_layers():
     scene = load_scene(with_walls())
-    assert scene.walls == Walls(normal="z", layers=5)
+    assert scene.walls == (Walls(normal="z", layers=5),)
     assert scene.periodic == (True, True, False)
     data = with_walls(normal="x", layers=0)
     data["domain"]["r_cut"] = 3.0
     scene = load_scene(data)
-    assert scene.walls.layers == 4 and scene.walls.axis == 0 and scene.periodic == (False, True, True)
+    assert scene.walls[0].layers == 4 and scene.walls[0].axis == 0 and scene.periodic == (False, True, True)
 
 
 def test_walls_layers_below_r_cut_rejected():
@@ -291,7 +291,7 @@ def test_walls_layers_below_r_cut_rejected():
 
 
 def test_walls_layers_equal_r_cut_accepted():
-    assert load_scene(with_walls(layers=4)).walls.layers == 4
+    assert load_scene(with_walls(layers=4)).walls[0].layers == 4
 
 
 def test_wall_velocity_along_normal_rejected():
@@ -357,13 +357,13 @@ def test_overrides_numbers_lists_and_bare_strings():
         ],
     )
     assert scene.fluid.beta == 0.5 and scene.fluid.body_force == (1.0, 0.0, 0.0)
-    assert scene.walls.normal == "y" and scene.walls.velocity_low == (0.0, 0.0, -1.0)
+    assert scene.walls[0].normal == "y" and scene.walls[0].velocity_low == (0.0, 0.0, -1.0)
     assert scene.output.file == "run1.h5" and scene.time.force_dt is True and scene.name == "renamed"
 
 
 def test_override_creates_table():
     scene = load_scene(minimal(), ["walls.normal=z"])
-    assert scene.walls is not None and scene.walls.normal == "z" and scene.periodic == (True, True, False)
+    assert scene.walls and scene.walls[0].normal == "z" and scene.periodic == (True, True, False)
 
 
 def test_override_unknown_key_suggests():
@@ -429,9 +429,9 @@ def test_direct_construction_is_validated():
 def test_ratio_cap_default_and_range():
     # the default model is uncapped (floor dx/2), model = "paper" takes Morris (1997)'s cap 0.5; a
     # non-positive cap is refused with the key named
-    walls = load_scene(with_walls(normal="z")).walls
+    walls = load_scene(with_walls(normal="z")).walls[0]
     assert math.isinf(walls.ratio_cap) and walls.d_floor == 0.5
-    assert load_scene({**with_walls(normal="z"), "model": "paper"}).walls.ratio_cap == 0.5
+    assert load_scene({**with_walls(normal="z"), "model": "paper"}).walls[0].ratio_cap == 0.5
     msg = error(with_walls(normal="z", ratio_cap=0.0))
     assert "walls.ratio_cap = 0.0 is out of range" in msg
 
@@ -674,23 +674,23 @@ def test_model_preset_supplies_defaults_and_explicit_keys_win():
     default = load_scene(data)
     assert default.model == "sphve" and default.fluid.viscous_form == "hu-adams"
     assert default.fluid.boundary_viscous_form == "morris" and default.fluid.boundary_gradient == "full"
-    assert math.isinf(default.walls.ratio_cap) and math.isinf(default.spheres[0].ratio_cap)
-    assert default.walls.d_floor == default.spheres[0].d_floor == 0.5
+    assert math.isinf(default.walls[0].ratio_cap) and math.isinf(default.spheres[0].ratio_cap)
+    assert default.walls[0].d_floor == default.spheres[0].d_floor == 0.5
     paper = load_scene(data, ["model=paper"])
     assert paper.model == "paper"
     assert paper.fluid.viscous_form == paper.fluid.boundary_viscous_form == "hu-adams"
-    assert paper.walls.ratio_cap == 0.5 and paper.spheres[0].ratio_cap == 0.5
+    assert paper.walls[0].ratio_cap == 0.5 and paper.spheres[0].ratio_cap == 0.5
     morris = load_scene(data, ["model=morris"])
     assert morris.fluid.viscous_form == morris.fluid.boundary_viscous_form == "morris"
-    assert math.isinf(morris.walls.ratio_cap) and math.isinf(morris.spheres[0].ratio_cap)
-    assert morris.walls.d_floor == morris.spheres[0].d_floor == 0.25 and paper.walls.d_floor == 0.0
+    assert math.isinf(morris.walls[0].ratio_cap) and math.isinf(morris.spheres[0].ratio_cap)
+    assert morris.walls[0].d_floor == morris.spheres[0].d_floor == 0.25 and paper.walls[0].d_floor == 0.0
     mixed = load_scene(data, ["model=morris", "walls.ratio_cap=0.5", "fluid.viscous_form=hu-adams"])
-    assert mixed.walls.ratio_cap == 0.5 and mixed.fluid.viscous_form == "hu-adams"
+    assert mixed.walls[0].ratio_cap == 0.5 and mixed.fluid.viscous_form == "hu-adams"
     assert math.isinf(mixed.spheres[0].ratio_cap)
     assert load_scene(scene_to_dict(morris)) == morris
     assert load_scene(scene_to_dict(default)) == default and load_scene(scene_to_dict(paper)) == paper
     # the dataclass defaults are the default model's, so a scene built in code gets the same discretisation
-    assert Walls(layers=5) == default.walls
+    assert (Walls(layers=5),) == default.walls
 
 
 @pytest.mark.parametrize(
@@ -715,7 +715,69 @@ def test_model_viscous_form_and_floor_errors(overrides, expected):
 
 
 def test_only_ratio_cap_accepts_infinity():
-    assert math.isinf(load_scene(with_walls(normal="z"), ["walls.ratio_cap=inf"]).walls.ratio_cap)
+    assert math.isinf(load_scene(with_walls(normal="z"), ["walls.ratio_cap=inf"]).walls[0].ratio_cap)
     walls = with_walls(normal="z")
     assert "walls.d_floor = inf is not a finite number" in error(walls, ["walls.d_floor=inf"])
     assert "walls.ratio_cap = nan is not a finite number" in error(walls, ["walls.ratio_cap=nan"])
+
+
+# --- wall pairs on several axes, lubrication and repulsion (issue 13) ---------------------------------------
+
+
+def closed_box() -> dict:
+    data = minimal()
+    data["domain"]["size"] = [0.5, 0.4, 0.45]
+    data["walls"] = [{"normal": "z", "velocity_high": [1.0, 0, 0]}, {"normal": "x"}, {"normal": "y"}]
+    return data
+
+
+def test_closed_box_has_three_wall_pairs_and_no_periodic_axis():
+    scene = load_scene(closed_box())
+    assert [w.normal for w in scene.walls] == ["z", "x", "y"] and scene.periodic == (False, False, False)
+    assert all(w.layers == 5 and math.isinf(w.ratio_cap) for w in scene.walls)
+    assert load_scene(scene_to_dict(scene)) == scene
+    single = load_scene(with_walls(normal="x"))
+    assert scene_to_dict(single)["walls"]["normal"] == "x"  # one pair stays a [walls] table
+    assert load_scene({**minimal(), "walls": [{"normal": "x"}]}) == single  # [[walls]] with one entry
+
+
+@pytest.mark.parametrize(
+    ("walls", "expected"),
+    [
+        ([{"normal": "z"}, {"normal": "z"}],
+         "walls[1].normal = 'z' repeats walls[0].normal: one wall pair per axis"),
+        ([{"normal": "z"}, {"normal": "q"}],
+         "walls[1].normal = 'q' is out of range: must be one of 'x', 'y', 'z'"),
+        ([{"normal": "z"}, {"normal": "x", "velocity_low": [1, 0, 0]}],
+         "walls[1].velocity_low = [1.0, 0.0, 0.0] has a component along the wall normal 'x'"),
+        ([{"normal": "z"}, {"normal": "x", "ratio_cap": 0}], "walls[1].ratio_cap = 0.0 is out of range"),
+        ("z", "walls = 'z' has type str; expected a table ([walls]) or an array of tables ([[walls]] "
+              "entries)"),
+    ],
+)
+def test_wall_array_errors_name_the_entry(walls, expected):
+    data = minimal()
+    data["walls"] = walls
+    assert expected in error(data)
+
+
+def test_sphere_must_clear_every_wall_pair():
+    data = closed_box()
+    data["spheres"] = [{"centre": [0.05, 0.2, 0.2], "radius": 0.1}]
+    assert "overlaps the wall at x = 0.0 (walls[1].normal = 'x')" in error(data)
+
+
+def test_lubrication_and_repulsion_defaults_and_errors():
+    scene = load_scene(minimal())
+    lub, rep = scene.lubrication, scene.repulsion
+    assert lub.enabled and lub.cutoff == 2.0 and lub.cutoff_unit == "dx" and lub.tangential_fraction == 0.25
+    assert lub.s_min == 1e-5 and lub.viscosity == "total" and not lub.walls
+    assert rep.force == 0.0 and rep.walls
+    cases = [("lubrication.cutoff=0", "lubrication.cutoff = 0.0 is out of range: must be > 0"),
+             ("lubrication.viscosity='polymer'", "lubrication.viscosity = 'polymer' is out of range"),
+             ("lubrication.cutoff_unit='a'", "lubrication.cutoff_unit = 'a' is out of range"),
+             ("lubrication.cutof=1", "unknown key 'lubrication.cutof'; did you mean 'lubrication.cutoff'?"),
+             ("repulsion.force=-1", "repulsion.force = -1.0 is out of range: must be >= 0"),
+             ("repulsion.tau=0", "repulsion.tau = 0.0 is out of range: must be > 0 (1/length)")]
+    for override, expected in cases:
+        assert expected in error(minimal(), [override]), override

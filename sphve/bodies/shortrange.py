@@ -1,0 +1,331 @@
+"""Short-range sphere interactions (paper Sec. II.C): lubrication (Eq. 8) and repulsion (Eq. 9) kernels.
+
+Lubrication is integrated by the semi-implicit pairwise splitting of Bian & Ellero (2014): each close pair's
+relative velocity is updated by the exact backward-Euler solution of the two-body problem with the
+resistances frozen at the pair's gap, pair after pair (Gauss-Seidel), which conserves the pair's momentum
+exactly and never needs a global matrix (physics.md 4.6). Formulas: physics.md 4.1-4.4, 5.
+
+The sphere state is replicated on every rank and every kernel here is serial and deterministic, so all
+ranks compute bit-identical sphere velocities.
+"""
+
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba import njit
+
+#: Lubrication and repulsion constants (lengths absolute): eta of the lubrication formulas, the normal
+#: and tangential cut-offs, the gap floor s_min as a fraction of the pair's mean radius, sphere-wall
+#: lubrication on/off; repulsion magnitude F_rep (0: none), tau, cut-off in units of 1/tau, its gap floor
+#: (fraction of the radius), sphere-wall repulsion on/off.
+ShortRangeCoef = namedtuple("ShortRangeCoef",
+                            "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls")
+
+
+@njit(cache=True)
+def minimum_image(d, box_length, periodic):
+    """The minimum-image vector of d (3,) along the periodic axes."""
+    out = d.copy()
+    for k in range(3):
+        if periodic[k]:
+            out[k] -= box_length[k] * np.floor(out[k] / box_length[k] + 0.5)
+    return out
+
+
+@njit(cache=True)
+def close_pairs(centre, radius, box_length, periodic, reach):
+    """Sphere pairs (i < j, lexicographic order) whose surface gap is below ``reach``, with a cell list of
+    the centres (cells at least 2 a_max + reach wide), so 10^4 spheres stay cheap. Returns (i, j) arrays."""
+    n = centre.shape[0]
+    if n < 2:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    width = 2.0 * radius.max() + reach
+    ncell = np.empty(3, np.int64)
+    lo = np.empty(3)
+    size = np.empty(3)
+    for k in range(3):
+        lo[k] = centre[:, k].min()
+        span = centre[:, k].max() - lo[k]
+        if periodic[k]:
+            lo[k] = 0.0
+            span = box_length[k]
+        ncell[k] = max(1, int(span / width))
+        size[k] = max(span / ncell[k], 1e-300)
+    cell = np.empty(n, np.int64)
+    for i in range(n):
+        c = 0
+        for k in range(3):
+            q = int((centre[i, k] - lo[k]) / size[k])
+            q = min(max(q, 0), ncell[k] - 1)
+            c = c * ncell[k] + q
+        cell[i] = c
+    order = np.argsort(cell, kind="mergesort")
+    nc = ncell[0] * ncell[1] * ncell[2]
+    start = np.zeros(nc + 1, np.int64)
+    for i in range(n):
+        start[cell[i] + 1] += 1
+    for c in range(nc):
+        start[c + 1] += start[c]
+    cap = 16 * n + 16
+    pi = np.empty(cap, np.int64)
+    pj = np.empty(cap, np.int64)
+    m = 0
+    for i in range(n):
+        c = cell[i]
+        cz = c % ncell[2]
+        cy = (c // ncell[2]) % ncell[1]
+        cx = c // (ncell[1] * ncell[2])
+        for ox in range(-1, 2):
+            for oy in range(-1, 2):
+                for oz in range(-1, 2):
+                    qx, qy, qz = cx + ox, cy + oy, cz + oz
+                    ok = True
+                    for k, q in ((0, qx), (1, qy), (2, qz)):
+                        if q < 0 or q >= ncell[k]:
+                            if not periodic[k]:
+                                ok = False
+                    if not ok:
+                        continue
+                    qx %= ncell[0]
+                    qy %= ncell[1]
+                    qz %= ncell[2]
+                    q = (qx * ncell[1] + qy) * ncell[2] + qz
+                    for t in range(start[q], start[q + 1]):
+                        j = order[t]
+                        if j <= i:
+                            continue
+                        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+                        gap = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j]
+                        if gap < reach:
+                            if m == cap:
+                                cap *= 2
+                                pi = np.concatenate((pi, np.empty(cap - m, np.int64)))
+                                pj = np.concatenate((pj, np.empty(cap - m, np.int64)))
+                            pi[m] = i
+                            pj[m] = j
+                            m += 1
+    pi, pj = pi[:m], pj[:m]
+    key = np.argsort(pi * n + pj)  # periodic cells of 1-2 cells may list a pair twice: keep one
+    pi, pj = pi[key], pj[key]
+    keep = np.ones(m, np.bool_)
+    for t in range(1, m):
+        if pi[t] == pi[t - 1] and pj[t] == pj[t - 1]:
+            keep[t] = False
+    return pi[keep], pj[keep]
+
+
+@njit(cache=True)
+def wall_pairs(centre, radius, point, normal, reach):
+    """Sphere-wall-plane pairs (sphere, plane) with a surface gap below ``reach``, sphere-major order."""
+    n, m = centre.shape[0], point.shape[0]
+    out_s = np.empty(n * m, np.int64)
+    out_w = np.empty(n * m, np.int64)
+    c = 0
+    for i in range(n):
+        for w in range(m):
+            gap = ((centre[i, 0] - point[w, 0]) * normal[w, 0] + (centre[i, 1] - point[w, 1]) * normal[w, 1]
+                   + (centre[i, 2] - point[w, 2]) * normal[w, 2]) - radius[i]
+            if gap < reach:
+                out_s[c] = i
+                out_w[c] = w
+                c += 1
+    return out_s[:c], out_w[:c]
+
+
+@njit(inline="always", cache=True)
+def lubrication_sphere(s, a, b, k):
+    """Normal and tangential resistances f(s), g(s) <= 0 of two spheres of radii a, b at gap s (Eq. 8,
+    Jeffrey & Onishi / Kim & Karrila leading terms, physics.md 4.1), each shifted to zero at its cut-off."""
+    s = max(s, k.s_min * 0.5 * (a + b))
+    f = 0.0
+    g = 0.0
+    if s < k.cut_n:
+        lead = (a * b / (a + b)) ** 2
+        clog = a * b * (a * a + 7.0 * a * b + b * b) / (5.0 * (a + b) ** 3)
+        f = -6.0 * math.pi * k.eta * (lead * (1.0 / s - 1.0 / k.cut_n) + clog * math.log(k.cut_n / s))
+    if s < k.cut_t:
+        ct = 4.0 * a * b * (2.0 * a * a + a * b + 2.0 * b * b) / (15.0 * (a + b) ** 3)
+        g = -6.0 * math.pi * k.eta * ct * math.log(k.cut_t / s)
+    return f, g
+
+
+@njit(inline="always", cache=True)
+def lubrication_wall(s, a, k):
+    """f(s), g(s) of a sphere of radius a at gap s from a plane wall (Brenner/Cox normal resistance, the
+    log tangential term; physics.md 4.4), each shifted to zero at its cut-off."""
+    s = max(s, k.s_min * a)
+    f = 0.0
+    g = 0.0
+    if s < k.cut_n:
+        f = -6.0 * math.pi * k.eta * a * (a * (1.0 / s - 1.0 / k.cut_n) + 0.2 * math.log(k.cut_n / s))
+    if s < k.cut_t:
+        g = -6.0 * math.pi * k.eta * a * (8.0 / 15.0) * math.log(k.cut_t / s)
+    return f, g
+
+
+@njit(inline="always", cache=True)
+def repulsion(s, a, k):
+    """Magnitude of the repulsion of Eq. 9, F_rep tau e^{-tau s}/(1 - e^{-tau s}), shifted to zero at
+    s = rep_cut/tau and zero beyond; s clipped at rep_s_min a (physics.md 5)."""
+    cut = k.rep_cut / k.tau
+    if s >= cut:
+        return 0.0
+    s = max(s, k.rep_s_min * a)
+    e = math.exp(-k.tau * s)
+    e5 = math.exp(-k.rep_cut)
+    return k.rep_force * k.tau * (e / (1.0 - e) - e5 / (1.0 - e5))
+
+
+@njit(inline="always", cache=True)
+def pair_update(V, i, j, e, f, g, inv_mi, inv_mj, mi, mj, free_j, h):
+    """Backward-Euler pair update of the relative velocity under F = f (u.e) e + g (1 - ee) u over h, exact
+    for the frozen coefficients; momentum conserved (physics.md 4.6). A non-free partner j (fixed,
+    prescribed) has infinite mass and keeps its velocity."""
+    mu = inv_mi + (inv_mj if free_j else 0.0)
+    A = f * mu * h
+    B = g * mu * h
+    ux = V[i, 0] - V[j, 0]
+    uy = V[i, 1] - V[j, 1]
+    uz = V[i, 2] - V[j, 2]
+    un = ux * e[0] + uy * e[1] + uz * e[2]
+    c = (A - B) / (1.0 - A) * un
+    s = 1.0 / (1.0 - B)
+    nx = (ux + c * e[0]) * s
+    ny = (uy + c * e[1]) * s
+    nz = (uz + c * e[2]) * s
+    if free_j:
+        tot = mi + mj
+        for m, u in ((0, nx), (1, ny), (2, nz)):
+            vj = (mi * (V[i, m] - u) + mj * V[j, m]) / tot
+            V[j, m] = vj
+            V[i, m] = u + vj
+    else:
+        V[i, 0] = nx + V[j, 0]
+        V[i, 1] = ny + V[j, 1]
+        V[i, 2] = nz + V[j, 2]
+
+
+@njit(cache=True)
+def lubrication_sweeps(V, geo, mass, free, k, h, nsweep):
+    """nsweep Gauss-Seidel sweeps over the close pairs, each with the sub-step h/nsweep (physics.md 4.6).
+
+    ``geo`` = (pi, pj, e (np, 3), f, g, wall_s, wall_e (nw, 3), wall_f, wall_g, wall_v (nw, 3)) at frozen
+    positions: sphere pairs first, in order, then sphere-wall pairs (the wall an infinite-mass partner
+    moving at wall_v). Only free spheres change velocity.
+    """
+    pi, pj, e, f, g, ws, we, wf, wg, wv = geo
+    hs = h / nsweep
+    for _ in range(nsweep):
+        for t in range(pi.shape[0]):
+            i, j = pi[t], pj[t]
+            if free[i]:
+                pair_update(V, i, j, e[t], f[t], g[t], 1.0 / mass[i], 1.0 / mass[j], mass[i], mass[j],
+                            free[j], hs)
+            elif free[j]:
+                ne = -e[t]
+                pair_update(V, j, i, ne, f[t], g[t], 1.0 / mass[j], 1.0 / mass[i], mass[j], mass[i], False,
+                            hs)
+        for t in range(ws.shape[0]):
+            i = ws[t]
+            if free[i]:
+                _wall_update(V, i, we[t], wf[t], wg[t], 1.0 / mass[i], wv[t], hs)
+
+
+@njit(inline="always", cache=True)
+def _wall_update(V, i, e, f, g, inv_m, vw, h):
+    """The pair update with a wall as the infinite-mass partner moving at vw."""
+    A = f * inv_m * h
+    B = g * inv_m * h
+    ux = V[i, 0] - vw[0]
+    uy = V[i, 1] - vw[1]
+    uz = V[i, 2] - vw[2]
+    un = ux * e[0] + uy * e[1] + uz * e[2]
+    c = (A - B) / (1.0 - A) * un
+    s = 1.0 / (1.0 - B)
+    V[i, 0] = (ux + c * e[0]) * s + vw[0]
+    V[i, 1] = (uy + c * e[1]) * s + vw[1]
+    V[i, 2] = (uz + c * e[2]) * s + vw[2]
+
+
+@njit(cache=True)
+def lubrication_geometry(centre, radius, box_length, periodic, pi, pj, ws, ww, point, normal, k):
+    """Unit vectors e_ij (from j to i, minimum image), gaps and resistances f, g of every sphere pair and
+    sphere-wall pair at the current positions; returns (e, f, g, s, we, wf, wg, wgap)."""
+    n_p = pi.shape[0]
+    e = np.zeros((n_p, 3))
+    f = np.zeros(n_p)
+    g = np.zeros(n_p)
+    gap = np.zeros(n_p)
+    for t in range(n_p):
+        i, j = pi[t], pj[t]
+        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+        r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        e[t] = d / r
+        gap[t] = r - radius[i] - radius[j]
+        f[t], g[t] = lubrication_sphere(gap[t], radius[i], radius[j], k)
+    n_w = ws.shape[0]
+    we = np.zeros((n_w, 3))
+    wf = np.zeros(n_w)
+    wg = np.zeros(n_w)
+    wgap = np.zeros(n_w)
+    for t in range(n_w):
+        i, w = ws[t], ww[t]
+        we[t] = normal[w]
+        wgap[t] = ((centre[i, 0] - point[w, 0]) * normal[w, 0] + (centre[i, 1] - point[w, 1]) * normal[w, 1]
+                   + (centre[i, 2] - point[w, 2]) * normal[w, 2]) - radius[i]
+        if k.lub_walls:
+            wf[t], wg[t] = lubrication_wall(wgap[t], radius[i], k)
+    return e, f, g, gap, we, wf, wg, wgap
+
+
+@njit(cache=True)
+def repulsion_forces(centre, radius, box_length, periodic, pi, pj, ws, ww, point, normal, k, out):
+    """Repulsion (Eq. 9) on every sphere from its close spheres and, with rep_walls, the walls; fills out
+    (n, 3) (zeroed here); equal and opposite between spheres. Returns the smallest gap seen."""
+    out[:, :] = 0.0
+    smallest = np.inf
+    for t in range(pi.shape[0]):
+        i, j = pi[t], pj[t]
+        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+        r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        s = r - radius[i] - radius[j]
+        smallest = min(smallest, s)
+        fr = repulsion(s, 0.5 * (radius[i] + radius[j]), k) / r
+        for m in range(3):
+            out[i, m] += fr * d[m]
+            out[j, m] -= fr * d[m]
+    for t in range(ws.shape[0]):
+        i, w = ws[t], ww[t]
+        s = ((centre[i, 0] - point[w, 0]) * normal[w, 0] + (centre[i, 1] - point[w, 1]) * normal[w, 1]
+             + (centre[i, 2] - point[w, 2]) * normal[w, 2]) - radius[i]
+        smallest = min(smallest, s)
+        if k.rep_walls:
+            fr = repulsion(s, radius[i], k)
+            for m in range(3):
+                out[i, m] += fr * normal[w, m]
+    return smallest
+
+
+@njit(cache=True)
+def repulsion_stiffness(centre, radius, box_length, periodic, pi, pj, ws, ww, point, normal, k, mass):
+    """The largest sqrt(|dF/ds| mu) over the close pairs (the fastest repulsion oscillation), from a
+    centred difference of Eq. 9 at each gap; sets the repulsion sub-step."""
+    worst = 0.0
+    for t in range(pi.shape[0]):
+        i, j = pi[t], pj[t]
+        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+        s = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j]
+        a = 0.5 * (radius[i] + radius[j])
+        ds = max(1e-3 * max(s, k.rep_s_min * a), 1e-12)
+        stiff = abs(repulsion(s - ds, a, k) - repulsion(s + ds, a, k)) / (2 * ds)
+        worst = max(worst, math.sqrt(stiff * (1.0 / mass[i] + 1.0 / mass[j])))
+    if k.rep_walls:
+        for t in range(ws.shape[0]):
+            i, w = ws[t], ww[t]
+            s = ((centre[i, 0] - point[w, 0]) * normal[w, 0] + (centre[i, 1] - point[w, 1]) * normal[w, 1]
+                 + (centre[i, 2] - point[w, 2]) * normal[w, 2]) - radius[i]
+            ds = max(1e-3 * max(s, k.rep_s_min * radius[i]), 1e-12)
+            stiff = abs(repulsion(s - ds, radius[i], k) - repulsion(s + ds, radius[i], k)) / (2 * ds)
+            worst = max(worst, math.sqrt(stiff / mass[i]))
+    return worst

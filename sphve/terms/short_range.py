@@ -1,0 +1,152 @@
+"""The short-range sphere term: lubrication as a split operator, repulsion as a position force of the drift.
+
+Placement in the step (`integrator.VelocityVerlet`):
+  kick(dt/2) [SPH force and torque]; L(dt/2) at R^n; drift(dt) with the repulsion integrated by
+  velocity-Verlet sub-steps; L(dt/2) at R^{n+1}; [SPH rates]; kick(dt/2).
+L(h) is the pairwise backward-Euler lubrication update (exact for the frozen two-body problem) swept over
+all close pairs; the number of sweeps adapts until two successive counts agree to ``tolerance``. The
+composition is symmetric (Strang), so the sphere step stays second order in dt where L is accurate;
+backward Euler itself is first order in h, which the adaptive sweeps and the frozen coefficients bound
+(the measured order on squeeze-pair is in docs/validation.md).
+"""
+
+import math
+
+import numpy as np
+
+from ..bodies.shortrange import (
+    ShortRangeCoef,
+    close_pairs,
+    lubrication_geometry,
+    lubrication_sweeps,
+    repulsion_forces,
+    repulsion_stiffness,
+    wall_pairs,
+)
+
+#: The repulsion sub-step resolves the fastest pair oscillation by this fraction of a period / 2 pi.
+SUBSTEP_OMEGA = 0.1
+#: ... and moves no close pair by more than this fraction of its gap per sub-step.
+SUBSTEP_GAP = 0.1
+MAX_SUBSTEPS = 100_000
+
+
+def coefficients(scene):
+    """The `ShortRangeCoef` of a scene (lengths absolute)."""
+    lub, rep, fl, dx = scene.lubrication, scene.repulsion, scene.fluid, scene.domain.dx
+    a_mean = float(np.mean([s.radius for s in scene.spheres])) if scene.spheres else 1.0
+    unit = dx if lub.cutoff_unit == "dx" else a_mean
+    cut_n = lub.cutoff * unit if lub.enabled else 0.0
+    eta = fl.eta if lub.viscosity == "total" else fl.eta_s
+    return ShortRangeCoef(eta, cut_n, lub.tangential_fraction * cut_n, lub.s_min,
+                          bool(lub.walls and lub.enabled), rep.force, rep.tau, rep.cut, rep.s_min,
+                          bool(rep.walls and rep.force > 0))
+
+
+def needed(scene):
+    """Whether a scene has any short-range interaction to compute."""
+    lub, rep = scene.lubrication, scene.repulsion
+    pairs = len(scene.spheres) >= 2 and (lub.enabled or rep.force > 0)
+    walls = bool(scene.walls) and bool(scene.spheres) and ((lub.enabled and lub.walls) or
+                                                            (rep.force > 0 and rep.walls))
+    return pairs or walls
+
+
+class ShortRange:
+    """Lubrication (``split``) and repulsion (``position_forces``/``substeps``) between the spheres and,
+    where enabled, between spheres and walls. Counts: ``sweeps`` (last), ``substeps_last``, ``min_gap``."""
+
+    phase = "short range"
+
+    def __init__(self, scene, coef):
+        self.k = coefficients(scene)
+        self.tolerance = scene.lubrication.tolerance
+        self.max_sweeps = scene.lubrication.max_sweeps
+        self.sweeps = 1
+        self.substeps_last = 1
+        self.min_gap = np.inf
+        self.walls = coef.walls
+        self.reach_lub = max(self.k.cut_n, self.k.cut_t)
+        self.reach_rep = self.k.rep_cut / self.k.tau if self.k.rep_force > 0 else 0.0
+        self._rep = np.zeros((len(scene.spheres), 3))
+        self._pair_cache = None
+
+    # --- geometry ----------------------------------------------------------------------------------------
+    def _planes(self):
+        if self.walls is None:
+            return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3))
+        return self.walls.point, self.walls.normal, self.walls.vel
+
+    def _pairs(self, s, reach):
+        point, normal, _ = self._planes()
+        pi, pj = close_pairs(s.centre, s.radius, s.box_length, s.periodic, reach)
+        ws, ww = wall_pairs(s.centre, s.radius, point, normal, reach)
+        return pi, pj, ws, ww
+
+    # --- lubrication: the split operator ---------------------------------------------------------------
+    def split(self, sim, h):
+        """Lubrication over h at the current positions, on the free spheres' velocities."""
+        s = sim.spheres
+        if self.reach_lub <= 0:
+            return
+        with sim.timers(self.phase):
+            pi, pj, ws, ww = self._pairs(s, self.reach_lub)
+            if not (len(pi) or (self.k.lub_walls and len(ws))):
+                return
+            point, normal, vel = self._planes()
+            e, f, g, gap, we, wf, wg, wgap = lubrication_geometry(s.centre, s.radius, s.box_length,
+                                                                  s.periodic, pi, pj, ws, ww, point, normal,
+                                                                  self.k)
+            geo = (pi, pj, e, f, g, ws, we, wf, wg, vel[ww] if len(ww) else np.zeros((0, 3)))
+            self.min_gap = min(gap.min() if len(gap) else np.inf, wgap.min() if len(wgap) else np.inf)
+            v0 = s.velocity.copy()
+            n = max(1, self.sweeps // 2)
+            prev = self._sweep(v0, geo, s, h, n)
+            while True:
+                nxt = self._sweep(v0, geo, s, h, 2 * n)
+                scale = max(float(np.linalg.norm(nxt)), 1e-300)
+                if float(np.linalg.norm(nxt - prev)) <= self.tolerance * scale or 2 * n >= self.max_sweeps:
+                    break
+                n *= 2
+                prev = nxt
+            self.sweeps = 2 * n
+            s.velocity[:] = nxt
+
+    def _sweep(self, v0, geo, s, h, n):
+        v = v0.copy()
+        lubrication_sweeps(v, geo, s.mass, s.free, self.k, h, n)
+        return v
+
+    # --- repulsion: a position force of the spheres' drift ----------------------------------------------
+    def substeps(self, sim, dt):
+        """Velocity-Verlet sub-steps of the drift: enough to resolve the stiffest repulsion oscillation and
+        to move no close pair by more than a tenth of its gap per sub-step."""
+        if self.k.rep_force <= 0:
+            self._pair_cache = None
+            return 1
+        s = sim.spheres
+        vmax = float(np.abs(s.velocity).max()) if s.n else 0.0
+        pi, pj, ws, ww = self._pair_cache = self._pairs(s, self.reach_rep + 2 * vmax * dt)
+        if not (len(pi) or len(ws)):
+            return 1
+        point, normal, _ = self._planes()
+        omega = repulsion_stiffness(s.centre, s.radius, s.box_length, s.periodic, pi, pj, ws, ww, point,
+                                    normal, self.k, s.mass)
+        gap = repulsion_forces(s.centre, s.radius, s.box_length, s.periodic, pi, pj, ws, ww, point, normal,
+                               self.k, self._rep)
+        n_omega = dt * omega / SUBSTEP_OMEGA
+        n_gap = 2 * vmax * dt / (SUBSTEP_GAP * max(gap, self.k.rep_s_min * float(s.radius.min())))
+        self.substeps_last = int(min(MAX_SUBSTEPS, max(1, math.ceil(max(n_omega, n_gap)))))
+        return self.substeps_last
+
+    def position_forces(self, sim, centre, out):
+        """Repulsion on each sphere at the sub-step positions ``centre`` into out (n, 3)."""
+        if self._pair_cache is None:
+            out[:, :] = 0.0
+            return
+        s = sim.spheres
+        pi, pj, ws, ww = self._pair_cache
+        point, normal, _ = self._planes()
+        gap = repulsion_forces(centre, s.radius, s.box_length, s.periodic, pi, pj, ws, ww, point, normal,
+                               self.k, out)
+        self.min_gap = min(self.min_gap, gap)

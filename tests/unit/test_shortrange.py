@@ -1,0 +1,114 @@
+"""Short-range kernels (issue 13): lubrication functions, the pairwise backward-Euler update, repulsion,
+the close-pair search. References: physics.md 4.1-4.6 and 5 (formulas written out here independently)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphve.bodies.shortrange import (
+    ShortRangeCoef,
+    close_pairs,
+    lubrication_sphere,
+    lubrication_sweeps,
+    lubrication_wall,
+    pair_update,
+    repulsion,
+)
+
+K = ShortRangeCoef(eta=2.0, cut_n=0.4, cut_t=0.1, s_min=1e-5, lub_walls=True, rep_force=2.0, tau=50.0,
+                   rep_cut=5.0, rep_s_min=1e-6, rep_walls=True)
+
+
+def test_equal_sphere_lubrication_is_the_shifted_leading_terms():
+    a, s = 1.0, 0.05
+    f, g = lubrication_sphere(s, a, a, K)
+    f_ref = -6 * math.pi * 2.0 * (a * a / 4 * (1 / s - 1 / 0.4) + 9 * a / 40 * math.log(0.4 / s))
+    g_ref = -6 * math.pi * 2.0 * a / 6 * math.log(0.1 / s)
+    assert f == pytest.approx(f_ref, rel=1e-13) and g == pytest.approx(g_ref, rel=1e-13)
+    assert lubrication_sphere(0.4, a, a, K) == (0.0, 0.0)  # zero at and beyond the cut-offs
+    assert lubrication_sphere(0.2, a, a, K)[1] == 0.0
+    assert lubrication_sphere(0.4 - 1e-9, a, a, K)[0] == pytest.approx(0.0, abs=1e-6)  # continuous
+    assert lubrication_sphere(0.0, a, a, K) == lubrication_sphere(1e-5, a, a, K)  # clipped at s_min a
+
+
+def test_unequal_sphere_lubrication_general_radii():
+    a, b, s = 1.0, 2.5, 0.02
+    f, g = lubrication_sphere(s, a, b, K)
+    lam = b / a
+    xi_lead = (a * b / (a + b)) ** 2
+    g2 = lam * (1 + 7 * lam + lam**2) / (5 * (1 + lam) ** 3) * a  # X11A log coefficient, times a
+    g2t = 4 * lam * (2 + lam + 2 * lam**2) / (15 * (1 + lam) ** 3) * a
+    f_ref = -12 * math.pi * (xi_lead * (1 / s - 1 / 0.4) + g2 * math.log(0.4 / s))
+    assert f == pytest.approx(f_ref, rel=1e-12)
+    assert g == pytest.approx(-12 * math.pi * g2t * math.log(0.1 / s), rel=1e-12)
+
+
+def test_wall_lubrication_is_brenner_near_contact_shifted():
+    a, s = 1.0, 0.01
+    f, g = lubrication_wall(s, a, K)
+    assert f == pytest.approx(-12 * math.pi * (1 / s - 1 / 0.4 + 0.2 * math.log(0.4 / s)), rel=1e-12)
+    assert g == pytest.approx(-12 * math.pi * 8 / 15 * math.log(0.1 / s), rel=1e-12)
+
+
+def test_pair_update_is_backward_euler_and_conserves_momentum():
+    rng = np.random.default_rng(1)
+    V = rng.normal(size=(2, 3))
+    m = np.array([2.0, 5.0])
+    e = np.array([0.6, 0.0, 0.8])
+    f, g, h = -30.0, -4.0, 0.1
+    p0 = m @ V
+    u = V[0] - V[1]
+    pair_update(V, 0, 1, e, f, g, 1 / m[0], 1 / m[1], m[0], m[1], True, h)
+    mu = 1 / m[0] + 1 / m[1]
+    un, ut = np.dot(u, e) * e, u - np.dot(u, e) * e
+    u_new = un / (1 - f * mu * h) + ut / (1 - g * mu * h)
+    assert np.allclose(V[0] - V[1], u_new, rtol=1e-14, atol=1e-15)
+    assert np.allclose(m @ V, p0, rtol=0, atol=1e-14)
+
+
+def test_fixed_partner_keeps_its_velocity():
+    V = np.array([[1.0, 0.5, 0.0], [0.2, 0.0, 0.0]])
+    pair_update(V, 0, 1, np.array([1.0, 0.0, 0.0]), -10.0, -1.0, 1.0, 0.0, 1.0, np.inf, False, 0.1)
+    assert np.allclose(V[1], [0.2, 0.0, 0.0])
+    assert V[0, 0] == pytest.approx(0.2 + 0.8 / 2.0) and V[0, 1] == pytest.approx(0.5 / 1.1)
+
+
+def test_sweeps_conserve_the_momentum_of_a_cluster():
+    """Three free spheres in a row, both pairs lubricated: any number of sweeps keeps the total momentum."""
+    V = np.array([[1.0, 0.0, 0.0], [0.0, 0.3, 0.0], [-1.0, 0.0, 0.2]])
+    mass = np.array([1.0, 2.0, 3.0])
+    p0 = mass @ V
+    e = np.array([[-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    geo = (np.array([0, 1]), np.array([1, 2]), e, np.array([-50.0, -20.0]), np.array([-5.0, -2.0]),
+           np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
+    lubrication_sweeps(V, geo, mass, np.ones(3, np.bool_), K, 0.5, 7)
+    assert np.allclose(mass @ V, p0, atol=1e-14)
+
+
+def test_repulsion_is_eq9_shifted_and_cut():
+    s = 0.01
+    e, e5 = math.exp(-50 * s), math.exp(-5)
+    assert repulsion(s, 1.0, K) == pytest.approx(2.0 * 50 * (e / (1 - e) - e5 / (1 - e5)), rel=1e-13)
+    assert repulsion(5 / 50, 1.0, K) == 0.0 and repulsion(1.0, 1.0, K) == 0.0
+    assert repulsion(5 / 50 - 1e-12, 1.0, K) == pytest.approx(0.0, abs=1e-8)
+    assert repulsion(-1.0, 1.0, K) == repulsion(1e-6, 1.0, K)  # clipped at s_min a: finite on overlap
+
+
+@pytest.mark.parametrize("periodic", [(True, True, True), (True, False, True)])
+def test_close_pairs_match_all_pairs(periodic):
+    rng = np.random.default_rng(7)
+    L = np.array([12.0, 9.0, 10.0])
+    n = 300
+    centre = rng.random((n, 3)) * L
+    radius = rng.uniform(0.2, 0.5, n)
+    reach = 0.4
+    pi, pj = close_pairs(centre, radius, L, np.array(periodic), reach)
+    want = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            d = centre[i] - centre[j]
+            d -= np.where(periodic, L * np.round(d / L), 0.0)
+            if np.linalg.norm(d) - radius[i] - radius[j] < reach:
+                want.append((i, j))
+    assert list(zip(pi.tolist(), pj.tolist(), strict=True)) == want and len(want) > 10
