@@ -54,7 +54,7 @@ def needed(scene):
 
 class ShortRange:
     """Lubrication (``split``) and repulsion (``position_forces``/``substeps``) between the spheres and,
-    where enabled, between spheres and walls. Counts: ``sweeps`` (last), ``substeps_last``, ``min_gap``."""
+    where enabled, between spheres and walls. Counts: ``sweeps`` (last), ``substeps_last``; `take_min_gap`."""
 
     phase = "short range"
 
@@ -72,6 +72,11 @@ class ShortRange:
         self._pair_cache = None
 
     # --- geometry ----------------------------------------------------------------------------------------
+    def take_min_gap(self):
+        """The smallest sphere-sphere or sphere-wall gap seen since the last call (inf if none was close)."""
+        gap, self.min_gap = self.min_gap, np.inf
+        return gap
+
     def _planes(self):
         if self.walls is None:
             return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3))
@@ -98,7 +103,8 @@ class ShortRange:
                                                                   s.periodic, pi, pj, ws, ww, point, normal,
                                                                   self.k)
             geo = (pi, pj, e, f, g, ws, we, wf, wg, vel[ww] if len(ww) else np.zeros((0, 3)))
-            self.min_gap = min(gap.min() if len(gap) else np.inf, wgap.min() if len(wgap) else np.inf)
+            self.min_gap = min(self.min_gap, gap.min() if len(gap) else np.inf,
+                               wgap.min() if len(wgap) else np.inf)
             v0 = s.velocity.copy()
             n = max(1, self.sweeps // 2)
             prev = self._sweep(v0, geo, s, h, n)

@@ -130,6 +130,154 @@ def _squeeze(case, comm, quick, overrides, wall=False):
     return case_result(case, "max |U/U_exact - 1| over the gaps", err, p["tol"], sim, t0, params, extra)
 
 
+# --- settle-floor ------------------------------------------------------------------------------------------
+
+SETTLE = dict(res=4, box=(5.0, 5.0, 6.0), s0=1.0, res_quick=4, box_quick=(4.0, 4.0, 4.0), s0_quick=0.5,
+              U=0.05, ma=0.05, tau=20.0, tol=0.10, rest_tol=1e-3)
+
+
+def settle_scene(res, box, s0, U=0.05, ma=0.05, tau=20.0):
+    """A sphere of density 2 settling onto the floor of a box closed on all six faces, with sphere-wall
+    repulsion (Eq. 9) of F_rep = the net weight; the force moves an isolated sphere at U (Re = U a/nu)."""
+    F = 6 * math.pi * 1.0 * U  # eta = a = 1
+    Lx, Ly, Lz = box
+    walls = [{"normal": "z"}, {"normal": "x"}, {"normal": "y"}]
+    d = {"name": "settle-floor", "domain": {"size": [Lx, Ly, Lz], "dx": 1.0 / res},
+         "fluid": _fluid(1.0, U / ma), "walls": walls,
+         "spheres": [{"centre": [Lx / 2, Ly / 2, 1.0 + s0], "radius": 1.0, "density": 2.0,
+                      "force": [0.0, 0.0, -F]}],
+         "repulsion": {"force": F, "tau": tau, "walls": True}, "time": {"t_end": 1e9}}
+    return d, F
+
+
+def equilibrium_gap(F, F_rep, tau, cut=5.0):
+    """The gap where Eq. 9 (shifted at cut/tau) balances F: solves e/(1-e) - e5/(1-e5) = F/(F_rep tau)."""
+    e5 = math.exp(-cut)
+    r = F / (F_rep * tau) + e5 / (1 - e5)
+    return math.log(1 + 1 / r) / tau
+
+
+def _settle(case, comm, quick, overrides):
+    """A heavy sphere settles onto the floor of a closed box: it comes to rest at the gap where the
+    repulsion balances its net weight, no fluid particle enters the sphere or a wall, and the fluid comes to
+    rest (physics: the steady state is hydrostatic, so the reference gap is exact)."""
+    p = SETTLE
+    if quick:
+        res, box, s0 = p["res_quick"], p["box_quick"], p["s0_quick"]
+    else:
+        res, box, s0 = p["res"], p["box"], p["s0"]
+    d, F = settle_scene(res, box, s0, p["U"], p["ma"], p["tau"])
+    scene = load_scene(d, overrides)
+    t0 = time.perf_counter()
+    sim = Simulation(scene, comm)
+    sim.initialise()
+    s = sim.spheres
+    s_eq = equilibrium_gap(F, scene.repulsion.force, scene.repulsion.tau, scene.repulsion.cut)
+    v_settle = p["U"]
+    rest_time = box[2] ** 2 / 1.0  # viscous time of the box, after the sphere has stopped
+    stopped_at = None
+    min_gap, inside = np.inf, 0
+    while True:
+        sim.step()
+        gap = s.centre[0, 2] - 1.0
+        min_gap = min(min_gap, gap)
+        if sim.step_count % 20 == 0:
+            inside = max(inside, _fluid_inside(sim, box))
+        if stopped_at is None and abs(s.velocity[0, 2]) < 1e-3 * v_settle and gap < 2 * s_eq:
+            stopped_at = sim.t
+        if stopped_at is not None and sim.t > stopped_at + 0.3 * rest_time:
+            break
+        if sim.t > 40.0 / v_settle:
+            break
+    fl = sim.fluid_mask()
+    vmax = sim.decomp.max(float(np.abs(sim.p["v"][fl]).max()) if fl.any() else 0.0)
+    gap = s.centre[0, 2] - 1.0
+    err = abs(gap / s_eq - 1)
+    params = {"Re": p["U"], "Ma": p["ma"], "resolution": f"a/dx = {res}", "box": f"{box} closed",
+              "repulsion": f"F_rep = net weight, tau = {p['tau']}",
+              "reference": "Eq. 9 balancing the net weight"}
+    extra = {"gap": gap, "gap_ref": s_eq, "min_gap": min_gap, "fluid_inside": inside,
+             "fluid_speed_over_settling": vmax / v_settle, "stopped_at": stopped_at}
+    res_ = case_result(case, "|gap/gap_eq - 1| at rest", err, p["tol"], sim, t0, params, extra)
+    res_["passed"] = bool(res_["passed"] and inside == 0 and stopped_at is not None
+                          and vmax <= p["rest_tol"] * v_settle)
+    return res_
+
+
+def _fluid_inside(sim, box):
+    """Fluid particles inside a sphere or beyond a wall plane, over all ranks."""
+    x = sim.p["x"][sim.fluid_mask()]
+    bad = np.any((x < 0) | (x > np.asarray(box)), axis=1)
+    s = sim.spheres
+    for k in range(s.n):
+        bad |= np.linalg.norm(x - s.centre[k], axis=1) < s.radius[k]
+    return sim.decomp.sum_int(int(bad.sum()))
+
+
+# --- stiff cases -----------------------------------------------------------------------------------------
+
+def stiff_scene(kind, res=4, box=6.0, U=0.05, ma=0.05):
+    """Two spheres in a periodic box, driven together from s = 0.05 a: ``repulsion`` (F_rep = 100, tau = 1000,
+    100 times the squeeze force: they close to the range 5/tau = 0.005 a and stop there), ``push`` (100 times
+    the squeeze force, no repulsion) or ``close`` (started at s = 2 s_min, the squeeze force)."""
+    factor = 1.0 if kind == "close" else 100.0
+    s0 = 2e-5 if kind == "close" else 0.05
+    d, F = squeeze_scene(res, box, s0=s0, U=U, ma=ma, force_factor=factor)
+    d["name"] = f"stiff-{kind}"
+    if kind == "repulsion":
+        d["repulsion"] = {"force": 100.0, "tau": 1000.0}
+    return d, F
+
+
+def stiff_run(kind, comm, steps=200, overrides=()):
+    """Run a stiff case; returns its record: smallest gap, NaN, momentum drift, sweeps, sub-steps, dt."""
+    d, _ = stiff_scene(kind)
+    scene = load_scene(d, overrides)
+    sim = Simulation(scene, comm)
+    sim.initialise()
+    s = sim.spheres
+    sr = next(t for t in sim.terms if hasattr(t, "sweeps"))
+
+    def momentum():
+        fl = sim.fluid_mask()
+        return sim.decomp.sum(sim.mass * sim.p["v"][fl].sum(axis=0)) + s.mass @ s.velocity
+
+    p0 = momentum()
+    scale = float(s.mass @ np.abs(s.velocity).sum(axis=1)) + 1e-300
+    min_gap, max_sub, max_sweeps, finite = np.inf, 1, 1, True
+    for _ in range(steps):
+        sim.step()
+        min_gap = min(min_gap, float(np.linalg.norm(s.centre[1] - s.centre[0]) - 2.0), sr.take_min_gap())
+        max_sub = max(max_sub, sr.substeps_last)
+        max_sweeps = max(max_sweeps, sr.sweeps)
+        finite &= bool(np.all(np.isfinite(s.velocity)) and np.all(np.isfinite(sim.p["v"])))
+    drift = float(np.abs(momentum() - p0).max())
+    scale = max(scale, float(s.mass @ np.abs(s.velocity).sum(axis=1)))
+    return {"kind": kind, "min_gap": min_gap, "finite": finite, "momentum_drift": drift / scale,
+            "max_substeps": max_sub, "max_sweeps": max_sweeps, "dt": sim.dt, "dt_limit": sim.timestep.binding,
+            "steps": sim.step_count}, sim
+
+
+def _stiff(case, comm, quick, overrides):
+    """Stiff short-range cells: each must keep s > 0, stay finite and conserve the total momentum (fluid
+    and spheres: every force is internal) to round-off; dt stays the SPH one (the splitting's point)."""
+    t0 = time.perf_counter()
+    rows = []
+    for kind in ("repulsion", "push", "close"):
+        row, sim = stiff_run(kind, comm, 60 if quick else 400, overrides)
+        rows.append(row)
+    ok = all(r["min_gap"] > 0 and r["finite"] and r["momentum_drift"] < 1e-10
+             and r["dt_limit"] != "acceleration" for r in rows)
+    worst = max(r["momentum_drift"] for r in rows)
+    params = {"resolution": "a/dx = 4", "box": "6a periodic",
+              "cases": "F_rep = 100 tau = 1000; 100x squeeze force; start at s = 2 s_min",
+              "reference": "s > 0, momentum conservation (exact)"}
+    res_ = case_result(case, "max relative total-momentum drift", worst, 1e-10, sim, t0, params,
+                       {"runs": rows})
+    res_["passed"] = bool(ok)
+    return res_
+
+
 def _case(name, func, **kw):
     return lambda comm, quick, overrides: func(name, comm, quick, overrides, **kw)
 
@@ -137,4 +285,6 @@ def _case(name, func, **kw):
 SHORTRANGE_CASES = {
     "squeeze-pair": _case("squeeze-pair", _squeeze),
     "squeeze-wall": _case("squeeze-wall", _squeeze, wall=True),
+    "settle-floor": _case("settle-floor", _settle),
+    "stiff-short-range": _case("stiff-short-range", _stiff),
 }
