@@ -214,6 +214,62 @@ def _fluid_inside(sim, box):
     return sim.decomp.sum_int(int(bad.sum()))
 
 
+# --- pair-shear-newtonian ---------------------------------------------------------------------------------
+
+PAIR_SHEAR = dict(res=4, box=(20.0, 6.0, 10.0), offset=0.5, gamma=1.0, re=0.2, ma=0.05, strain=40.0,
+                  tol=0.02)
+
+
+def pair_shear_scene(res, box, offset, gamma=1.0, re=0.1, ma=0.05, strain=40.0):
+    """Two free spheres in Newtonian Couette shear (walls normal to z at -+V along x, gamma = 2V/Lz), at
+    x1 = 5a and x2 = 15a with z offset ``offset`` a about mid-gap (sphere 1 above, so they approach), as
+    the paper's Fig. 5 set-up; Re = gamma a^2/nu."""
+    Lx, Ly, Lz = box
+    V = 0.5 * gamma * Lz
+    eta = gamma / re
+    zc = 0.5 * Lz
+    return {"name": "pair-shear-newtonian", "domain": {"size": [Lx, Ly, Lz], "dx": 1.0 / res},
+            "fluid": _fluid(eta, V / ma),
+            "walls": {"normal": "z", "velocity_low": [-V, 0, 0], "velocity_high": [V, 0, 0]},
+            "spheres": [{"centre": [5.0, 0.5 * Ly, zc + 0.5 * offset], "radius": 1.0},
+                        {"centre": [15.0, 0.5 * Ly, zc - 0.5 * offset], "radius": 1.0}],
+            "time": {"t_end": strain / gamma}}
+
+
+def _pair_shear(case, comm, quick, overrides):
+    """Two spheres passing in Newtonian shear: Stokes flow is reversible, so the trajectory is fore-aft
+    symmetric and the spheres leave with the offset they came with (Batchelor & Green 1972, physics.md
+    8.7). Reports the final minus initial offset and the minimum gap."""
+    p = PAIR_SHEAR
+    strain = 8.0 if quick else p["strain"]
+    d = pair_shear_scene(p["res"], p["box"], p["offset"], p["gamma"], p["re"], p["ma"], strain)
+    scene = load_scene(d, overrides)
+    t0 = time.perf_counter()
+    sim = Simulation(scene, comm)
+    from .sphere_cases import start_linear_shear
+
+    start_linear_shear(sim, p["gamma"], scene.domain.size[2])
+    sim.initialise()
+    s = sim.spheres
+    nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
+    dz0 = s.centre[1, 2] - s.centre[0, 2]
+    min_gap, path = np.inf, []
+    Lx = scene.domain.size[0]
+    while sim.step_count < nsteps:
+        sim.step()
+        d_ = s.centre[1] - s.centre[0]
+        d_[0] -= Lx * np.round(d_[0] / Lx)
+        min_gap = min(min_gap, float(np.linalg.norm(d_)) - 2.0)
+        if sim.step_count % 20 == 0:
+            path.append((sim.t, float(d_[0]), float(d_[2])))
+    dz1 = s.centre[1, 2] - s.centre[0, 2]
+    err = abs(dz1 - dz0)
+    params = {"Re": p["re"], "Ma": p["ma"], "resolution": f"a/dx = {p['res']}", "box": f"{p['box']}",
+              "strain": strain, "reference": "fore-aft symmetry of Stokes flow (offset recovered)"}
+    extra = {"offset_initial": float(dz0), "offset_final": float(dz1), "min_gap": min_gap, "path": path}
+    return case_result(case, "|final - initial offset| / a", err, p["tol"], sim, t0, params, extra)
+
+
 # --- stiff cases -----------------------------------------------------------------------------------------
 
 def stiff_scene(kind, res=4, box=6.0, U=0.05, ma=0.05):
@@ -287,4 +343,5 @@ SHORTRANGE_CASES = {
     "squeeze-wall": _case("squeeze-wall", _squeeze, wall=True),
     "settle-floor": _case("settle-floor", _settle),
     "stiff-short-range": _case("stiff-short-range", _stiff),
+    "pair-shear-newtonian": _case("pair-shear-newtonian", _pair_shear),
 }
