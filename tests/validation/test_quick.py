@@ -71,3 +71,33 @@ def test_quick_couette_steady_without_slip(model):
     print(res)
     assert res["passed"], res
     assert abs(res["parameters"]["core_shear_rate"] / res["parameters"]["gamma_dot"] - 1) <= 2e-3, res
+
+
+def test_quick_squeeze_pair():
+    """Two spheres squeezed together by constant forces (a/dx = 4, 6a periodic box): the approach speed at
+    gaps 0.5, 0.2 and 0.1 a within 10% of the exact two-sphere resistance (physics.md 8.5), SPH far field
+    and lubrication together, the full case's tolerance."""
+    res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True)
+    print(res["gaps"])
+    assert res["passed"] and not res["missing_gaps"], res["gaps"]
+
+
+def test_quick_stiff_short_range():
+    """Repulsion F_rep = 100, tau = 1000; 100x the squeeze force; a start at s = 2 s_min: no overlap (s > 0),
+    finite, total momentum (fluid and spheres) conserved to 1e-10 relative (all forces are internal), and
+    the time step stays the SPH one."""
+    res = run_case("stiff-short-range", MPI.COMM_SELF, quick=True)
+    print(res["runs"])
+    assert res["passed"], res["runs"]
+    assert all(r["min_gap"] > 0 and r["dt_limit"] == "viscous" for r in res["runs"])
+
+
+def test_quick_settle_floor():
+    """A heavy sphere settles onto the floor of a z-channel (the closed box in the full case) with
+    sphere-wall repulsion: at rest at the gap where Eq. 9 balances its net weight (within 10%; the reference
+    is exact at hydrostatic rest), no fluid in the sphere or the walls. The fluid's residual speed is
+    reported, not asserted (~1% of the settling speed, docs/validation.md)."""
+    res = run_case("settle-floor", MPI.COMM_SELF, quick=True)
+    print({k: res[k] for k in ("gap", "gap_ref", "min_gap", "fluid_inside", "fluid_speed_over_settling")})
+    assert res["passed"] and res["fluid_inside"] == 0 and res["stopped_at"] is not None, res
+    assert abs(res["gap"] / res["gap_ref"] - 1) <= 0.10
