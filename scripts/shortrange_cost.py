@@ -1,0 +1,53 @@
+"""The cost of the short-range sphere term as a share of a step, for 125 spheres with every neighbour pair
+inside the lubrication range (issue 13).
+
+The bench's sphere-suspension workload (125 spheres on a 5^3 grid in the Oldroyd-B box, 125,000
+particles at --n 50) with the radius raised to 0.45 of the grid spacing: neighbouring surfaces are then
+0.1 spacing = 1 dx apart at n = 50, inside the default cut-off 2 dx, so all 300 nearest-neighbour pairs are
+lubricated (with repulsion F_rep = 1e-3, tau = 500 if --repulsion). Prints the phase shares of the timed
+steps and the sweep and sub-step counts.
+
+    NUMBA_NUM_THREADS=1 .venv/bin/python scripts/shortrange_cost.py [--n 50] [--steps 5] [--repulsion]
+"""
+
+import argparse
+import json
+import time
+
+from mpi4py import MPI
+
+from sphve import bench
+from sphve.scene import load_scene, scene_to_dict
+from sphve.simulation import Simulation
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--n", type=int, default=50)
+    ap.add_argument("--steps", type=int, default=5)
+    ap.add_argument("--repulsion", action="store_true")
+    args = ap.parse_args()
+    data = scene_to_dict(bench._scene("sphere-suspension", args.n))
+    spacing = 1.0 / bench.SUSPENSION_GRID
+    for sp in data["spheres"]:
+        sp["radius"] = 0.45 * spacing
+    if args.repulsion:
+        data["repulsion"] = {"force": 1e-3, "tau": 500.0}
+    sim = Simulation(load_scene(data), MPI.COMM_WORLD)
+    sim.step()  # compile / load every kernel
+    sim.timers.reset()
+    t0 = time.perf_counter()
+    for _ in range(args.steps):
+        sim.step()
+    wall = time.perf_counter() - t0
+    sr = next(t for t in sim.terms if hasattr(t, "sweeps"))
+    share = {k: v / wall for k, v in sorted(sim.timers.total.items())}
+    if MPI.COMM_WORLD.rank == 0:
+        rec = {"n_particles": sim.n_total(), "spheres": sim.spheres.n, "s_per_step": wall / args.steps,
+               "short_range_share": share.get("short range", 0.0), "sweeps_last": sr.sweeps,
+               "substeps_last": sr.substeps_last, "phase_share": share}
+        print(json.dumps(rec), flush=True)
+
+
+if __name__ == "__main__":
+    main()
