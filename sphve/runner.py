@@ -50,6 +50,22 @@ def model_line(scene):
     return "; ".join(parts)
 
 
+def short_range_line(sim):
+    """One line describing the short-range sphere term of a run, or None when it has none."""
+    sr = next((t for t in sim.terms if hasattr(t, "sweeps")), None)
+    if sr is None:
+        return None
+    k = sr.k
+    parts = []
+    if k.cut_n > 0:
+        parts.append(f"lubrication cut-offs {k.cut_n:.4g} (normal), {k.cut_t:.4g} (tangential), "
+                     f"eta {k.eta:.4g}" + (", with the walls" if k.lub_walls else ""))
+    if k.rep_force > 0:
+        parts.append(f"repulsion F_rep {k.rep_force:.4g}, tau {k.tau:.4g}, cut at {k.rep_cut / k.tau:.4g}"
+                     + (", with the walls" if k.rep_walls else ""))
+    return "short range: " + "; ".join(parts)
+
+
 def model_warning(scene):
     """A warning line when the scene combines Morris's viscous form with spheres free to rotate, else None.
 
@@ -177,6 +193,8 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
                   f"walls={'yes' if scene.walls else 'no'}, spheres={len(scene.spheres)}, "
                   f"parallel HDF5={'yes' if parallel_hdf5_available() else 'no'}")
         log_.info(sim.timestep.describe())
+        if short_range_line(sim):
+            log_.info(short_range_line(sim))
         note = model_warning(scene)
         if note:
             log_.warning(note)
