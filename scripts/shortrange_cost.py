@@ -26,7 +26,11 @@ def main():
     ap.add_argument("--n", type=int, default=50)
     ap.add_argument("--steps", type=int, default=5)
     ap.add_argument("--repulsion", action="store_true")
+    ap.add_argument("--pair-search", type=int, default=0, metavar="N",
+                    help="instead, time the close-pair search for N random spheres at volume fraction 0.3")
     args = ap.parse_args()
+    if args.pair_search:
+        return pair_search(args.pair_search)
     data = scene_to_dict(bench._scene("sphere-suspension", args.n))
     spacing = 1.0 / bench.SUSPENSION_GRID
     for sp in data["spheres"]:
@@ -47,6 +51,22 @@ def main():
                "short_range_share": share.get("short range", 0.0), "sweeps_last": sr.sweeps,
                "substeps_last": sr.substeps_last, "phase_share": share}
         print(json.dumps(rec), flush=True)
+
+
+def pair_search(n, phi=0.3, reach=0.4):
+    """Seconds of one close-pair search (cell list) over n spheres of radius 1 in a periodic cube."""
+    import numpy as np
+
+    from sphve.bodies.shortrange import close_pairs
+
+    L = (n * 4 / 3 * np.pi / phi) ** (1 / 3)
+    rng = np.random.default_rng(0)
+    centre, radius = rng.random((n, 3)) * L, np.ones(n)
+    box, per = np.full(3, L), np.ones(3, np.bool_)
+    close_pairs(centre, radius, box, per, reach)  # compile
+    t0 = time.perf_counter()
+    pi, _ = close_pairs(centre, radius, box, per, reach)
+    print(json.dumps({"spheres": n, "pairs": int(len(pi)), "seconds": time.perf_counter() - t0}), flush=True)
 
 
 if __name__ == "__main__":

@@ -29,6 +29,7 @@ def main():
     ap.add_argument("--box", type=float, default=8.0)
     ap.add_argument("--cs", type=float, default=None, help="sound speed (default: the case's, U/Ma)")
     ap.add_argument("--s0", type=float, default=1.5)
+    ap.add_argument("--rho0", type=float, default=None, help="EOS reference density (default: 0.9 rho)")
     ap.add_argument("--cutoffs", default="0.5,1,1.5,2,2.5,3", help="cut-offs in units of dx")
     args = ap.parse_args()
     d, F = squeeze_scene(args.res, args.box, s0=args.s0)
@@ -38,6 +39,8 @@ def main():
     d["lubrication"] = {"enabled": False}
     if args.cs:
         d["fluid"]["c_s"] = args.cs
+    if args.rho0:
+        d["fluid"]["rho0"] = args.rho0
     sim = Simulation(load_scene(d), MPI.COMM_WORLD)
     s = sim.spheres
 
@@ -58,8 +61,8 @@ def main():
         rows.append((gap, speed(gap), 0.5 * (-s.force[0, 0] + s.force[1, 0])))
     rows = np.array(rows)
     dx = 1.0 / args.res
-    out = {"res": args.res, "box": args.box, "c_s": sim.scene.fluid.c_s, "F": F, "steps": sim.step_count,
-           "sph_fraction": {}, "combined_error": {}}
+    out = {"res": args.res, "box": args.box, "c_s": sim.scene.fluid.c_s, "rho0": sim.scene.fluid.rho0, "F": F,
+           "steps": sim.step_count, "sph_fraction": {}, "combined_error": {}}
     order = np.argsort(rows[:, 0])
     for g in GAPS:
         f_sph = float(np.interp(np.log(g), np.log(rows[order, 0]), rows[order, 2]))

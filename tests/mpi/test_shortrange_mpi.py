@@ -1,0 +1,38 @@
+"""Lubrication and repulsion on N ranks (issue 13): the replicated sphere state stays bit-identical on every
+rank (each runs the same serial sweeps on the same Allreduce-summed forces), and the N-rank run equals the
+1-rank run to 1e-10."""
+
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+from sphve.scene import load_scene
+from sphve.simulation import Simulation
+from sphve.validation.shortrange_cases import squeeze_scene
+
+
+def _run(comm, steps=40):
+    d, _ = squeeze_scene(res=4, box=6, s0=0.15, force_factor=5.0)  # inside the lubrication range at once
+    d["repulsion"] = {"force": 1.0, "tau": 50.0}  # and inside the repulsion range (5/tau = 0.1) soon
+    sim = Simulation(load_scene(d), comm)
+    sr = next(t for t in sim.terms if hasattr(t, "sweeps"))
+    gaps = []
+    for _ in range(steps):
+        sim.step()
+        gaps.append(sr.take_min_gap())
+    return sim, min(gaps)
+
+
+@pytest.mark.mpi(min_size=2)
+def test_sphere_state_bit_identical_across_ranks_and_equal_to_one_rank():
+    world = MPI.COMM_WORLD
+    par, gap = _run(world)
+    s = par.spheres
+    state = np.concatenate([s.centre.ravel(), s.velocity.ravel(), s.omega.ravel()])
+    every = world.allgather(state)
+    assert all(np.array_equal(every[0], other) for other in every[1:])  # bit for bit
+    ser, _ = _run(MPI.COMM_SELF)
+    t = ser.spheres
+    ref = np.concatenate([t.centre.ravel(), t.velocity.ravel(), t.omega.ravel()])
+    assert np.max(np.abs(state - ref)) <= 1e-10 * np.max(np.abs(ref))
+    assert gap < 0.1 and gap > 0  # the pair did get inside the repulsion range, without overlap
