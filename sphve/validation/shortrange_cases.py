@@ -104,7 +104,9 @@ def squeeze_errors(samples, F, eta, gaps, wall):
     return rows
 
 
-SQUEEZE = dict(res=5, box=10, s0=1.2, res_quick=4, box_quick=6, s0_quick=0.8, gaps_quick=(0.5, 0.2, 0.1),
+# s0 = 2.5: the flow around the spheres needs ~20 a^2/nu from the impulsive start to become quasi-steady
+# (starting at 1.2 a the first gap still sees 8% of transient resistance, docs/validation.md)
+SQUEEZE = dict(res=5, box=10, s0=2.5, res_quick=4, box_quick=6, s0_quick=0.8, gaps_quick=(0.5, 0.2, 0.1),
                tol=0.10)
 
 
