@@ -230,7 +230,9 @@ def _fluid_inside(sim, box):
 
 # --- pair-shear-newtonian ---------------------------------------------------------------------------------
 
-PAIR_SHEAR = dict(res=4, box=(20.0, 6.0, 10.0), offset=0.5, gamma=1.0, re=0.2, ma=0.05, strain=40.0,
+# Ma = 0.2 of the wall speed (0.02 of the spheres' relative speed gamma * offset), so that the sound limit
+# does not bind far below the viscous one
+PAIR_SHEAR = dict(res=4, box=(20.0, 6.0, 10.0), offset=0.5, gamma=1.0, re=0.2, ma=0.2, strain=40.0,
                   tol=0.02)
 
 
@@ -278,7 +280,8 @@ def _pair_shear(case, comm, quick, overrides):
             path.append((sim.t, float(d_[0]), float(d_[2])))
     dz1 = s.centre[1, 2] - s.centre[0, 2]
     err = abs(dz1 - dz0)
-    params = {"Re": p["re"], "Ma": p["ma"], "resolution": f"a/dx = {p['res']}", "box": f"{p['box']}",
+    params = {"Re": p["re"], "Ma": p["ma"], "resolution": f"a/dx = {1.0 / scene.domain.dx:.3g}",
+              "box": f"{p['box']}",
               "strain": strain, "reference": "fore-aft symmetry of Stokes flow (offset recovered)"}
     extra = {"offset_initial": float(dz0), "offset_final": float(dz1), "min_gap": min_gap, "path": path}
     return case_result(case, "|final - initial offset| / a", err, p["tol"], sim, t0, params, extra)
