@@ -21,6 +21,12 @@ from numba import njit
 #: (fraction of the radius), sphere-wall repulsion on/off.
 ShortRangeCoef = namedtuple("ShortRangeCoef",
                             "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls")
+#: Sphere centres (at the positions the kernel looks at), radii, and the box for minimum images.
+Bodies = namedtuple("Bodies", "centre radius box_length periodic")
+#: Close sphere pairs (pi < pj) and sphere-wall-plane pairs (ws, ww) from `close_pairs` and `wall_pairs`.
+Pairs = namedtuple("Pairs", "pi pj ws ww")
+#: Wall planes: a point of each and the unit normal into the fluid (rows as in `model.WallTable`).
+Planes = namedtuple("Planes", "point normal")
 
 
 @njit(cache=True)
@@ -178,11 +184,11 @@ def repulsion(s, a, k):
 
 
 @njit(inline="always", cache=True)
-def pair_update(V, i, j, e, f, g, inv_mi, inv_mj, mi, mj, free_j, h):
+def pair_update(V, i, j, e, f, g, mi, mj, free_j, h):
     """Backward-Euler pair update of the relative velocity under F = f (u.e) e + g (1 - ee) u over h, exact
     for the frozen coefficients; momentum conserved (physics.md 4.6). A non-free partner j (fixed,
     prescribed) has infinite mass and keeps its velocity."""
-    mu = inv_mi + (inv_mj if free_j else 0.0)
+    mu = 1.0 / mi + (1.0 / mj if free_j else 0.0)
     A = f * mu * h
     B = g * mu * h
     ux = V[i, 0] - V[j, 0]
@@ -220,12 +226,9 @@ def lubrication_sweeps(V, geo, mass, free, k, h, nsweep):
         for t in range(pi.shape[0]):
             i, j = pi[t], pj[t]
             if free[i]:
-                pair_update(V, i, j, e[t], f[t], g[t], 1.0 / mass[i], 1.0 / mass[j], mass[i], mass[j],
-                            free[j], hs)
+                pair_update(V, i, j, e[t], f[t], g[t], mass[i], mass[j], free[j], hs)
             elif free[j]:
-                ne = -e[t]
-                pair_update(V, j, i, ne, f[t], g[t], 1.0 / mass[j], 1.0 / mass[i], mass[j], mass[i], False,
-                            hs)
+                pair_update(V, j, i, -e[t], f[t], g[t], mass[j], mass[i], False, hs)
         for t in range(ws.shape[0]):
             i = ws[t]
             if free[i]:
@@ -249,9 +252,12 @@ def _wall_update(V, i, e, f, g, inv_m, vw, h):
 
 
 @njit(cache=True)
-def lubrication_geometry(centre, radius, box_length, periodic, pi, pj, ws, ww, point, normal, k):
+def lubrication_geometry(bodies, pairs, planes, k):
     """Unit vectors e_ij (from j to i, minimum image), gaps and resistances f, g of every sphere pair and
     sphere-wall pair at the current positions; returns (e, f, g, s, we, wf, wg, wgap)."""
+    centre, radius, box_length, periodic = bodies
+    pi, pj, ws, ww = pairs
+    point, normal = planes
     n_p = pi.shape[0]
     e = np.zeros((n_p, 3))
     f = np.zeros(n_p)
@@ -280,9 +286,12 @@ def lubrication_geometry(centre, radius, box_length, periodic, pi, pj, ws, ww, p
 
 
 @njit(cache=True)
-def repulsion_forces(centre, radius, box_length, periodic, pi, pj, ws, ww, point, normal, k, out):
+def repulsion_forces(bodies, pairs, planes, k, out):
     """Repulsion (Eq. 9) on every sphere from its close spheres and, with rep_walls, the walls; fills out
     (n, 3) (zeroed here); equal and opposite between spheres. Returns the smallest gap seen."""
+    centre, radius, box_length, periodic = bodies
+    pi, pj, ws, ww = pairs
+    point, normal = planes
     out[:, :] = 0.0
     smallest = np.inf
     for t in range(pi.shape[0]):
@@ -308,9 +317,12 @@ def repulsion_forces(centre, radius, box_length, periodic, pi, pj, ws, ww, point
 
 
 @njit(cache=True)
-def repulsion_stiffness(centre, radius, box_length, periodic, pi, pj, ws, ww, point, normal, k, mass):
+def repulsion_stiffness(bodies, pairs, planes, k, mass):
     """The largest sqrt(|dF/ds| mu) over the close pairs (the fastest repulsion oscillation), from a
     centred difference of Eq. 9 at each gap; sets the repulsion sub-step."""
+    centre, radius, box_length, periodic = bodies
+    pi, pj, ws, ww = pairs
+    point, normal = planes
     worst = 0.0
     for t in range(pi.shape[0]):
         i, j = pi[t], pj[t]

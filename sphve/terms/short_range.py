@@ -15,6 +15,9 @@ import math
 import numpy as np
 
 from ..bodies.shortrange import (
+    Bodies,
+    Pairs,
+    Planes,
     ShortRangeCoef,
     close_pairs,
     lubrication_geometry,
@@ -86,7 +89,10 @@ class ShortRange:
         point, normal, _ = self._planes()
         pi, pj = close_pairs(s.centre, s.radius, s.box_length, s.periodic, reach)
         ws, ww = wall_pairs(s.centre, s.radius, point, normal, reach)
-        return pi, pj, ws, ww
+        return Pairs(pi, pj, ws, ww)
+
+    def _bodies(self, s, centre=None):
+        return Bodies(s.centre if centre is None else centre, s.radius, s.box_length, s.periodic)
 
     # --- lubrication: the split operator ---------------------------------------------------------------
     def split(self, sim, h):
@@ -95,13 +101,13 @@ class ShortRange:
         if self.reach_lub <= 0:
             return
         with sim.timers(self.phase):
-            pi, pj, ws, ww = self._pairs(s, self.reach_lub)
+            pairs = self._pairs(s, self.reach_lub)
+            pi, pj, ws, ww = pairs
             if not (len(pi) or (self.k.lub_walls and len(ws))):
                 return
             point, normal, vel = self._planes()
-            e, f, g, gap, we, wf, wg, wgap = lubrication_geometry(s.centre, s.radius, s.box_length,
-                                                                  s.periodic, pi, pj, ws, ww, point, normal,
-                                                                  self.k)
+            e, f, g, gap, we, wf, wg, wgap = lubrication_geometry(self._bodies(s), pairs,
+                                                                  Planes(point, normal), self.k)
             geo = (pi, pj, e, f, g, ws, we, wf, wg, vel[ww] if len(ww) else np.zeros((0, 3)))
             self.min_gap = min(self.min_gap, gap.min() if len(gap) else np.inf,
                                wgap.min() if len(wgap) else np.inf)
@@ -132,14 +138,13 @@ class ShortRange:
             return 1
         s = sim.spheres
         vmax = float(np.abs(s.velocity).max()) if s.n else 0.0
-        pi, pj, ws, ww = self._pair_cache = self._pairs(s, self.reach_rep + 2 * vmax * dt)
-        if not (len(pi) or len(ws)):
+        pairs = self._pair_cache = self._pairs(s, self.reach_rep + 2 * vmax * dt)
+        if not (len(pairs.pi) or len(pairs.ws)):
             return 1
         point, normal, _ = self._planes()
-        omega = repulsion_stiffness(s.centre, s.radius, s.box_length, s.periodic, pi, pj, ws, ww, point,
-                                    normal, self.k, s.mass)
-        gap = repulsion_forces(s.centre, s.radius, s.box_length, s.periodic, pi, pj, ws, ww, point, normal,
-                               self.k, self._rep)
+        planes = Planes(point, normal)
+        omega = repulsion_stiffness(self._bodies(s), pairs, planes, self.k, s.mass)
+        gap = repulsion_forces(self._bodies(s), pairs, planes, self.k, self._rep)
         n_omega = dt * omega / SUBSTEP_OMEGA
         n_gap = 2 * vmax * dt / (SUBSTEP_GAP * max(gap, self.k.rep_s_min * float(s.radius.min())))
         self.substeps_last = int(min(MAX_SUBSTEPS, max(1, math.ceil(max(n_omega, n_gap)))))
@@ -151,8 +156,6 @@ class ShortRange:
             out[:, :] = 0.0
             return
         s = sim.spheres
-        pi, pj, ws, ww = self._pair_cache
         point, normal, _ = self._planes()
-        gap = repulsion_forces(centre, s.radius, s.box_length, s.periodic, pi, pj, ws, ww, point, normal,
-                               self.k, out)
+        gap = repulsion_forces(self._bodies(s, centre), self._pair_cache, Planes(point, normal), self.k, out)
         self.min_gap = min(self.min_gap, gap)

@@ -59,7 +59,7 @@ def test_pair_update_is_backward_euler_and_conserves_momentum():
     f, g, h = -30.0, -4.0, 0.1
     p0 = m @ V
     u = V[0] - V[1]
-    pair_update(V, 0, 1, e, f, g, 1 / m[0], 1 / m[1], m[0], m[1], True, h)
+    pair_update(V, 0, 1, e, f, g, m[0], m[1], True, h)
     mu = 1 / m[0] + 1 / m[1]
     un, ut = np.dot(u, e) * e, u - np.dot(u, e) * e
     u_new = un / (1 - f * mu * h) + ut / (1 - g * mu * h)
@@ -69,7 +69,7 @@ def test_pair_update_is_backward_euler_and_conserves_momentum():
 
 def test_fixed_partner_keeps_its_velocity():
     V = np.array([[1.0, 0.5, 0.0], [0.2, 0.0, 0.0]])
-    pair_update(V, 0, 1, np.array([1.0, 0.0, 0.0]), -10.0, -1.0, 1.0, 0.0, 1.0, np.inf, False, 0.1)
+    pair_update(V, 0, 1, np.array([1.0, 0.0, 0.0]), -10.0, -1.0, 1.0, np.inf, False, 0.1)
     assert np.allclose(V[1], [0.2, 0.0, 0.0])
     assert V[0, 0] == pytest.approx(0.2 + 0.8 / 2.0) and V[0, 1] == pytest.approx(0.5 / 1.1)
 
