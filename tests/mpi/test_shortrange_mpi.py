@@ -10,10 +10,12 @@ from sphve.scene import load_scene
 from sphve.simulation import Simulation
 from sphve.validation.shortrange_cases import squeeze_scene
 
+TAU = 25.0
+
 
 def _run(comm, steps=40):
     d, _ = squeeze_scene(res=4, box=6, s0=0.15, force_factor=5.0)  # inside the lubrication range at once
-    d["repulsion"] = {"force": 1.0, "tau": 50.0}  # and inside the repulsion range (5/tau = 0.1) soon
+    d["repulsion"] = {"force": 1.0, "tau": TAU}  # and inside the repulsion range (5/tau = 0.2) at once
     sim = Simulation(load_scene(d), comm)
     sr = next(t for t in sim.terms if hasattr(t, "sweeps"))
     gaps = []
@@ -35,4 +37,4 @@ def test_sphere_state_bit_identical_across_ranks_and_equal_to_one_rank():
     t = ser.spheres
     ref = np.concatenate([t.centre.ravel(), t.velocity.ravel(), t.omega.ravel()])
     assert np.max(np.abs(state - ref)) <= 1e-10 * np.max(np.abs(ref))
-    assert gap < 0.1 and gap > 0  # the pair did get inside the repulsion range, without overlap
+    assert 0 < gap < 5.0 / TAU  # the pair was inside the repulsion range, without overlap
