@@ -4,6 +4,11 @@ import json
 import sys
 
 
+def _percent(x, fmt=".2%"):
+    """A percentage, or for the round-off-sized numbers of the conservation checks a plain exponent."""
+    return f"{x:.1e}" if 0 < abs(x) < 1e-4 else format(x, fmt)
+
+
 def main(path=None):
     """Print one table row per case."""
     src = open(path) if path else sys.stdin
@@ -20,8 +25,7 @@ def main(path=None):
             err = ", ".join(f"{lv['error']:.2%}" for lv in r["levels"])
             tol, result = "-", "report"
         else:
-            err = f"{r['error']:.2%}"
-            tol = f"{r['tolerance']:.1%}".replace(".0%", "%")  # 1%, 0.5%
+            err, tol = _percent(r["error"]), _percent(r["tolerance"], ".1%").replace(".0%", "%")  # 1%, 0.5%
             result = "pass" if r["passed"] else "FAIL"
         print(f"| {r['case']} | {quantity} | {err} | {tol} | "
               f"{result} | {r['n_particles']} | {r['ranks']} | {r['steps']} | "

@@ -184,13 +184,14 @@ def _settle(case, comm, quick, overrides):
     v_settle = U
     rest_time = box[2] ** 2 / 1.0  # viscous time of the box, after the sphere has stopped
     stopped_at = None
-    min_gap, inside = np.inf, 0
+    min_gap, inside, depth = np.inf, 0, 0.0
     while True:
         sim.step()
         gap = s.centre[0, 2] - 1.0
         min_gap = min(min_gap, gap)
         if sim.step_count % 20 == 0:
-            inside = max(inside, _fluid_inside(sim, box))
+            n_in, d_in = _fluid_inside(sim, box)
+            inside, depth = max(inside, n_in), max(depth, d_in)
         if stopped_at is None and abs(s.velocity[0, 2]) < 1e-3 * v_settle and gap < 2 * s_eq:
             stopped_at = sim.t
         if stopped_at is not None and sim.t > stopped_at + 0.3 * rest_time:
@@ -209,6 +210,7 @@ def _settle(case, comm, quick, overrides):
               "repulsion": f"F_rep = net weight, tau = {p['tau']}",
               "reference": "Eq. 9 balancing the net weight"}
     extra = {"gap": gap, "gap_ref": s_eq, "min_gap": min_gap, "fluid_inside": inside,
+             "fluid_inside_depth_dx": depth,
              "fluid_speed_over_settling": vmax / v_settle, "fluid_rms_over_settling": vrms / v_settle,
              "stopped_at": stopped_at, "fluid_at_rest": bool(vmax <= p["rest_tol"] * v_settle)}
     res_ = case_result(case, "|gap/gap_eq - 1| at rest", err, p["tol"], sim, t0, params, extra)
@@ -218,14 +220,19 @@ def _settle(case, comm, quick, overrides):
 
 
 def _fluid_inside(sim, box):
-    """Fluid particles inside a sphere or beyond a wall plane, over all ranks."""
+    """Fluid particles inside a sphere (r < a) or beyond a wall plane, over all ranks, and the deepest of
+    them in units of dx (0 if none)."""
     x = sim.p["x"][sim.fluid_mask()]
     walled = ~np.asarray(sim.scene.periodic)
-    bad = np.any(walled & ((x < 0) | (x > np.asarray(box))), axis=1)
+    depth = np.zeros(len(x))
+    for k in np.flatnonzero(walled):
+        depth = np.maximum(depth, np.maximum(-x[:, k], x[:, k] - box[k]))
     s = sim.spheres
     for k in range(s.n):
-        bad |= np.linalg.norm(x - s.centre[k], axis=1) < s.radius[k]
-    return sim.decomp.sum_int(int(bad.sum()))
+        depth = np.maximum(depth, s.radius[k] - np.linalg.norm(x - s.centre[k], axis=1))
+    bad = depth > 0
+    deepest = sim.decomp.max(float(depth.max()) if len(depth) else 0.0)
+    return sim.decomp.sum_int(int(bad.sum())), max(deepest, 0.0) / sim.dx
 
 
 # --- pair-shear-newtonian ---------------------------------------------------------------------------------
@@ -252,10 +259,40 @@ def pair_shear_scene(res, box, offset, gamma=1.0, re=0.1, ma=0.05, strain=40.0):
             "time": {"t_end": strain / gamma}}
 
 
+def fore_aft_asymmetry(path, x_match):
+    """Fore-aft asymmetry of a two-sphere shear trajectory ``path`` (rows t, X, Z: the minimum-image
+    separation along the flow and the gradient offset). Stokes flow is reversible, so with the turning
+    point at the smallest |X|: a passing trajectory (X changes sign) satisfies Z_out(-X) = Z_in(X), a
+    swapping one (the spheres exchange streamlines and turn back, Z changes sign) Z_out(X) = -Z_in(X).
+    Returns (kind, |Z_out - sigma Z_in| at |X| = x_match, Z_in, Z_out); None for Z_out if the outgoing branch
+    has not reached x_match."""
+    _, X, Z = np.asarray(path, dtype=float).T
+    k = int(np.argmin(np.abs(X)))
+    flips = np.flatnonzero((np.sign(X[:-1]) != np.sign(X[1:])) & (np.abs(X[:-1]) < 0.25 * abs(X[0])))
+    passing = bool(len(flips))  # X changes sign near contact (not at the half box, the minimum image's jump)
+    sigma = 1.0 if passing else -1.0
+
+    def z_at(branch):
+        ax = np.abs(X[branch])
+        hit = np.flatnonzero((ax[:-1] - x_match) * (ax[1:] - x_match) <= 0)
+        if not len(hit):
+            return None
+        j = hit[0] if branch.start == k else hit[-1]  # the crossing nearest the turning point
+        a0, a1 = ax[j], ax[j + 1]
+        w = 0.0 if a1 == a0 else (x_match - a0) / (a1 - a0)
+        z = Z[branch]
+        return float(z[j] + w * (z[j + 1] - z[j]))
+
+    z_in, z_out = z_at(slice(0, k + 1)), z_at(slice(k, len(X)))
+    err = None if z_in is None or z_out is None else abs(z_out - sigma * z_in)
+    return ("passing" if passing else "swapping"), err, z_in, z_out
+
+
 def _pair_shear(case, comm, quick, overrides):
-    """Two spheres passing in Newtonian shear: Stokes flow is reversible, so the trajectory is fore-aft
-    symmetric and the spheres leave with the offset they came with (Batchelor & Green 1972, physics.md
-    8.7). Reports the final minus initial offset and the minimum gap."""
+    """Two spheres meeting in Newtonian shear: Stokes flow is reversible, so the trajectory is fore-aft
+    symmetric (Batchelor & Green 1972, physics.md 8.7). The measure compares the offsets at |X| = 0.8 of
+    the start separation before and after the turning point (`fore_aft_asymmetry`: passing or swapping);
+    also reports the final minus initial offset and the minimum gap."""
     p = PAIR_SHEAR
     strain = 8.0 if quick else p["strain"]
     d = pair_shear_scene(p["res"], p["box"], p["offset"], p["gamma"], p["re"], p["ma"], strain)
@@ -271,6 +308,8 @@ def _pair_shear(case, comm, quick, overrides):
     dz0 = s.centre[1, 2] - s.centre[0, 2]
     min_gap, path = np.inf, []
     Lx = scene.domain.size[0]
+    d_ = s.centre[1] - s.centre[0]
+    x0 = abs(d_[0] - Lx * np.round(d_[0] / Lx))
     while sim.step_count < nsteps:
         sim.step()
         d_ = s.centre[1] - s.centre[0]
@@ -279,12 +318,15 @@ def _pair_shear(case, comm, quick, overrides):
         if sim.step_count % 20 == 0:
             path.append((sim.t, float(d_[0]), float(d_[2])))
     dz1 = s.centre[1, 2] - s.centre[0, 2]
-    err = abs(dz1 - dz0)
+    kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
     params = {"Re": p["re"], "Ma": p["ma"], "resolution": f"a/dx = {1.0 / scene.domain.dx:.3g}",
               "box": f"{p['box']}",
-              "strain": strain, "reference": "fore-aft symmetry of Stokes flow (offset recovered)"}
-    extra = {"offset_initial": float(dz0), "offset_final": float(dz1), "min_gap": min_gap, "path": path}
-    return case_result(case, "|final - initial offset| / a", err, p["tol"], sim, t0, params, extra)
+              "strain": strain, "reference": "fore-aft symmetry of Stokes flow (reversibility)"}
+    extra = {"trajectory": kind, "offset_in": z_in, "offset_out": z_out, "offset_initial": float(dz0),
+             "offset_final": float(dz1), "final_minus_initial": float(abs(dz1 - dz0)), "min_gap": min_gap,
+             "path": path}
+    return case_result(case, "fore-aft asymmetry of the offset / a", math.inf if err is None else err,
+                       p["tol"], sim, t0, params, extra)
 
 
 # --- stiff cases -----------------------------------------------------------------------------------------
