@@ -10,6 +10,7 @@ the same measure on a smaller set-up (e.g. a/dx = 4, 8a box, from 1.5 a: ~20 min
 import argparse
 import json
 
+import numpy as np
 from mpi4py import MPI
 
 from sphve.validation.shortrange_cases import GAPS, squeeze_errors, squeeze_run
@@ -21,11 +22,14 @@ def main():
     ap.add_argument("--box", type=float, default=8.0)
     ap.add_argument("--s0", type=float, default=1.5)
     ap.add_argument("--cutoff", type=float, default=2.0, help="lubrication cut-off in dx")
+    ap.add_argument("--samples", help="also write the (t, gap, approach speed) samples to this .npy file")
     args = ap.parse_args()
     over = (f"lubrication.cutoff={args.cutoff}",)
     sim, samples, F = squeeze_run("squeeze-pair", MPI.COMM_WORLD, args.res, args.box, GAPS, over, s0=args.s0)
     rows = squeeze_errors(samples, F, sim.scene.fluid.eta, GAPS, wall=False)
     if MPI.COMM_WORLD.rank == 0:
+        if args.samples:
+            np.save(args.samples, samples)
         print(json.dumps({"res": args.res, "box": args.box, "s0": args.s0, "cutoff_dx": args.cutoff,
                           "steps": sim.step_count, "min_gap": float(samples[:, 1].min()),
                           "errors": {str(r["gap"]): (None if r["error"] is None else round(r["error"], 4))

@@ -1,10 +1,13 @@
 """The modified velocity Verlet of Groot & Warren with lambda = 1/2 (physics.md 7.1), for fluid and bodies.
 
 One step of every registered group (the fluid particles, the rigid spheres):
-  kick(dt/2); split(dt/2); drift(dt); split(dt/2); [rates at the new positions with the predicted
-  velocities]; kick(dt/2); settle.
-The split operators (e.g. the lubrication of the short-range term) act between the half kicks, half before
-and half after the drift, so the composition stays symmetric (Strang).
+  kick(dt/2); split(dt/2); drift(dt); [rates at the new positions with the predicted velocities];
+  kick(dt/2); split(dt/2); settle.
+The split operators (e.g. the lubrication of the short-range term) follow each half kick, so every kick is
+damped before the velocities are used: for a sphere driven by a constant force against a stiff
+lubrication resistance this gives the exact terminal velocity, both for the drift and at the end of the
+step (a split between the drift and the second kick would leave that kick undamped and drift the pair up
+to twice too fast: docs/validation.md).
 For the fluid: v~ = v + dt/2 a, c~ = c + dt/2 cdot, r += dt v~, rates at (r, v~, c~), v = v~ + dt/2 a,
 c = c~ + dt/2 cdot. The bodies take the same split and place their boundary particles after the drift.
 """
@@ -65,12 +68,13 @@ class VelocityVerlet:
         with sim.timers("integrate"):
             for g in self.groups:
                 g.drift(sim, dt)
-        for op in self.splits:
-            op.split(sim, 0.5 * dt)
         sim.advance_clock(dt)
         sim.evaluate_rates()
         with sim.timers("integrate"):
             for g in self.groups:
                 g.kick(sim, 0.5 * dt)
+        for op in self.splits:
+            op.split(sim, 0.5 * dt)
+        with sim.timers("integrate"):
             for g in self.groups:
                 g.settle(sim)

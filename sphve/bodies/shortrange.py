@@ -3,7 +3,9 @@
 Lubrication is integrated by the semi-implicit pairwise splitting of Bian & Ellero (2014): each close pair's
 relative velocity is updated by the exact backward-Euler solution of the two-body problem with the
 resistances frozen at the pair's gap, pair after pair (Gauss-Seidel), which conserves the pair's momentum
-exactly and never needs a global matrix (physics.md 4.6). Formulas: physics.md 4.1-4.4, 5.
+exactly and never needs a global matrix (physics.md 4.6); the sweeps iterate one backward-Euler step over
+the whole interval to convergence (`lubrication_solve`) instead of sub-stepping it.
+Formulas: physics.md 4.1-4.4, 5.
 
 The sphere state is replicated on every rank and every kernel here is serial and deterministic, so all
 ranks compute bit-identical sphere velocities.
@@ -213,26 +215,62 @@ def pair_update(V, i, j, e, f, g, mi, mj, free_j, h):
 
 
 @njit(cache=True)
-def lubrication_sweeps(V, geo, mass, free, k, h, nsweep):
-    """nsweep Gauss-Seidel sweeps over the close pairs, each with the sub-step h/nsweep (physics.md 4.6).
+def lubrication_solve(V, geo, mass, free, h, tol, max_sweeps):
+    """Backward Euler over h for all close pairs at once, by Gauss-Seidel sweeps over the pairs (sphve's
+    form of physics.md 4.6): each pair takes back the impulse it gave in the previous sweep and applies its
+    exact two-body backward-Euler update again from there, so the sweeps converge to the global implicit
+    solution, every sweep conserves momentum exactly, and one isolated pair is exact after one sweep.
+    (physics.md's sweeps with sub-steps h/N tend instead to the exponential decay of the unforced pair,
+    which, split from the kicks, loses the terminal velocity: docs/validation.md.)
 
     ``geo`` = (pi, pj, e (np, 3), f, g, wall_s, wall_e (nw, 3), wall_f, wall_g, wall_v (nw, 3)) at frozen
-    positions: sphere pairs first, in order, then sphere-wall pairs (the wall an infinite-mass partner
-    moving at wall_v). Only free spheres change velocity.
+    positions; a wall is an infinite-mass partner moving at wall_v; only free spheres change velocity.
+    Stops when a sweep changes the velocities by less than tol of their norm (at least two sweeps, at most
+    max_sweeps); returns the number of sweeps.
     """
     pi, pj, e, f, g, ws, we, wf, wg, wv = geo
-    hs = h / nsweep
-    for _ in range(nsweep):
+    J = np.zeros((pi.shape[0], 3))  # impulse on the pair's updated sphere a (its partner b gets -J)
+    JW = np.zeros((ws.shape[0], 3))
+    before = np.empty(3)
+    prev = V.copy()
+    n = 0
+    while n < max_sweeps:
+        n += 1
         for t in range(pi.shape[0]):
             i, j = pi[t], pj[t]
             if free[i]:
-                pair_update(V, i, j, e[t], f[t], g[t], mass[i], mass[j], free[j], hs)
+                a, b, sign, fb = i, j, 1.0, free[j]
             elif free[j]:
-                pair_update(V, j, i, -e[t], f[t], g[t], mass[j], mass[i], False, hs)
+                a, b, sign, fb = j, i, -1.0, False
+            else:
+                continue
+            for m in range(3):
+                V[a, m] -= J[t, m] / mass[a]
+                if fb:
+                    V[b, m] += J[t, m] / mass[b]
+                before[m] = V[a, m]
+            pair_update(V, a, b, sign * e[t], f[t], g[t], mass[a], mass[b], fb, h)
+            for m in range(3):
+                J[t, m] = mass[a] * (V[a, m] - before[m])
         for t in range(ws.shape[0]):
             i = ws[t]
             if free[i]:
-                _wall_update(V, i, we[t], wf[t], wg[t], 1.0 / mass[i], wv[t], hs)
+                for m in range(3):
+                    V[i, m] -= JW[t, m] / mass[i]
+                    before[m] = V[i, m]
+                _wall_update(V, i, we[t], wf[t], wg[t], 1.0 / mass[i], wv[t], h)
+                for m in range(3):
+                    JW[t, m] = mass[i] * (V[i, m] - before[m])
+        change = 0.0
+        norm = 0.0
+        for r in range(V.shape[0]):
+            for m in range(3):
+                change += (V[r, m] - prev[r, m]) ** 2
+                norm += V[r, m] ** 2
+                prev[r, m] = V[r, m]
+        if n >= 2 and change <= tol * tol * max(norm, 1e-300):
+            break
+    return n
 
 
 @njit(inline="always", cache=True)

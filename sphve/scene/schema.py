@@ -323,7 +323,7 @@ class Lubrication:
     s_min: float = 1e-5  # gap floor, in units of the pair's mean radius
     viscosity: str = "total"
     walls: bool = False  # sphere-wall lubrication (Brenner's normal and the log tangential resistance)
-    tolerance: float = 1e-3  # relative change of the sphere velocities between sweep counts
+    tolerance: float = 1e-3  # relative change of the sphere velocities between successive sweeps
     max_sweeps: int = 1024
 
     def __post_init__(self) -> None:

@@ -21,7 +21,7 @@ from ..bodies.shortrange import (
     ShortRangeCoef,
     close_pairs,
     lubrication_geometry,
-    lubrication_sweeps,
+    lubrication_solve,
     repulsion_forces,
     repulsion_stiffness,
     wall_pairs,
@@ -111,23 +111,8 @@ class ShortRange:
             geo = (pi, pj, e, f, g, ws, we, wf, wg, vel[ww] if len(ww) else np.zeros((0, 3)))
             self.min_gap = min(self.min_gap, gap.min() if len(gap) else np.inf,
                                wgap.min() if len(wgap) else np.inf)
-            v0 = s.velocity.copy()
-            n = max(1, self.sweeps // 2)
-            prev = self._sweep(v0, geo, s, h, n)
-            while True:
-                nxt = self._sweep(v0, geo, s, h, 2 * n)
-                scale = max(float(np.linalg.norm(nxt)), 1e-300)
-                if float(np.linalg.norm(nxt - prev)) <= self.tolerance * scale or 2 * n >= self.max_sweeps:
-                    break
-                n *= 2
-                prev = nxt
-            self.sweeps = 2 * n
-            s.velocity[:] = nxt
-
-    def _sweep(self, v0, geo, s, h, n):
-        v = v0.copy()
-        lubrication_sweeps(v, geo, s.mass, s.free, self.k, h, n)
-        return v
+            self.sweeps = lubrication_solve(s.velocity, geo, s.mass, s.free, h, self.tolerance,
+                                            self.max_sweeps)
 
     # --- repulsion: a position force of the spheres' drift ----------------------------------------------
     def substeps(self, sim, dt):

@@ -42,16 +42,12 @@ def squeeze_scene(res=5, box=10, s0=1.2, U=0.05, ma=0.05, eta=1.0, wall=False, f
     return d, F
 
 
-def _gap_and_speed(sim, wall):
-    """Current gap s and approach speed (relative velocity along the line of centres, per sphere for the
-    pair: U = -(V1 - V2).e/2; for the wall: -V_z)."""
+def _gap(sim, wall):
+    """Current surface gap s: sphere-sphere, or sphere 0 to the z = 0 wall."""
     s = sim.spheres
     if wall:
-        return s.centre[0, 2] - 1.0, -s.velocity[0, 2]
-    dx = s.centre[1] - s.centre[0]
-    r = np.linalg.norm(dx)
-    e = dx / r
-    return r - 2.0, 0.5 * float(np.dot(s.velocity[0] - s.velocity[1], e))
+        return float(s.centre[0, 2] - 1.0)
+    return float(np.linalg.norm(s.centre[1] - s.centre[0]) - 2.0)
 
 
 def squeeze_run(case, comm, res, box, gaps, overrides=(), wall=False, t_factor=3.0, dt=None, s0=1.2):
@@ -67,10 +63,15 @@ def squeeze_run(case, comm, res, box, gaps, overrides=(), wall=False, t_factor=3
     target = min(gaps)
     # time budget: t_factor times the time the exact resistance needs to close from s0 to the last gap
     t_max = t_factor * _closing_time(F, eta, s0, target, wall)
+    s_prev, t_prev = _gap(sim, wall), sim.t
     while True:
         sim.step()
-        s, u = _gap_and_speed(sim, wall)
-        samples.append((sim.t, s, u))
+        s = _gap(sim, wall)
+        # the approach speed from the motion itself (the gap closes at twice each sphere's speed), at the
+        # step's mid-point: the end-of-step velocity is not what moved the spheres
+        u = (s_prev - s) / (sim.t - t_prev) / (1.0 if wall else 2.0)
+        samples.append((0.5 * (sim.t + t_prev), 0.5 * (s + s_prev), u))
+        s_prev, t_prev = s, sim.t
         if s <= 0.9 * target or sim.t > t_max:
             break
     return sim, np.array(samples), F
@@ -105,8 +106,10 @@ def squeeze_errors(samples, F, eta, gaps, wall):
 
 
 # s0 = 2.5: the flow around the spheres needs ~20 a^2/nu from the impulsive start to become quasi-steady
-# (starting at 1.2 a the first gap still sees 8% of transient resistance, docs/validation.md)
-SQUEEZE = dict(res=5, box=10, s0=2.5, res_quick=4, box_quick=6, s0_quick=0.8, gaps_quick=(0.5, 0.2, 0.1),
+# (starting at 1.2 a the first gap still sees 8% of transient resistance, docs/validation.md). The quick
+# form: an 8a box from 1.5 a (in a 6a box from 0.8 a the pair's periodic images and the start add
+# resistance: -12% at 0.1 a with the 1 dx cut-off, against -8.9% in the 8a box)
+SQUEEZE = dict(res=5, box=10, s0=2.5, res_quick=4, box_quick=8, s0_quick=1.5, gaps_quick=(0.5, 0.2, 0.1),
                tol=0.10)
 
 

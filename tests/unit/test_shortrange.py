@@ -9,8 +9,8 @@ import pytest
 from sphve.bodies.shortrange import (
     ShortRangeCoef,
     close_pairs,
+    lubrication_solve,
     lubrication_sphere,
-    lubrication_sweeps,
     lubrication_wall,
     pair_update,
     repulsion,
@@ -74,16 +74,50 @@ def test_fixed_partner_keeps_its_velocity():
     assert V[0, 0] == pytest.approx(0.2 + 0.8 / 2.0) and V[0, 1] == pytest.approx(0.5 / 1.1)
 
 
-def test_sweeps_conserve_the_momentum_of_a_cluster():
-    """Three free spheres in a row, both pairs lubricated: any number of sweeps keeps the total momentum."""
+def _cluster():
+    """Three free spheres in a row, both pairs lubricated (stiff: f mu h ~ 40)."""
     V = np.array([[1.0, 0.0, 0.0], [0.0, 0.3, 0.0], [-1.0, 0.0, 0.2]])
     mass = np.array([1.0, 2.0, 3.0])
-    p0 = mass @ V
     e = np.array([[-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
     geo = (np.array([0, 1]), np.array([1, 2]), e, np.array([-50.0, -20.0]), np.array([-5.0, -2.0]),
            np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
-    lubrication_sweeps(V, geo, mass, np.ones(3, np.bool_), K, 0.5, 7)
+    return V, mass, geo
+
+
+@pytest.mark.parametrize("max_sweeps", [1, 2, 7])
+def test_sweeps_conserve_the_momentum_of_a_cluster(max_sweeps):
+    """Any number of sweeps keeps the total momentum (each pair's update does)."""
+    V, mass, geo = _cluster()
+    p0 = mass @ V
+    lubrication_solve(V, geo, mass, np.ones(3, np.bool_), 0.5, 0.0, max_sweeps)
     assert np.allclose(mass @ V, p0, atol=1e-14)
+
+
+def test_sweeps_converge_to_the_global_backward_euler_step():
+    """Reference: the dense solve of m_i v_i' = m_i v_i + h sum_pairs R_p (v_a' - v_b'), R = f ee + g (1 - ee)
+    (backward Euler of every pair at once); the Gauss-Seidel sweeps reach it to 1e-10."""
+    V, mass, geo = _cluster()
+    pi, pj, e, f, g = geo[:5]
+    h = 0.5
+    A = np.kron(np.diag(mass), np.eye(3))
+    for t in range(2):
+        R = f[t] * np.outer(e[t], e[t]) + g[t] * (np.eye(3) - np.outer(e[t], e[t]))
+        for a, b in ((pi[t], pj[t]), (pj[t], pi[t])):
+            A[3 * a:3 * a + 3, 3 * a:3 * a + 3] -= h * R
+            A[3 * a:3 * a + 3, 3 * b:3 * b + 3] += h * R
+    want = np.linalg.solve(A, (mass[:, None] * V).ravel()).reshape(3, 3)
+    n = lubrication_solve(V, geo, mass, np.ones(3, np.bool_), h, 1e-13, 100000)
+    assert np.allclose(V, want, rtol=0, atol=1e-10), (n, V - want)
+
+
+def test_one_pair_is_exact_after_one_sweep():
+    """With one pair the first sweep is the exact pair update; the second only confirms it."""
+    V, mass, geo = _cluster()
+    geo = tuple(x[:1] if k < 5 else x for k, x in enumerate(geo))
+    W = V.copy()
+    pair_update(W, 0, 1, geo[2][0], geo[3][0], geo[4][0], mass[0], mass[1], True, 0.5)
+    assert lubrication_solve(V, geo, mass, np.ones(3, np.bool_), 0.5, 1e-12, 100) == 2
+    assert np.allclose(V, W, rtol=0, atol=1e-15)
 
 
 def test_repulsion_is_eq9_shifted_and_cut():

@@ -74,20 +74,20 @@ def test_quick_couette_steady_without_slip(model):
 
 
 def test_quick_squeeze_pair_at_one_dx_cutoff():
-    """Two spheres squeezed together by constant forces (a/dx = 4, 6a periodic box, from s = 0.8 a): with the
+    """Two spheres squeezed together by constant forces (a/dx = 4, 8a periodic box, from s = 1.5 a): with the
     lubrication cut-off at 1 dx, the one the cut-off study picks (docs/validation.md), the approach speed at
-    gaps 0.5, 0.2 and 0.1 a is within 10% of the exact two-sphere resistance (physics.md 8.5), SPH far field
-    and lubrication together (measured -8.9%, +0.9%, -8.7%)."""
+    gaps 0.5, 0.2 and 0.1 a (from the gap's rate of change) is within 10% of the exact two-sphere
+    resistance (physics.md 8.5), SPH far field and lubrication together (measured +1.7%, +9.3%, -8.9%)."""
     res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True, overrides=["lubrication.cutoff=1.0"])
     print(res["gaps"])
     assert res["passed"] and not res["missing_gaps"], res["gaps"]
 
 
 @pytest.mark.xfail(strict=True, reason="measured shortfall: with the recommended cut-off 2 dx the "
-                   "SPH-resolved part of the squeeze is counted twice, -21% at s = 0.2 a (docs/validation)")
+                   "SPH-resolved part of the squeeze is counted twice, -19% at s = 0.2 a (docs/validation)")
 def test_quick_squeeze_pair_at_the_default_cutoff():
     """The same at the default cut-off 2 dx (physics.md 4.2's recommendation): 10% is the tolerance; the
-    measured errors are -8.9%, -21.3%, -18.3%. Strict: an XPASS (the shortfall fixed) fails the suite."""
+    measured errors are +1.7%, -19.0%, -19.5%. Strict: an XPASS (the shortfall fixed) fails the suite."""
     res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True)
     print(res["gaps"])
     assert res["passed"] and not res["missing_gaps"], res["gaps"]
