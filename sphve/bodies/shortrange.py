@@ -289,6 +289,55 @@ def _wall_update(V, i, e, f, g, inv_m, vw, h):
     V[i, 2] = (uz + c * e[2]) * s + vw[2]
 
 
+#: The gap, as a fraction of s_min, at which the approach of a lubricated pair stops (`approach_limit`)
+STOP_FRACTION = 0.5
+
+
+@njit(inline="always", cache=True)
+def _limit_pair(V, i, j, e, room, wi, wj, dt):
+    """Reduce the approach speed of bodies i and j along e (from j to i) to half of ``room`` per dt; the
+    weights wi + wj = 1 share the change so that the momentum is kept (a fixed partner takes none)."""
+    un = (V[i, 0] - V[j, 0]) * e[0] + (V[i, 1] - V[j, 1]) * e[1] + (V[i, 2] - V[j, 2]) * e[2]
+    lim = -0.5 * max(room, 0.0) / dt
+    if un >= lim:
+        return 0
+    du = lim - un
+    for m in range(3):
+        V[i, m] += wi * du * e[m]
+        V[j, m] -= wj * du * e[m]
+    return 1
+
+
+@njit(cache=True)
+def approach_limit(V, geo, gap, wgap, mass, free, k, radius, dt):
+    """Positivity of the gaps (sphve's safeguard, not in the paper): a lubricated pair may close at most half
+    of its distance to s_stop = STOP_FRACTION s_min in a drift of dt, so the gap tends to s_stop and never
+    reaches 0. The resistance is clipped at s_min (physics.md 4.2), so below it nothing else would stop a
+    pair pushed together; above it the unclipped law closes a gap by a factor e^(-F dt/A) per step and the
+    limit is not reached for F dt/A < ln 2 (docs/validation.md). Returns the number of limited pairs."""
+    pi, pj, e, f, g, ws, we, wf, wg, wv = geo
+    n = 0
+    for t in range(pi.shape[0]):
+        i, j = pi[t], pj[t]
+        if not (free[i] or free[j]):
+            continue
+        wi = 1.0 if not free[j] else (0.0 if not free[i] else mass[j] / (mass[i] + mass[j]))
+        room = gap[t] - STOP_FRACTION * k.s_min * 0.5 * (radius[i] + radius[j])
+        n += _limit_pair(V, i, j, e[t], room, wi, 1.0 - wi, dt)
+    if k.lub_walls:
+        for t in range(ws.shape[0]):
+            i = ws[t]
+            if free[i]:
+                un = ((V[i, 0] - wv[t, 0]) * we[t, 0] + (V[i, 1] - wv[t, 1]) * we[t, 1]
+                      + (V[i, 2] - wv[t, 2]) * we[t, 2])
+                lim = -0.5 * max(wgap[t] - STOP_FRACTION * k.s_min * radius[i], 0.0) / dt
+                if un < lim:
+                    for m in range(3):
+                        V[i, m] += (lim - un) * we[t, m]
+                    n += 1
+    return n
+
+
 @njit(cache=True)
 def lubrication_geometry(bodies, pairs, planes, k):
     """Unit vectors e_ij (from j to i, minimum image), gaps and resistances f, g of every sphere pair and

@@ -19,6 +19,7 @@ from ..bodies.shortrange import (
     Pairs,
     Planes,
     ShortRangeCoef,
+    approach_limit,
     close_pairs,
     lubrication_geometry,
     lubrication_solve,
@@ -66,6 +67,7 @@ class ShortRange:
         self.tolerance = scene.lubrication.tolerance
         self.max_sweeps = scene.lubrication.max_sweeps
         self.sweeps = 1
+        self.limited = 0  # pairs whose approach the last split limited (`approach_limit`)
         self.substeps_last = 1
         self.min_gap = np.inf
         self.walls = coef.walls
@@ -113,6 +115,8 @@ class ShortRange:
                                wgap.min() if len(wgap) else np.inf)
             self.sweeps = lubrication_solve(s.velocity, geo, s.mass, s.free, h, self.tolerance,
                                             self.max_sweeps)
+            # the drift that follows (this step's, or after the second half the next step's) is 2h long
+            self.limited = approach_limit(s.velocity, geo, gap, wgap, s.mass, s.free, self.k, s.radius, 2 * h)
 
     # --- repulsion: a position force of the spheres' drift ----------------------------------------------
     def substeps(self, sim, dt):

@@ -360,8 +360,13 @@ def stiff_run(kind, comm, steps=200, overrides=()):
         fl = sim.fluid_mask()
         return sim.decomp.sum(sim.mass * sim.p["v"][fl].sum(axis=0)) + s.mass @ s.velocity
 
+    def magnitude():  # sum of m |v| over fluid and spheres: the scale of the momentum round-off
+        fl = sim.fluid_mask()
+        m_v = sim.decomp.sum(np.array([sim.mass * float(np.abs(sim.p["v"][fl]).sum())]))[0]
+        return float(m_v + s.mass @ np.abs(s.velocity).sum(axis=1))
+
     p0 = momentum()
-    scale = float(s.mass @ np.abs(s.velocity).sum(axis=1)) + 1e-300
+    scale = magnitude() + 1e-300
     min_gap, max_sub, max_sweeps, finite = np.inf, 1, 1, True
     for _ in range(steps):
         sim.step()
@@ -369,8 +374,8 @@ def stiff_run(kind, comm, steps=200, overrides=()):
         max_sub = max(max_sub, sr.substeps_last)
         max_sweeps = max(max_sweeps, sr.sweeps)
         finite &= bool(np.all(np.isfinite(s.velocity)) and np.all(np.isfinite(sim.p["v"])))
+        scale = max(scale, magnitude())
     drift = float(np.abs(momentum() - p0).max())
-    scale = max(scale, float(s.mass @ np.abs(s.velocity).sum(axis=1)))
     return {"kind": kind, "min_gap": min_gap, "finite": finite, "momentum_drift": drift / scale,
             "max_substeps": max_sub, "max_sweeps": max_sweeps, "dt": sim.dt, "dt_limit": sim.timestep.binding,
             "steps": sim.step_count}, sim

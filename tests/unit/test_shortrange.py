@@ -146,3 +146,25 @@ def test_close_pairs_match_all_pairs(periodic):
             if np.linalg.norm(d) - radius[i] - radius[j] < reach:
                 want.append((i, j))
     assert list(zip(pi.tolist(), pj.tolist(), strict=True)) == want and len(want) > 10
+
+
+def test_approach_limit_halves_the_room_and_keeps_momentum():
+    """A pair closing faster than half its distance to s_stop = 0.5 s_min per dt is slowed to exactly that,
+    with the total momentum kept; a separating pair and a slow one are left alone."""
+    from sphve.bodies.shortrange import STOP_FRACTION, approach_limit
+
+    mass = np.array([1.0, 3.0, 2.0, 2.0])
+    radius = np.ones(4)
+    V = np.array([[-1.0, 0.2, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    e = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])  # from j to i: u_n = (V_i - V_j) . e
+    gap = np.array([1e-4, 1e-4])
+    geo = (np.array([0, 2]), np.array([1, 3]), e, np.zeros(2), np.zeros(2),
+           np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
+    p0 = mass @ V
+    dt = 0.01
+    n = approach_limit(V, geo, gap, np.zeros(0), mass, np.ones(4, np.bool_), K, radius, dt)
+    assert n == 1
+    stop = STOP_FRACTION * K.s_min
+    assert (V[0, 0] - V[1, 0]) * dt == pytest.approx(-0.5 * (1e-4 - stop), rel=1e-12)
+    assert V[0, 1] == 0.2 and np.allclose(V[2:], [[1.0, 0, 0], [-1.0, 0, 0]])  # separating: untouched
+    assert np.allclose(mass @ V, p0, rtol=0, atol=1e-15)
