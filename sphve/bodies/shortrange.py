@@ -294,18 +294,19 @@ STOP_FRACTION = 0.5
 
 
 @njit(inline="always", cache=True)
-def _limit_pair(V, i, j, e, room, wi, wj, dt):
-    """Reduce the approach speed of bodies i and j along e (from j to i) to half of ``room`` per dt; the
-    weights wi + wj = 1 share the change so that the momentum is kept (a fixed partner takes none)."""
-    un = (V[i, 0] - V[j, 0]) * e[0] + (V[i, 1] - V[j, 1]) * e[1] + (V[i, 2] - V[j, 2]) * e[2]
+def _limit_approach(V, i, v_partner, e, room, wi, dt):
+    """Slow body i's approach to a partner moving at v_partner along e (from the partner to i) to half of
+    ``room`` per dt; i takes the share wi of the change, the caller gives the partner the rest (a wall or a
+    fixed body takes none). Returns the change of the relative normal speed (0 if none was needed)."""
+    un = ((V[i, 0] - v_partner[0]) * e[0] + (V[i, 1] - v_partner[1]) * e[1]
+          + (V[i, 2] - v_partner[2]) * e[2])
     lim = -0.5 * max(room, 0.0) / dt
     if un >= lim:
-        return 0
+        return 0.0
     du = lim - un
     for m in range(3):
         V[i, m] += wi * du * e[m]
-        V[j, m] -= wj * du * e[m]
-    return 1
+    return du
 
 
 @njit(cache=True)
@@ -314,7 +315,8 @@ def approach_limit(V, geo, gap, wgap, mass, free, k, radius, dt):
     of its distance to s_stop = STOP_FRACTION s_min in a drift of dt, so the gap tends to s_stop and never
     reaches 0. The resistance is clipped at s_min (physics.md 4.2), so below it nothing else would stop a
     pair pushed together; above it the unclipped law closes a gap by a factor e^(-F dt/A) per step and the
-    limit is not reached for F dt/A < ln 2 (docs/validation.md). Returns the number of limited pairs."""
+    limit is not reached for F dt/A < ln 2 (docs/validation.md). Momentum is kept (the shares go by mass).
+    Returns the number of limited pairs."""
     pi, pj, e, f, g, ws, we, wf, wg, wv = geo
     n = 0
     for t in range(pi.shape[0]):
@@ -323,18 +325,17 @@ def approach_limit(V, geo, gap, wgap, mass, free, k, radius, dt):
             continue
         wi = 1.0 if not free[j] else (0.0 if not free[i] else mass[j] / (mass[i] + mass[j]))
         room = gap[t] - STOP_FRACTION * k.s_min * 0.5 * (radius[i] + radius[j])
-        n += _limit_pair(V, i, j, e[t], room, wi, 1.0 - wi, dt)
+        du = _limit_approach(V, i, V[j], e[t], room, wi, dt)  # i != j: the view of row j stays put
+        if du > 0.0:
+            for m in range(3):
+                V[j, m] -= (1.0 - wi) * du * e[t, m]
+            n += 1
     if k.lub_walls:
         for t in range(ws.shape[0]):
             i = ws[t]
             if free[i]:
-                un = ((V[i, 0] - wv[t, 0]) * we[t, 0] + (V[i, 1] - wv[t, 1]) * we[t, 1]
-                      + (V[i, 2] - wv[t, 2]) * we[t, 2])
-                lim = -0.5 * max(wgap[t] - STOP_FRACTION * k.s_min * radius[i], 0.0) / dt
-                if un < lim:
-                    for m in range(3):
-                        V[i, m] += (lim - un) * we[t, m]
-                    n += 1
+                room = wgap[t] - STOP_FRACTION * k.s_min * radius[i]
+                n += _limit_approach(V, i, wv[t], we[t], room, 1.0, dt) > 0.0
     return n
 
 
