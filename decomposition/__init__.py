@@ -7,6 +7,7 @@ communicator, so the physics reads like serial code and never calls MPI itself.
 
 from .domain import Decomposition, DecompositionError
 from .halo import Halo
-from .migrate import migrate
+from .migrate import exchange_rows, migrate
+from .reduce import first_message
 
-__all__ = ["Decomposition", "DecompositionError", "Halo", "migrate"]
+__all__ = ["Decomposition", "DecompositionError", "Halo", "exchange_rows", "first_message", "migrate"]

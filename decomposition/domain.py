@@ -118,6 +118,18 @@ class Decomposition:
         """Global maximum of a float."""
         return float(reduce.allreduce_scalar(self.comm, value, MPI.MAX))
 
+    def max_int(self, value):
+        """Global maximum of an integer, in int64."""
+        return int(reduce.allreduce_scalar(self.comm, value, MPI.MAX, dtype=np.int64))
+
+    def max_each(self, buf):
+        """Element-wise global maximum of a float array (several maxima in one Allreduce)."""
+        return reduce.allreduce_max(self.comm, buf)
+
+    def first_message(self, message):
+        """The message (a str, or None) of the lowest rank that has one, on every rank (collective)."""
+        return reduce.first_message(self.comm, message)
+
     def barrier(self):
         """Wait for every rank (e.g. after rank 0 made an output directory)."""
         self.comm.Barrier()

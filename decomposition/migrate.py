@@ -46,6 +46,28 @@ def migrate(decomp, fields, position_key="x"):
     return {k: (None if v is None else out[k]) for k, v in fields.items()}
 
 
+def exchange_rows(decomp, fields, dest):
+    """Send row i of every field to rank ``dest[i]``; returns a new dict of arrays (no position needed).
+
+    The general form of `migrate` for a caller that chooses the destinations itself (e.g. output rows
+    redistributed in blocks of global id). Rows kept come first in their order, then received rows by source.
+    """
+    keys = sorted(k for k, v in fields.items() if v is not None)
+    values = [np.ascontiguousarray(fields[k]) for k in keys]
+    dest = np.asarray(dest, dtype=np.int64)
+    n = dest.shape[0]
+    for k, a in zip(keys, values, strict=True):
+        if a.ndim == 0 or a.shape[0] != n:
+            raise DecompositionError(f"field {k!r} has shape {a.shape}, expected {n} rows like dest")
+    if n and (dest.min() < 0 or dest.max() >= decomp.size):
+        raise DecompositionError(f"dest holds ranks outside [0, {decomp.size})")
+    if decomp.size == 1:
+        moved = [a.copy() for a in values]
+    else:
+        moved = _exchange(decomp.comm, decomp.rank, decomp.size, dest, values)
+    return dict(zip(keys, moved, strict=True))
+
+
 def _exchange(comm, rank, size, dest, values):
     """Alltoall the per-destination row counts, then Alltoallv all leaving rows packed in one byte matrix."""
     keep = np.flatnonzero(dest == rank)

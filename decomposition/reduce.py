@@ -22,6 +22,23 @@ def allreduce_scalar(comm, value, op, dtype=np.float64):
     return recv[0]
 
 
+def allreduce_max(comm, buf):
+    """Element-wise maximum over ranks of a float array, in one Allreduce; returns a new array."""
+    a = np.ascontiguousarray(buf, dtype=np.float64)
+    out = np.empty_like(a)
+    comm.Allreduce(a, out, op=MPI.MAX)
+    return out
+
+
+def first_message(comm, message):
+    """The message (a str or None) of the lowest rank that has one, on every rank; None if none has.
+
+    Collective, so ranks agree on an error before any leaves (none is left waiting for a failed one); off
+    the hot path, so the strings travel pickled.
+    """
+    return next((m for m in comm.allgather(message) if m is not None), None)
+
+
 def offsets(comm, n_local):
     """Global offset of this rank's first row and the global row count, from an Exscan and an Allreduce."""
     send = np.array([n_local], dtype=np.int64)

@@ -20,16 +20,47 @@ def _fail(comm, msg, code=2):
     sys.exit(code)
 
 
+#: The scene keys a restart may change: when and what it writes, not the physics it continues.
+RESTART_KEYS = ("time.t_end", "time.max_steps", "output.")
+
+
 def cmd_run(args, comm):
-    """Run a scene file or built-in."""
+    """Run a scene file or built-in, or continue a checkpoint (--restart)."""
     from .runner import run_scene
-    from .scene import load_scene
+    from .scene import SceneError, load_scene
 
     overrides = list(args.set or [])
     if args.t_end is not None:
         overrides.append(f"time.t_end={args.t_end}")
-    scene = load_scene(args.scene, overrides)
-    run_scene(scene, comm, out_dir=args.out, max_steps=args.max_steps)
+    if args.checkpoint_wall is not None and not args.checkpoint_wall > 0:
+        _fail(comm, f"--checkpoint-wall {args.checkpoint_wall}: must be > 0 seconds")
+    if args.max_steps is not None and args.max_steps < 1:
+        _fail(comm, f"--max-steps {args.max_steps}: must be >= 1")
+    if args.restart is None:
+        if args.scene is None:
+            _fail(comm, "give a scene (a TOML file or a built-in name, see `sphve scenes`) or --restart FILE")
+        scene = load_scene(args.scene, overrides)
+    else:
+        from .io.checkpoint import read_header
+
+        if args.scene is not None:
+            _fail(comm, f"--restart takes no scene ({args.scene!r}): the scene is in the checkpoint")
+        for item in overrides:
+            key = item.split("=", 1)[0].strip()
+            if not (key in RESTART_KEYS or key.startswith("output.")):
+                raise SceneError(f"--set {item}: a restart may change only time.t_end, time.max_steps and "
+                                 "output.* (the physics continues as checkpointed)", key)
+        scene = load_scene(read_header(args.restart)["scene"], overrides)
+    sim, _ = run_scene(scene, comm, out_dir=args.out, max_steps=args.max_steps, overwrite=args.overwrite,
+                       restart=args.restart, checkpoint_wall=args.checkpoint_wall)
+    if sim.stop_signal is not None:
+        from .signals import name_of
+
+        ck = os.path.join(args.out, "checkpoint.h5")
+        logs.get().info(f"sphve: stopped by {name_of(sim.stop_signal)} at step {sim.step_count} "
+                        f"(t = {sim.t:.6g}); checkpoint {ck}; continue with: sphve run --restart {ck} "
+                        f"--out {args.out}")
+        return 128 + int(sim.stop_signal)
     return 0
 
 
@@ -143,12 +174,20 @@ def build_parser():
     ap = argparse.ArgumentParser(prog="sphve", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a scene (TOML file or built-in name)")
-    r.add_argument("scene")
+    r.add_argument("scene", nargs="?", help="TOML file or built-in name (none with --restart)")
     r.add_argument("--out", default=".", help="output directory (default: .)")
+    r.add_argument("--overwrite", action="store_true",
+                   help="replace the results of an earlier run in --out (refused otherwise)")
+    r.add_argument("--restart", metavar="CHECKPOINT",
+                   help="continue the run saved in CHECKPOINT (e.g. OUT/checkpoint.h5); its files in --out "
+                   "are continued when --out is the checkpoint's folder")
+    r.add_argument("--checkpoint-wall", type=float, metavar="SECONDS",
+                   help="also write the checkpoint every SECONDS of wall time")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key, e.g. fluid.beta=0.5")
     r.add_argument("--t-end", type=float, help="override time.t_end")
-    r.add_argument("--max-steps", type=int, help="stop after this many steps")
+    r.add_argument("--max-steps", type=int,
+                   help="stop at this step of the whole simulation (a restart continues to it)")
     r.set_defaults(func=cmd_run)
     s = sub.add_parser("scenes", help="list built-in scenes")
     s.set_defaults(func=cmd_scenes)
@@ -183,19 +222,39 @@ def build_parser():
 
 
 def main(argv=None):
-    """Entry point of the `sphve` script."""
+    """Entry point of the `sphve` script: user errors end every rank with one line and exit 2; any other
+    exception on one rank prints its traceback and aborts the whole job (no rank waits for a failed one)."""
     args = build_parser().parse_args(argv)
     comm = _comm()
     logs.configure(comm)
     from decomposition import DecompositionError
 
+    from .io.checkpoint import CheckpointError
+    from .io.paths import OutputPathError
     from .scene import SceneError
     from .timestep import TimeStepError
 
     try:
         return args.func(args, comm)
-    except (SceneError, TimeStepError, DecompositionError) as exc:
+    except (SceneError, TimeStepError, DecompositionError, OutputPathError, CheckpointError) as exc:
         _fail(comm, str(exc))
+    except SystemExit:
+        raise
+    except BaseException as exc:  # a bug, a crash, a KeyboardInterrupt: end the job on every rank
+        _abort(comm, exc)
+
+
+def _abort(comm, exc):
+    """Print the traceback with the rank, then MPI Abort (several ranks) or exit 1 (one)."""
+    import traceback
+
+    rank, size = comm.Get_rank(), comm.Get_size()
+    sys.stderr.write(f"sphve: rank {rank} of {size}: unexpected {type(exc).__name__}: {exc}\n")
+    traceback.print_exc(file=sys.stderr)
+    sys.stderr.flush()
+    if size > 1:
+        comm.Abort(1)
+    sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -1,17 +1,25 @@
-"""`sphve run`: step a scene to its end time; output and logging are actions on triggers.
+"""`sphve run`: step a scene to its end time; output, checkpoints and logging are actions on triggers.
 
-The runner holds a list of actions (the H5MD snapshot writer, the progress line, the acceleration watch);
-each has a trigger (`triggers.Every`) and is called when it is due, after every step. New writers and
-checkpoints are new actions in that list (`default_actions`).
+The runner holds a list of actions (particle writers, the per-body writer, the progress line, the
+acceleration watch, the checkpoints); each has a trigger (`triggers.Every`, or the checkpoints' own) and
+is called when it is due, after every step, then finishes (last frame, last checkpoint) at the end or when
+a signal stops the run (`default_actions`, `run_actions`).
 """
 
 import math
 import os
 import time
 
-from . import lattice, logs
-from .io.h5md import H5MDWriter, parallel_hdf5_available
+import numpy as np
+
+from . import lattice, logs, state
+from .io.checkpoint import CheckpointError, write_checkpoint
+from .io.h5md import H5MDFile, OutputMeta, parallel_hdf5_available
+from .io.paths import prepare_output, result_files
+from .physics import diagnostics
 from .scene import scene_to_dict
+from .scene.schema import CHECKPOINT_FILE
+from .signals import CAUGHT, StopSignals, name_of
 from .simulation import Simulation
 from .triggers import Every
 
@@ -80,38 +88,69 @@ def model_warning(scene):
             "momentum (docs/validation.md)")
 
 
-def snapshot_fields(sim):
-    """The per-particle arrays the writer stores, for this rank's owned particles."""
+def particle_fields(sim):
+    """The per-particle arrays the writers can store, for this rank's owned particles (state keys)."""
     p = sim.p
     fields = {"x": p["x"], "v": p["v"], "gid": p["gid"], "kind": p["kind"], "body": p["body"],
               "rho": sim.mass * p["d"]}
     if sim.polymer:
-        fields["c"] = p["c"]
+        c = p["c"]
+        fields["c"] = c
+        fields["trc"] = c[:, 0] + c[:, 3] + c[:, 5]
     return fields
 
 
-def sphere_observables(sim):
-    """The rigid-body state of every sphere for the writer, or None without spheres."""
+def output_meta(sim):
+    """What every output file of ``sim`` states besides its frames."""
+    scene = sim.scene
+    lo, hi = lattice.global_box(scene)
+    return OutputMeta(lo, hi, scene.periodic, scene_to_dict(scene), resolved_model(scene), sim.n_total(),
+                      n_spheres=len(scene.spheres), n_wall_bodies=2 * len(scene.walls), polymer=sim.polymer)
+
+
+def body_observables(sim, meta):
+    """One row of the per-body writer: sphere state, wall forces, global diagnostics (collective: two
+    fused reductions over the ranks)."""
+    p, coef = sim.p, sim.coef
+    fluid = p["kind"] == state.FLUID
+    ke = diagnostics.kinetic_energy(p["v"], coef.mass, fluid)
+    err = diagnostics.max_density_error(p["d"], coef.mass, sim.scene.fluid.rho, fluid)
+    neg_eig = -diagnostics.min_conformation_eigenvalue(p["c"], fluid) if sim.polymer else -np.inf
+    sums = sim.decomp.sum(np.concatenate(([ke], sim.wall_force_local.ravel())))
+    err, neg_eig = sim.decomp.max_each(np.array([err, neg_eig]))
+    row = {"kinetic_energy": sums[0], "max_density_error": err, "dt": sim.dt}
+    if meta.n_wall_bodies:
+        row["walls/force"] = sums[1:].reshape(meta.n_wall_bodies, 3)
     s = sim.spheres
-    if s is None:
-        return None
-    return {"position": s.centre, "velocity": s.velocity, "angular_velocity": s.omega, "orientation": s.quat,
-            "force": s.force, "torque": s.torque}
+    if s is not None:
+        row["kinetic_energy"] += float(0.5 * np.sum(s.mass * np.sum(s.velocity ** 2, axis=1))
+                                       + 0.5 * np.sum(s.inertia * np.sum(s.omega ** 2, axis=1)))
+        for name, value in (("position", s.centre), ("velocity", s.velocity), ("angular_velocity", s.omega),
+                            ("orientation", s.quat), ("force", s.force), ("torque", s.torque)):
+            row[f"spheres/{name}"] = value
+    if sim.polymer:
+        row["min_conformation_eigenvalue"] = -neg_eig
+    return row
 
 
-class Snapshots:
-    """Write H5MD frames on a trigger (default: every output.every of simulated time) and at the end."""
+class ParticleFrames:
+    """A particle writer: H5MD frames of the selected fields on its trigger, at the start and at the end."""
 
-    def __init__(self, path, sim, trigger):
-        scene = sim.scene
-        lo, hi = lattice.global_box(scene)
-        self.path, self.trigger, self.last_step = path, trigger, None
-        self.writer = H5MDWriter(path, sim.decomp, sim.n_total(), lo, hi, scene.periodic,
-                                 scene_to_dict(scene), sim.polymer, n_spheres=len(scene.spheres),
-                                 model=resolved_model(scene))
+    def __init__(self, path, sim, writer, meta, resume_step=None):
+        self.path, self.last_step = path, None
+        self.trigger = Every(time=writer.every or None, steps=writer.every_steps or None,
+                             wall=writer.every_wall or None)
+        self.file = H5MDFile(path, sim.decomp, meta, elements=writer.fields or None,
+                             precision=writer.precision, resume_step=resume_step)
+        if resume_step is not None:
+            self.last_step = resume_step
+
+    @property
+    def frames(self):
+        return len(self.file.frames)
 
     def __call__(self, sim):
-        self.writer.write(sim.step_count, sim.t, snapshot_fields(sim), sphere_observables(sim))
+        self.file.write_frame(sim.step_count, sim.t, particle_fields(sim))
         self.last_step = sim.step_count
 
     def finish(self, sim):
@@ -119,20 +158,102 @@ class Snapshots:
             self(sim)
 
     def close(self):
-        self.writer.close()
+        self.file.close()
+
+
+class BodyRows:
+    """The light per-body writer: a row of sphere state, wall forces and diagnostics every N steps, into
+    the observables of the main H5MD file (independent of its particle frames)."""
+
+    def __init__(self, frames, sim, every_steps, meta, resume_step=None):
+        self.file, self.meta, self.last_step = frames.file, meta, resume_step
+        self.trigger = Every(steps=every_steps)
+
+    def __call__(self, sim):
+        self.file.add_observables(sim.step_count, sim.t, body_observables(sim, self.meta))
+        self.last_step = sim.step_count
+
+    def finish(self, sim):
+        if self.last_step != sim.step_count:
+            self(sim)
+        self.file.flush()
+
+    def close(self):
+        pass
+
+
+class Checkpoints:
+    """``checkpoint.h5``: every ``every`` of simulated time, every ``wall`` seconds, on SIGTERM or SIGUSR1
+    (then the run stops), and at the end. Decided on every rank alike: the signal flags and rank 0's wall
+    clock are summed over the ranks at every step (one small Allreduce)."""
+
+    def __init__(self, path, sim, every, wall, signals, files, scene_dict):
+        self.path, self.signals, self.files, self.scene_dict = path, signals, files, scene_dict
+        self.time_trigger = Every(time=every, at_start=False) if every else None
+        self.wall = wall or None
+        self.wall_next = time.perf_counter() + wall if wall else None
+        self.trigger = self
+        self.last_step = None
+        self.written = 0
+        self.reason = None
+        self.stop_signal = None
+        if self.time_trigger is not None and sim.step_count:  # a restart: the next multiple of every
+            self.time_trigger.fired(sim)
+
+    # the action is its own trigger
+    def due(self, sim):
+        wall_due = (self.wall_next is not None and sim.decomp.rank == 0
+                    and time.perf_counter() >= self.wall_next)
+        flags = sim.decomp.sum(np.array(self.signals.flags() + [int(wall_due)], dtype=np.int64))
+        term, usr1, wall = (int(f) > 0 for f in flags)
+        if term or usr1:
+            self.stop_signal = CAUGHT[0] if term else CAUGHT[1]
+            self.reason = name_of(self.stop_signal)
+            sim.stop_requested = True
+            return False  # the run stops; `finish` writes the last frame, then the checkpoint
+        if wall:
+            self.reason = "wall"
+            return True
+        if self.time_trigger is not None and sim.step_count > 0 and self.time_trigger.due(sim):
+            self.reason = "time"
+            return True
+        return False
+
+    def fired(self, sim):
+        if self.time_trigger is not None:
+            self.time_trigger.fired(sim)
+        if self.wall is not None:
+            self.wall_next = time.perf_counter() + self.wall
+
+    def __call__(self, sim):
+        for f in self.files:  # the observables up to this step are in the index before the checkpoint
+            f.flush()
+        write_checkpoint(sim, self.path, self.reason or "end", self.scene_dict)
+        self.last_step = sim.step_count
+        self.written += 1
+
+    def finish(self, sim):
+        if self.last_step != sim.step_count:
+            if self.stop_signal is None:
+                self.reason = "end"
+            self(sim)
+
+    def close(self):
+        pass
 
 
 class Progress:
     """A progress line every N steps (output.log_every) and at the last step."""
 
-    def __init__(self, nsteps, trigger):
-        self.nsteps, self.trigger, self.t0, self.last_step = nsteps, trigger, time.perf_counter(), 0
+    def __init__(self, nsteps, trigger, first_step=0):
+        self.nsteps, self.trigger, self.t0 = nsteps, trigger, time.perf_counter()
+        self.first = self.last_step = first_step
 
     def __call__(self, sim):
-        if sim.step_count == 0:
+        if sim.step_count == self.first:
             return
         wall = time.perf_counter() - self.t0
-        eta = wall / sim.step_count * (self.nsteps - sim.step_count)
+        eta = wall / (sim.step_count - self.first) * (self.nsteps - sim.step_count)
         logs.get().info(f"step {sim.step_count:7d}/{self.nsteps}  t={sim.t:.5g}  dt={sim.dt:.3e}  "
                         f"wall={wall:8.1f}s  eta={eta:8.1f}s")
         self.last_step = sim.step_count
@@ -166,56 +287,98 @@ class AccelerationWatch:
         pass
 
 
-def default_actions(sim, path, nsteps, log=True):
-    """The actions of a plain `sphve run`: snapshots, and with ``log`` the progress line and the watch."""
-    out = sim.scene.output
-    actions = [Snapshots(path, sim, Every(time=out.every))]
+def default_actions(sim, out_dir, nsteps, signals, log=True, resume_step=None, checkpoint_wall=None):
+    """The actions of `sphve run`: the particle writers (``output`` and every ``[[writers]]`` entry), the
+    per-body writer, with ``log`` the progress line and the acceleration watch, and the checkpoints last.
+    ``resume_step``: a restart appending to the files in ``out_dir`` (their frames up to it are kept)."""
+    scene, out = sim.scene, sim.scene.output
+    meta = output_meta(sim)
+    files, _ = result_files(out_dir, scene)
+    main = ParticleFrames(files[0], sim, out, meta, resume_step)
+    actions = [main] + [ParticleFrames(f, sim, w, meta, resume_step)
+                        for f, w in zip(files[1:], scene.writers, strict=True)]
+    if out.bodies_every:
+        actions.append(BodyRows(main, sim, out.bodies_every, meta, resume_step))
     if log:
-        actions += [Progress(nsteps, Every(steps=out.log_every, at_start=False)), AccelerationWatch()]
+        actions += [Progress(nsteps, Every(steps=out.log_every, at_start=False), sim.step_count),
+                    AccelerationWatch()]
+    wall = out.checkpoint_wall if checkpoint_wall is None else checkpoint_wall
+    actions.append(Checkpoints(os.path.join(out_dir, CHECKPOINT_FILE), sim, out.checkpoint_every, wall,
+                               signals, [a.file for a in actions if isinstance(a, ParticleFrames)],
+                               scene_to_dict(scene)))
+    if resume_step is not None:  # what was due at the checkpoint's step has been written before it
+        for a in actions:
+            a.trigger.fired(sim)
     return actions
 
 
-def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True):
-    """Run `scene` on `comm` and write `<out_dir>/<output.file>`; returns (simulation, path)."""
+def steps_to(sim, t_end, max_steps):
+    """The step count at which a run to ``t_end`` (capped at ``max_steps`` steps in all) ends."""
+    nsteps = math.ceil(t_end / sim.dt - 1e-9)
+    return nsteps if max_steps is None else min(nsteps, max_steps)
+
+
+def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, overwrite=False, restart=None,
+              checkpoint_wall=None):
+    """Run `scene` on `comm`, writing its files into ``out_dir``; returns (simulation, main file path).
+
+    ``restart``: a checkpoint to continue from (its scene is ``scene``, with any time/output overrides);
+    the files in ``out_dir`` are continued when the checkpoint lies there, else written anew. The
+    simulation's ``stop_signal`` is set when SIGTERM or SIGUSR1 stopped the run early.
+    """
     log_ = logs.configure(comm)
-    sim = Simulation(scene, comm)
-    sim.initialise()
     t_end = scene.time.t_end if t_end is None else t_end
     max_steps = max_steps if max_steps is not None else (scene.time.max_steps or None)
-    nsteps = math.ceil(t_end / sim.dt - 1e-9)
-    if max_steps is not None:
-        nsteps = min(nsteps, max_steps)
+    append = False
+    keep = ()
+    if restart is not None:
+        _, paths = result_files(out_dir, scene)
+        append = os.path.realpath(os.path.dirname(restart)) == os.path.realpath(out_dir)
+        keep = paths if append else ()
+    path = prepare_output(comm, out_dir, scene, overwrite, keep)
+    if restart is not None:
+        sim = Simulation.from_checkpoint(restart, scene, comm)
+    else:
+        sim = Simulation(scene, comm)
+        sim.initialise()
+    nsteps = steps_to(sim, t_end, max_steps)
+    if restart is not None and nsteps <= sim.step_count:
+        raise CheckpointError(f"--restart {restart}: the checkpoint is at step {sim.step_count} "
+                              f"(t = {sim.t:.6g}), already at the end (step {nsteps}): give a later --t-end "
+                              "or --max-steps")
     n_total = sim.n_total()
     if log:
         d = sim.decomp
-        log_.info(f"sphve {scene.name}: {model_line(scene)}; {n_total} particles on {d.size} rank(s), "
+        how = (f"restart from {restart} at step {sim.step_count} (t = {sim.t:.6g}); " if restart else "")
+        log_.info(f"sphve {scene.name}: {how}{model_line(scene)}; {n_total} particles on {d.size} rank(s), "
                   f"dims {d.dims}, polymer={'yes' if sim.polymer else 'no'}, "
                   f"walls={'yes' if scene.walls else 'no'}, spheres={len(scene.spheres)}, "
                   f"parallel HDF5={'yes' if parallel_hdf5_available() else 'no'}")
-        log_.info(sim.timestep.describe())
+        log_.info(sim.timestep.describe() if restart is None else f"dt = {sim.dt:.6e} (from the checkpoint)")
         if short_range_line(sim):
             log_.info(short_range_line(sim))
         note = model_warning(scene)
         if note:
             log_.warning(note)
-    if sim.decomp.rank == 0:
-        os.makedirs(out_dir, exist_ok=True)
-    sim.decomp.barrier()
-    path = os.path.join(out_dir, scene.output.file)
-    actions = default_actions(sim, path, nsteps, log)
-    try:
-        run_actions(sim, actions, nsteps)
-    finally:
-        for a in actions:
-            a.close()
+    with StopSignals() as signals:
+        actions = default_actions(sim, out_dir, nsteps, signals, log, resume_step=sim.step_count if append
+                                  else None, checkpoint_wall=checkpoint_wall)
+        try:
+            run_actions(sim, actions, nsteps)
+        finally:
+            for a in actions:
+                a.close()
+    ck = actions[-1]
+    sim.stop_signal = ck.stop_signal
     if log:
-        log_.info(f"wrote {path} ({actions[0].writer.frames} snapshots)")
+        frames = ", ".join(f"{a.path} ({a.frames} frames)" for a in actions if isinstance(a, ParticleFrames))
+        log_.info(f"wrote {frames}; checkpoint {ck.path} at step {sim.step_count}")
     return sim, path
 
 
 def run_actions(sim, actions, nsteps):
     """Step to ``nsteps``, calling every action whose trigger is due (at the start and after each step),
-    then let each finish (e.g. the final snapshot)."""
+    until the end or a stop request (a signal), then let each finish (the last frame, the checkpoint)."""
 
     def due():
         for a in actions:
@@ -223,8 +386,9 @@ def run_actions(sim, actions, nsteps):
                 a(sim)
                 a.trigger.fired(sim)
 
+    sim.stop_requested = False
     due()
-    while sim.step_count < nsteps:
+    while sim.step_count < nsteps and not sim.stop_requested:
         sim.step()
         due()
     for a in actions:

@@ -32,7 +32,7 @@ RESORT_EVERY = 20
 class Simulation:
     """Owns the decomposition, this rank's particles (``p``), the step's terms and integrator, the clock."""
 
-    def __init__(self, scene, comm):
+    def __init__(self, scene, comm, particles=None):
         self.scene = scene
         self.coef = coef = Coefficients.from_scene(scene)
         lo, hi = lattice.global_box(scene)
@@ -44,8 +44,9 @@ class Simulation:
         self.timers = PhaseTimers()
         self.scratch = Scratch()  # pair-pass work arrays kept between steps
         self.threads = numba.get_num_threads()  # private accumulators per thread in the pair kernels
-        self.p = state.complete(lattice.build_particles(scene, self.decomp.sub_lo, self.decomp.sub_hi),
-                                coef.polymer)
+        if particles is None:
+            particles = lattice.build_particles(scene, self.decomp.sub_lo, self.decomp.sub_hi)
+        self.p = state.complete(particles, coef.polymer)
         self.spheres = None
         self.boundaries = bool(scene.walls) or bool(scene.spheres)  # any fluid-boundary pairs
         self.terms = build_terms(scene, coef)
@@ -59,6 +60,7 @@ class Simulation:
         self.t = 0.0
         self.step_count = 0
         self.max_accel = 0.0
+        self.wall_force_local = np.zeros((2 * len(scene.walls), 3))
         self._have_rates = False
 
     # --- what the scene derived (see model.Coefficients) ---------------------------------------------
@@ -94,6 +96,31 @@ class Simulation:
     def fluid_mask(self):
         """Boolean mask of this rank's fluid particles."""
         return self.p["kind"] == state.FLUID
+
+    @classmethod
+    def from_checkpoint(cls, path, scene, comm):
+        """The simulation saved in checkpoint ``path`` (written by `io.checkpoint.write_checkpoint`) on
+        ``comm``. On the same rank count and process grid it continues bit-identically (rows, their order,
+        the rates of the last evaluation); on another the rows, rates included, are migrated first."""
+        from .io.checkpoint import read_header, read_state
+
+        head = read_header(path)
+        sim = cls(scene, comm, particles={"x": np.zeros((0, 3))})  # no lattice: the rows come from the file
+        rows, spheres, same = read_state(path, sim.decomp)
+        sim.p = rows
+        sim.t, sim.step_count, sim.dt = float(head["time"]), int(head["step"]), float(head["dt"])
+        sim.max_accel = float(head["max_accel"])
+        if sim.spheres is not None:
+            for name, value in spheres.items():
+                getattr(sim.spheres, name)[...] = value
+        if not same:  # another layout: every row (with its rates) to the rank that owns it now
+            sim.p = migrate(sim.decomp, rows)
+        for g in sim.integrator.groups:
+            g.refresh(sim)
+        # the rates of the last evaluation (at the predicted state inside the last step) travel with the
+        # rows: recomputing them at the saved, fully kicked state would give different ones
+        sim._have_rates = bool(head.get("have_rates", True))
+        return sim
 
     # --- the step -------------------------------------------------------------------------------------
     def initialise(self):
@@ -182,7 +209,8 @@ class Simulation:
         # no longer needs: a lower memory peak than allocating them here)
         shape = (self.threads, 12 if coef.polymer else 3, len(fcols.perm))
         return PairWork(halo=halo, rows=rows, fcols=fcols, bcols=bcols, fac=fac, taud2=taud2, sums=None,
-                        sums_shape=shape, scratch=self.scratch, sf=np.zeros((self.threads, 0, 3)), n=n)
+                        sums_shape=shape, scratch=self.scratch, sf=np.zeros((self.threads, 0, 3)),
+                        wf=np.zeros((self.threads, 0, 3)), n=n)
 
     def _finish(self, work):
         """Acceleration and dc/dt of the owned fluid from the pair sums; the SPH force on each owned
@@ -199,4 +227,6 @@ class Simulation:
         p["a"] = acc
         if coef.polymer:
             p["cdot"] = cdot
+        # this rank's share of the force on each wall plane (summed over ranks by the writer that asks)
+        self.wall_force_local = work.wf.sum(axis=0) if work.wf.shape[1] else np.zeros((0, 3))
         return solid_force

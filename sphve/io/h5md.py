@@ -1,19 +1,50 @@
-"""H5MD trajectory writer: /h5md metadata and /particles/all/<element>/{value,step,time}.
+"""H5MD output that survives a kill at any moment.
 
-With an MPI-enabled h5py and several ranks, every rank writes its own rows through the `mpio`
-driver; otherwise rows are gathered to rank 0, which writes alone. Row order is arbitrary across
-snapshots and rank counts; the `id` element gives each row's global particle id.
+The file a user opens (``sphve.h5``) is a small H5MD *index*: its particle elements and observables are
+virtual datasets over *segment* files in ``sphve.frames/`` (one file per particle frame, one per flushed
+block of observable rows). Every segment is written under a temporary name and renamed into place when
+complete, and the index is rewritten to a temporary name and renamed after each new segment, so a kill
+(SIGKILL, a crashed rank, a full batch limit) at any moment, also during a metadata update, leaves an index
+that opens and holds every frame completed before it (os.replace is atomic on POSIX file systems).
+
+Particle frames are written in parallel through h5py's ``mpio`` driver where h5py has MPI (every rank at
+its Exscan offset), else gathered to rank 0. Rows are in global-id order in every frame (the ranks first
+exchange rows in blocks of id), so row i is the same particle in every frame and for every rank count,
+as trajectory readers (MDAnalysis, ParaView) assume; the ``id`` element still names each row.
 """
 
 import json
+import os
+import warnings
 
 import h5py
 import numpy as np
 
+from decomposition import exchange_rows
+
 from .. import __version__
 from ..scene.load import json_safe
+from ..scene.schema import OUTPUT_ELEMENTS
+from .xdmf import write_sidecar
 
 H5MD_VERSION = (1, 1)
+#: Particle elements: name -> (state key, trailing shape, dtype, float: stored as the writer's precision).
+ELEMENTS = {
+    "position": ("x", (3,), np.float64, True),
+    "velocity": ("v", (3,), np.float64, True),
+    "id": ("gid", (), np.int64, False),
+    "species": ("kind", (), np.int8, False),
+    "body": ("body", (), np.int32, False),
+    "density": ("rho", (), np.float64, True),
+    "conformation": ("c", (6,), np.float64, True),
+    "conformation_trace": ("trc", (), np.float64, True),
+}
+POLYMER_ELEMENTS = ("conformation", "conformation_trace")
+assert tuple(ELEMENTS) == OUTPUT_ELEMENTS, "the scene's output.fields names must be the writer's elements"
+PRECISIONS = {"float64": np.float64, "float32": np.float32}
+#: Per-sphere observables (replicated rigid-body state): name -> trailing shape.
+SPHERE_OBSERVABLES = {"position": (3,), "velocity": (3,), "angular_velocity": (3,), "orientation": (4,),
+                      "force": (3,), "torque": (3,)}
 
 
 def parallel_hdf5_available():
@@ -21,154 +52,318 @@ def parallel_hdf5_available():
     return bool(h5py.get_config().mpi)
 
 
-class H5MDWriter:
-    """Appends snapshots of the owned particles of every rank to one H5MD file."""
+def segment_dir(path):
+    """The folder of a file's segments: ``out/sphve.h5`` -> ``out/sphve.frames``."""
+    return os.path.splitext(path)[0] + ".frames"
 
-    # element name -> (state key, trailing shape, dtype)
-    ELEMENTS = {
-        "position": ("x", (3,), np.float64),
-        "velocity": ("v", (3,), np.float64),
-        "id": ("gid", (), np.int64),
-        "species": ("kind", (), np.int8),
-        "body": ("body", (), np.int32),
-        "density": ("rho", (), np.float64),
-        "conformation": ("c", (6,), np.float64),
-    }
 
-    #: Per-sphere observables (replicated rigid-body state): name -> trailing shape.
-    SPHERE_OBSERVABLES = {"position": (3,), "velocity": (3,), "angular_velocity": (3,), "orientation": (4,),
-                          "force": (3,), "torque": (3,)}
+def _replace_atomically(write, path):
+    """Call ``write(tmp)`` for a temporary name beside ``path``, then rename it onto ``path``."""
+    tmp = path + ".tmp"
+    write(tmp)
+    os.replace(tmp, path)
 
-    def __init__(self, path, decomp, n_total, box_lo, box_hi, periodic, scene_dict, polymer, n_spheres=0,
-                 model=None):
-        self.model = model or {}
-        self.decomp = decomp
-        self.n_spheres = n_spheres
-        self.n_total = n_total
-        self.parallel = parallel_hdf5_available() and decomp.size > 1
-        self.root = decomp.rank == 0
-        self.names = [k for k in self.ELEMENTS if polymer or k != "conformation"]
-        self.file = None
-        if self.parallel:
-            self.file = h5py.File(path, "w", driver="mpio", comm=decomp.comm)
-        elif self.root:
-            self.file = h5py.File(path, "w")
-        if self.file is not None:
-            self._create(box_lo, box_hi, periodic, scene_dict)
-        self.frames = 0
 
-    def _create(self, lo, hi, periodic, scene_dict):
-        f = self.file
-        h = f.create_group("h5md")
-        h.attrs["version"] = np.array(H5MD_VERSION, dtype=np.int32)
-        h.create_group("author").attrs["name"] = "sphve user"
-        cr = h.create_group("creator")
-        cr.attrs["name"] = "sphve"
-        cr.attrs["version"] = __version__
-        # how the rows were written: the HDF5 driver of this file and the rank count (provenance)
-        cr.attrs["io"] = f"{f.driver}, {self.decomp.size} rank(s)"
-        part = f.create_group("particles/all")
-        box = part.create_group("box")
-        box.attrs["dimension"] = 3
-        box.attrs["boundary"] = np.array(["periodic" if p else "none" for p in periodic], dtype="S8")
-        box.create_dataset("edges", data=np.asarray(hi) - np.asarray(lo))
-        box.create_dataset("offset", data=np.asarray(lo))
-        for name in self.names:
-            _, shape, dtype = self.ELEMENTS[name]
-            g = part.create_group(name)
-            g.create_dataset("value", shape=(0, self.n_total) + shape, maxshape=(None, self.n_total) + shape,
-                             dtype=dtype, chunks=(1, min(self.n_total, 65536)) + shape)
-            g.create_dataset("step", shape=(0,), maxshape=(None,), dtype=np.int64)
-            g.create_dataset("time", shape=(0,), maxshape=(None,), dtype=np.float64)
+_warned_serial = False
+
+
+def warn_serial_once(size):
+    """One warning per process when several ranks must gather their rows to rank 0 (no parallel h5py)."""
+    global _warned_serial
+    if size > 1 and not parallel_hdf5_available() and not _warned_serial:
+        _warned_serial = True
+        warnings.warn("h5py has no MPI (parallel HDF5): particle output is gathered to rank 0 and written "
+                      "serially", RuntimeWarning, stacklevel=3)
+
+
+def id_ordered_rows(decomp, fields):
+    """This rank's block of rows in global-id order: rank r gets the ids in [r G/size, (r+1) G/size), G the
+    id range; returns (rows sorted by id, offset of the block, global row count)."""
+    gid = fields["gid"]
+    g = decomp.max_int(int(gid.max()) if len(gid) else -1) + 1
+    dest = (gid * decomp.size) // max(g, 1)
+    rows = exchange_rows(decomp, fields, dest)
+    order = np.argsort(rows["gid"], kind="stable")
+    rows = {k: np.ascontiguousarray(a[order]) for k, a in rows.items()}
+    off, total = decomp.offsets(len(order))
+    return rows, off, total
+
+
+class OutputMeta:
+    """What the index of an output file states besides its frames: box, periodicity, scene, model keys."""
+
+    def __init__(self, box_lo, box_hi, periodic, scene_dict, model, n_total, n_spheres=0, n_wall_bodies=0,
+                 polymer=False):
+        self.box_lo = np.asarray(box_lo, dtype=np.float64)
+        self.box_hi = np.asarray(box_hi, dtype=np.float64)
+        self.periodic = tuple(bool(p) for p in periodic)
+        self.scene_dict = scene_dict
+        self.model = dict(model or {})
+        self.n_total = int(n_total)
+        self.n_spheres = int(n_spheres)
+        self.n_wall_bodies = int(n_wall_bodies)
+        self.polymer = bool(polymer)
+
+    def observables(self):
+        """The observables of the light per-body writer: path -> trailing shape."""
+        obs = {}
         if self.n_spheres:
-            obs = f.create_group("observables/spheres")
-            obs.attrs["description"] = ("rigid-body state of each sphere (rows: sphere index); force and "
-                                        "torque "
-                                        "are the SPH sums of PoF18 Eq. 7, without the external force")
-            for name, shape in self.SPHERE_OBSERVABLES.items():
-                g = obs.create_group(name)
-                g.create_dataset("value", shape=(0, self.n_spheres) + shape,
-                                 maxshape=(None, self.n_spheres) + shape, dtype=np.float64)
-                g.create_dataset("step", shape=(0,), maxshape=(None,), dtype=np.int64)
-                g.create_dataset("time", shape=(0,), maxshape=(None,), dtype=np.float64)
-        par = f.create_group("parameters")
-        par.attrs["scene_json"] = json.dumps(json_safe(scene_dict), allow_nan=False)  # strict JSON
-        # the resolved model keys, one attribute each (e.g. "fluid.boundary_viscous_form" = "morris")
-        for key, value in self.model.items():
-            par.attrs[key] = value  # a float attribute may be inf (HDF5 stores IEEE floats)
+            obs.update({f"spheres/{k}": (self.n_spheres,) + s for k, s in SPHERE_OBSERVABLES.items()})
+        if self.n_wall_bodies:
+            obs["walls/force"] = (self.n_wall_bodies, 3)
+        obs.update({"kinetic_energy": (), "max_density_error": (), "dt": ()})
+        if self.polymer:
+            obs["min_conformation_eigenvalue"] = ()
+        return obs
 
-    def write(self, step, time, fields, spheres=None):
-        """Append one snapshot; `fields` maps state keys to this rank's owned arrays (collective).
 
-        `spheres` maps the SPHERE_OBSERVABLES names to (n_spheres, k) arrays, identical on every rank.
-        """
-        if self.n_spheres and self.file is not None:
-            self._write_spheres(step, time, spheres)
-        order = np.argsort(fields["gid"], kind="stable")
-        rows = {name: np.ascontiguousarray(fields[self.ELEMENTS[name][0]][order]) for name in self.names}
-        k = self.frames
+class H5MDFile:
+    """One H5MD output file: particle frames (collective) and observable rows (rank 0), each appended as a
+    segment, with the index rewritten atomically after each.
+
+    ``elements`` are the particle elements this file stores (a selection of `ELEMENTS`), ``precision`` the
+    dtype of its float elements. ``resume_step``: continue an existing file of a restarted run, keeping
+    the frames and observable rows up to that step (those after it are written again by the run).
+    """
+
+    def __init__(self, path, decomp, meta, elements=None, precision="float64", resume_step=None):
+        self.path, self.decomp, self.meta = path, decomp, meta
+        self.root = decomp.rank == 0
+        self.parallel = parallel_hdf5_available() and decomp.size > 1
+        warn_serial_once(decomp.size)
+        names = list(elements) if elements else list(ELEMENTS)
+        if not meta.polymer:
+            names = [n for n in names if n not in POLYMER_ELEMENTS]
+        if "id" not in names:
+            names.append("id")  # every frame names its rows
+        self.names = names
+        self.float_dtype = PRECISIONS[precision]
+        self.segdir = segment_dir(path)
+        self.frames = []  # (segment file name, step, time), rank 0
+        self.obs_segments = []  # (segment file name, rows used), rank 0
+        self.obs_steps, self.obs_times = [], []
+        self._buffer = []  # observable rows not yet in a segment: (step, time, {path: value})
+        if self.root:
+            os.makedirs(self.segdir, exist_ok=True)
+            if resume_step is not None and os.path.exists(path):
+                self._resume(resume_step)
+        decomp.barrier()
+
+    # --- particle frames --------------------------------------------------------------------------------
+    def dtype(self, name):
+        _, _, dtype, is_float = ELEMENTS[name]
+        return self.float_dtype if is_float else dtype
+
+    def write_frame(self, step, time, fields):
+        """Append one frame of this rank's owned rows; ``fields`` maps state keys to arrays (collective)."""
+        keys = [ELEMENTS[n][0] for n in self.names]
+        rows, off, total = id_ordered_rows(self.decomp, {k: fields[k] for k in keys})
+        k = len(self.frames) if self.root else None
+        k = self.decomp.comm.bcast(k, root=0)
+        name = f"frame-{k:06d}.h5"
+        final = os.path.join(self.segdir, name)
+        tmp = final + ".tmp"
+        attrs = {"step": step, "time": time}
         if self.parallel:
-            off, total = self.decomp.offsets(len(order))
-            for name in self.names:
-                g = self.file["particles/all"][name]
-                for ds in ("value", "step", "time"):
-                    g[ds].resize(k + 1, axis=0)
-                g["value"][k, off:off + len(order)] = rows[name]
-                if self.root:
-                    g["step"][k] = step
-                    g["time"][k] = time
+            with h5py.File(tmp, "w", driver="mpio", comm=self.decomp.comm) as f:
+                for n in self.names:
+                    a = rows[ELEMENTS[n][0]]
+                    ds = f.create_dataset(n, shape=(total,) + a.shape[1:], dtype=self.dtype(n))
+                    with ds.collective:
+                        ds[off:off + len(a)] = a.astype(self.dtype(n), copy=False)
+                f.attrs.update(attrs)
         else:
-            full = {name: self.decomp.gather_rows(rows[name]) for name in self.names}
+            full = {n: self.decomp.gather_rows(rows[ELEMENTS[n][0]]) for n in self.names}
             if self.root:
-                for name in self.names:
-                    g = self.file["particles/all"][name]
-                    for ds in ("value", "step", "time"):
-                        g[ds].resize(k + 1, axis=0)
-                    g["value"][k] = full[name]
-                    g["step"][k] = step
-                    g["time"][k] = time
-        self.frames += 1
+                with h5py.File(tmp, "w") as f:
+                    for n in self.names:
+                        f.create_dataset(n, data=full[n].astype(self.dtype(n), copy=False))
+                    f.attrs.update(attrs)
+        self.decomp.barrier()  # every rank has closed the frame file
+        if self.root:
+            os.replace(tmp, final)
+            self.frames.append((name, int(step), float(time)))
+            self._flush_buffer()
+            self._write_index()
 
-    def _write_spheres(self, step, time, spheres):
-        """Append the sphere observables (resize on every rank of the file, data from rank 0 only)."""
-        k = self.frames
-        for name in self.SPHERE_OBSERVABLES:
-            g = self.file["observables/spheres"][name]
-            for ds in ("value", "step", "time"):
-                g[ds].resize(k + 1, axis=0)
-            if self.root:
-                g["value"][k] = spheres[name]
-                g["step"][k] = step
-                g["time"][k] = time
+    # --- observables (rank 0; the values are identical on every rank) ------------------------------------
+    def add_observables(self, step, time, values, flush_rows=1000):
+        """Buffer one row of observables (``values``: path -> array of the shape `OutputMeta.observables`
+        gives); a segment is written when ``flush_rows`` are buffered, and at every frame and `flush`."""
+        if not self.root:
+            return
+        self._buffer.append((int(step), float(time), {k: np.asarray(v, dtype=np.float64)
+                                                        for k, v in values.items()}))
+        if len(self._buffer) >= flush_rows:
+            self.flush()
+
+    def flush(self):
+        """Write the buffered observable rows as a segment and rewrite the index (rank 0; a no-op if none)."""
+        if self.root and self._buffer:
+            self._flush_buffer()
+            self._write_index()
+
+    def _flush_buffer(self):
+        if not self._buffer:
+            return
+        name = f"observables-{len(self.obs_segments):06d}.h5"
+        rows = self._buffer
+        self._buffer = []
+
+        def write(tmp):
+            with h5py.File(tmp, "w") as f:
+                f.create_dataset("step", data=np.array([r[0] for r in rows], dtype=np.int64))
+                f.create_dataset("time", data=np.array([r[1] for r in rows], dtype=np.float64))
+                for key in self.meta.observables():
+                    f.create_dataset(key, data=np.stack([r[2][key] for r in rows]))
+
+        _replace_atomically(write, os.path.join(self.segdir, name))
+        self.obs_segments.append((name, len(rows)))
+        self.obs_steps += [r[0] for r in rows]
+        self.obs_times += [r[1] for r in rows]
+
+    # --- the index ---------------------------------------------------------------------------------------
+    def _write_index(self):
+        _replace_atomically(self._index, self.path)
+        if self.frames:
+            write_sidecar(self.path, os.path.basename(self.segdir), self.frames, self.meta.n_total,
+                          {n: np.dtype(self.dtype(n)) for n in self.names})
+
+    def _index(self, target):
+        meta, nf = self.meta, len(self.frames)
+        rel = os.path.basename(self.segdir)
+        steps = np.array([s for _, s, _ in self.frames], dtype=np.int64)
+        times = np.array([t for _, _, t in self.frames], dtype=np.float64)
+        with h5py.File(target, "w", libver=("v110", "latest")) as f:
+            h = f.create_group("h5md")
+            h.attrs["version"] = np.array(H5MD_VERSION, dtype=np.int32)
+            h.create_group("author").attrs["name"] = "sphve user"
+            cr = h.create_group("creator")
+            cr.attrs["name"] = "sphve"
+            cr.attrs["version"] = __version__
+            # provenance: how the frames were written (HDF5 driver, rank count)
+            cr.attrs["io"] = f"{'mpio' if self.parallel else 'sec2'}, {self.decomp.size} rank(s)"
+            part = f.create_group("particles/all")
+            box = part.create_group("box")
+            box.attrs["dimension"] = 3
+            box.attrs["boundary"] = np.array(["periodic" if p else "none" for p in meta.periodic], dtype="S8")
+            # the edges as a time-dependent element (value/step/time): MDAnalysis reads only that form
+            edges = part.create_group("box/edges")
+            edges.create_dataset("value", data=np.tile(meta.box_hi - meta.box_lo, (nf, 1)))
+            edges.create_dataset("step", data=steps)
+            edges.create_dataset("time", data=times)
+            box.create_dataset("offset", data=meta.box_lo)
+            for n in self.names:
+                shape = (meta.n_total,) + ELEMENTS[n][1]
+                g = part.create_group(n)
+                if nf == 0:
+                    g.create_dataset("value", shape=(0,) + shape, dtype=self.dtype(n))
+                else:
+                    layout = h5py.VirtualLayout(shape=(nf,) + shape, dtype=self.dtype(n))
+                    for k, (seg, _, _) in enumerate(self.frames):
+                        layout[k] = h5py.VirtualSource(f"{rel}/{seg}", n, shape=shape)
+                    g.create_virtual_dataset("value", layout)
+                g.create_dataset("step", data=steps)
+                g.create_dataset("time", data=times)
+            if self.obs_segments:
+                self._index_observables(f, rel)
+            par = f.create_group("parameters")
+            par.attrs["scene_json"] = json.dumps(json_safe(meta.scene_dict), allow_nan=False)
+            for key, value in meta.model.items():  # the resolved model keys, one attribute each
+                par.attrs[key] = value
+            seg = par.create_group("sphve_segments")  # the bookkeeping a restarted run resumes from
+            seg.attrs["description"] = ("segment files of this index (particle frames; observable blocks "
+                                        "and the rows of each used): a restart keeps those up to its step")
+            seg.create_dataset("frames", data=np.array([s for s, _, _ in self.frames], dtype="S32"))
+            seg.create_dataset("observables", data=np.array([s for s, _ in self.obs_segments], dtype="S32"))
+            seg.create_dataset("observable_rows", data=np.array([r for _, r in self.obs_segments],
+                                                                dtype=np.int64))
+
+    def _index_observables(self, f, rel):
+        obs = f.create_group("observables")
+        obs.attrs["description"] = ("light per-body writer: rigid-body state of each sphere (force and "
+                                    "torque are the SPH sums of PoF18 Eq. 7, without the external force), "
+                                    "the force the fluid exerts on each wall plane, global diagnostics")
+        nrow = sum(r for _, r in self.obs_segments)
+        steps = np.array(self.obs_steps, dtype=np.int64)
+        times = np.array(self.obs_times, dtype=np.float64)
+        for key, shape in self.meta.observables().items():
+            layout = h5py.VirtualLayout(shape=(nrow,) + shape, dtype=np.float64)
+            start = 0
+            for seg, rows in self.obs_segments:
+                layout[start:start + rows] = h5py.VirtualSource(f"{rel}/{seg}", key, shape=(rows,) + shape)
+                start += rows
+            g = obs.create_group(key)
+            g.create_virtual_dataset("value", layout)
+            g.create_dataset("step", data=steps)
+            g.create_dataset("time", data=times)
+
+    def _resume(self, step):
+        """Take over the segments of an existing index up to ``step`` (a restarted run appends after it)."""
+        with h5py.File(self.path, "r") as f:
+            seg = f["parameters/sphve_segments"]
+            frames = [s.decode() for s in seg["frames"][()]]
+            obs = [s.decode() for s in seg["observables"][()]]
+            used = seg["observable_rows"][()]
+            fsteps = f["particles/all/id/step"][()]
+            ftimes = f["particles/all/id/time"][()]
+        self.frames = [(n, int(s), float(t)) for n, s, t in zip(frames, fsteps, ftimes, strict=True)
+                       if s <= step]
+        for name, rows in zip(obs, used, strict=True):
+            with h5py.File(os.path.join(self.segdir, name), "r") as g:
+                st, tt = g["step"][:rows], g["time"][:rows]
+            keep = int(np.count_nonzero(st <= step))
+            if keep:
+                self.obs_segments.append((name, keep))
+                self.obs_steps += [int(s) for s in st[:keep]]
+                self.obs_times += [float(t) for t in tt[:keep]]
+            if keep < rows:
+                break
+        # segments after the last kept one are rewritten under their index by the continued run
+        for k, (name, _) in enumerate(self.obs_segments):
+            if name != f"observables-{k:06d}.h5":
+                raise RuntimeError(f"{self.path}: observable segments out of order ({name})")
 
     def close(self):
-        """Close the file (collective in parallel mode)."""
-        if self.file is not None:
-            self.file.close()
-            self.file = None
+        """Write what is buffered (collective only in the sense that every rank calls it)."""
+        self.flush()
 
 
 def read_frame(path, frame=-1, elements=("position", "velocity", "id", "species")):
-    """One snapshot of an H5MD file written by sphve, rows sorted by particle id (for post-processing)."""
+    """One frame of an H5MD file written by sphve, rows in id order (for post-processing)."""
     with h5py.File(path, "r") as f:
         part = f["particles/all"]
         out = {name: part[name]["value"][frame] for name in elements if name in part}
-        out["time"] = float(part["position"]["time"][frame])
-        out["step"] = int(part["position"]["step"][frame])
-    order = np.argsort(out["id"])
+        out["time"] = float(part["id"]["time"][frame])
+        out["step"] = int(part["id"]["step"][frame])
+    order = np.argsort(out["id"], kind="stable")
     for name in elements:
         if name in out:
             out[name] = out[name][order]
     return out
 
 
-def read_spheres(path):
-    """Every snapshot of the sphere observables: {name: (frames, n_spheres, k)} plus "time" and "step"."""
+def read_observables(path):
+    """Every row of the observables: {path: (rows, ...)} plus "time" and "step"; {} without any."""
     with h5py.File(path, "r") as f:
-        if "observables/spheres" not in f:
+        if "observables" not in f:
             return {}
-        obs = f["observables/spheres"]
-        out = {name: obs[name]["value"][()] for name in obs}
-        out["time"] = obs["position"]["time"][()]
-        out["step"] = obs["position"]["step"][()]
+        out = {}
+
+        def visit(name, obj):
+            if isinstance(obj, h5py.Group) and "value" in obj:
+                out[name] = obj["value"][()]
+                out.setdefault("time", obj["time"][()])
+                out.setdefault("step", obj["step"][()])
+
+        f["observables"].visititems(visit)
+    return out
+
+
+def read_spheres(path):
+    """The sphere observables: {name: (rows, n_spheres, k)} plus "time" and "step"; {} without spheres."""
+    obs = read_observables(path)
+    out = {k.split("/", 1)[1]: v for k, v in obs.items() if k.startswith("spheres/")}
+    if out:
+        out["time"], out["step"] = obs["time"], obs["step"]
     return out

@@ -26,14 +26,16 @@ PolymerRows = namedtuple("PolymerRows", "taud2 c")
 
 
 @njit(cache=True, parallel=True)
-def boundary_pairs(sums, sf, cells, rows, fac, poly, coef, walls, sph):
+def boundary_pairs(sums, sf, wf, cells, rows, fac, poly, coef, walls, sph):
     """Add the fluid-boundary pairs to the per-thread sums of `fluid_pairs` (rows: sorted fluid).
 
     Each fluid particle (sorted by ``cells.fstart``/``fperm``) visits the boundary particles of its full
     stencil (``bstart``/``bperm``), so every fluid-boundary pair is seen once. ``fac`` holds the
     `rates.Factors`, ``poly`` the `PolymerRows` (or None), ``coef`` the `model.PairCoef`, ``walls`` the
     `model.WallTable` and ``sph`` the `model.SphereTable` (either may be None). Fills the per-thread sf
-    (nt, nb, 3; no rows without spheres) with the reaction forces on the sorted boundary particles.
+    (nt, nb, 3; no rows without spheres) with the reaction forces on the sorted boundary particles, and the
+    per-thread wf (nt, wall planes, 3) with the force the owned fluid exerts on each wall plane (Eq. 7 for
+    a wall: the sum of the reactions, the rheometer's wall force).
     """
     rc2 = coef.r_cut * coef.r_cut
     fstart, fperm, bstart, bperm = cells.fstart, cells.fperm, cells.bstart, cells.bperm
@@ -46,6 +48,8 @@ def boundary_pairs(sums, sf, cells, rows, fac, poly, coef, walls, sph):
         A = sums[t]
         SF = sf[t]
         SF[:, :] = 0.0
+        WF = wf[t]
+        WF[:, :] = 0.0
         for cell in range(t * nc // nt, (t + 1) * nc // nt):
             if fstart[cell] == fstart[cell + 1]:
                 continue
@@ -80,6 +84,11 @@ def boundary_pairs(sums, sf, cells, rows, fac, poly, coef, walls, sph):
                                 SF[kb, 1] -= fy
                                 SF[kb, 2] -= fz
                             if f < n_owned:
+                                if not on_sphere and WF.shape[0] > 0:
+                                    b = rows.body[w]  # the wall plane: the reaction on it, once per pair
+                                    WF[b, 0] -= fx
+                                    WF[b, 1] -= fy
+                                    WF[b, 2] -= fz
                                 A[0, kf] += fx
                                 A[1, kf] += fy
                                 A[2, kf] += fz

@@ -29,6 +29,7 @@ from .schema import (
     Sphere,
     Time,
     Walls,
+    Writer,
     auto_wall_layers,
     format_value,
     out_of_range,
@@ -53,7 +54,7 @@ _TABLES: dict[str, tuple[type, bool]] = {
 }
 _TOP_SCALARS = ("name", "description", "model")
 # The array of tables [[spheres]]: one Sphere per entry, read as tables spheres[0], spheres[1], ...
-_ARRAYS: dict[str, type] = {"spheres": Sphere}
+_ARRAYS: dict[str, type] = {"spheres": Sphere, "writers": Writer}
 # A table or an array of tables: [walls] is one wall pair, [[walls]] one entry per wall axis.
 _TABLE_OR_ARRAY: dict[str, type] = {"walls": Walls}
 # Dataclass fields that are required in code but optional in the file (the loader derives them).
@@ -66,6 +67,7 @@ _KINDS = {
     "str": "str",
     "Vec3": "vec3",
     "IVec3 | None": "ivec3",
+    "tuple[str, ...]": "strlist",
 }
 
 
@@ -121,6 +123,10 @@ def _convert(key: str, value: Any, kind: str, allow_inf: bool = False) -> Any:
         if not isinstance(value, str):
             raise wrong("a string")
         return value
+    if kind == "strlist":
+        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+            raise SceneError(f"{key} = {format_value(value)} must be a list of strings", key)
+        return tuple(value)
     if kind == "vec3":
         if not isinstance(value, (list, tuple)) or len(value) != 3 or not all(map(_is_number, value)):
             raise SceneError(f"{key} = {format_value(value)} must be a list of 3 numbers", key)
@@ -238,6 +244,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
     output_values = tables.get("output", {})
     output_values.setdefault("every", time.t_end / 10)
     output = Output(**output_values)
+    writers = [Writer(**values) for values in _read_array("writers", data.get("writers", []), Writer)]
     name = _convert("name", data.get("name", default_name), "str")
     description = _convert("description", data.get("description", ""), "str")
     return Scene(
@@ -252,6 +259,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         repulsion=Repulsion(**tables.get("repulsion", {})),
         time=time,
         output=output,
+        writers=tuple(writers),
     )
 
 

@@ -7,6 +7,7 @@ scene built in code is held to the same rules as one read from TOML.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -37,6 +38,12 @@ MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris
           "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                      "d_floor": 0.25}}
 DEFAULT_MODEL = "sphve"
+#: Particle elements an output writer can store (``output.fields``; `sphve.io.h5md.ELEMENTS` writes them).
+OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
+                   "conformation_trace")
+PRECISIONS = ("float64", "float32")
+#: The checkpoint's file name in --out (no output.file may take it).
+CHECKPOINT_FILE = "checkpoint.h5"
 MULTIPLE_RTOL = 1e-9  # relative tolerance for "size is an integer multiple of dx"
 
 # Vector aliases; the loader maps these annotation names to "list of 3 numbers/integers" in the file.
@@ -386,21 +393,97 @@ class Time:
             raise out_of_range("time.max_steps", self.max_steps, ">= 0 (0 = unlimited)")
 
 
+def _check_output_file(key: str, name: str) -> None:
+    """An output file name: relative, inside --out (no '..' part), not empty, not a folder."""
+    parts = name.replace("\\", "/").split("/")
+    if not name or name.endswith("/"):
+        raise out_of_range(key, name, "a file name (relative to --out)")
+    if name.startswith("/") or os.path.isabs(name):
+        raise out_of_range(key, name, "a file name relative to --out, not an absolute path")
+    if ".." in parts:
+        raise out_of_range(key, name, "inside --out (no '..' component)")
+    if name.lower().endswith((".frames", ".tmp", ".xmf")) or parts[-1] == CHECKPOINT_FILE:
+        raise out_of_range(key, name, f"not a name sphve keeps for itself (*.frames, *.tmp, *.xmf, "
+                           f"{CHECKPOINT_FILE})")
+
+
+def _check_cadence(key: str, obj: Any) -> None:
+    """The particle-frame cadences of a writer: each >= 0, at least one > 0."""
+    for name in ("every", "every_steps", "every_wall"):
+        value = getattr(obj, name)
+        if not value >= 0:
+            raise out_of_range(f"{key}.{name}", value, ">= 0 (0 = off)")
+    if not (obj.every > 0 or obj.every_steps > 0 or obj.every_wall > 0):
+        raise SceneError(f"{key}: every = {obj.every!r}, every_steps = {obj.every_steps!r} and "
+                         f"every_wall = {obj.every_wall!r} are all off: give at least one > 0",
+                         f"{key}.every")
+
+
+def _check_fields(key: str, fields: tuple[str, ...], precision: str) -> None:
+    for name in fields:
+        if name not in OUTPUT_ELEMENTS:
+            raise out_of_range(f"{key}.fields", list(fields), "a list of " + ", ".join(OUTPUT_ELEMENTS))
+    if len(set(fields)) != len(fields):
+        raise out_of_range(f"{key}.fields", list(fields), "a list without repeats")
+    if precision not in PRECISIONS:
+        raise out_of_range(f"{key}.precision", precision, " or ".join(map(repr, PRECISIONS)))
+
+
 @dataclass(frozen=True, kw_only=True)
 class Output:
-    """Snapshot cadence (simulated time), progress-line cadence (steps) and the HDF5 file name."""
+    """The main particle writer (file, cadences, fields, precision), the light per-body writer, the
+    checkpoints and the progress line.
+
+    Particle frames: every ``every`` of simulated time, every ``every_steps`` steps and every ``every_wall``
+    wall seconds (0 = off; any that is due writes a frame), at the start and at the end. ``fields`` selects
+    elements (empty: all), ``precision`` stores float elements as float64 or float32. The per-body writer
+    (sphere state, wall forces, global diagnostics) writes a row every ``bodies_every`` steps (0 = off).
+    Checkpoints (``checkpoint.h5`` in --out): every ``checkpoint_every`` of simulated time and every
+    ``checkpoint_wall`` wall seconds (0 = off), and always at the end and on SIGTERM or SIGUSR1.
+    """
 
     every: float  # the loader defaults it to time.t_end / 10
+    every_steps: int = 0
+    every_wall: float = 0.0
     log_every: int = 100
     file: str = "sphve.h5"
+    fields: tuple[str, ...] = ()
+    precision: str = "float64"
+    bodies_every: int = 10
+    checkpoint_every: float = 0.0
+    checkpoint_wall: float = 0.0
 
     def __post_init__(self) -> None:
-        if not self.every > 0:
-            raise out_of_range("output.every", self.every, "> 0")
+        object.__setattr__(self, "fields", tuple(self.fields))
+        _check_cadence("output", self)
         if not self.log_every > 0:
             raise out_of_range("output.log_every", self.log_every, "> 0")
-        if not self.file:
-            raise out_of_range("output.file", self.file, "a non-empty file name")
+        _check_output_file("output.file", self.file)
+        _check_fields("output", self.fields, self.precision)
+        if not self.bodies_every >= 0:
+            raise out_of_range("output.bodies_every", self.bodies_every, ">= 0 (0 = off)")
+        for name in ("checkpoint_every", "checkpoint_wall"):
+            if not getattr(self, name) >= 0:
+                raise out_of_range(f"output.{name}", getattr(self, name), ">= 0 (0 = off)")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Writer:
+    """An extra particle writer (``[[writers]]``): its own file, cadences, fields and precision, e.g. a
+    float32 file of positions every 10 steps beside the main one."""
+
+    file: str
+    every: float = 0.0
+    every_steps: int = 0
+    every_wall: float = 0.0
+    fields: tuple[str, ...] = ()
+    precision: str = "float64"
+
+    def _check(self, key: str) -> None:
+        object.__setattr__(self, "fields", tuple(self.fields))
+        _check_cadence(key, self)
+        _check_output_file(f"{key}.file", self.file)
+        _check_fields(key, self.fields, self.precision)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -418,6 +501,7 @@ class Scene:
     repulsion: Repulsion = field(default_factory=Repulsion)
     time: Time
     output: Output
+    writers: tuple[Writer, ...] = ()
 
     def __post_init__(self) -> None:
         walls = () if self.walls is None else (self.walls,) if isinstance(self.walls, Walls) else self.walls
@@ -439,6 +523,17 @@ class Scene:
         for index, sphere in enumerate(self.spheres):
             self._check_sphere(f"spheres[{index}]", sphere)
         self._check_sphere_overlaps()
+        object.__setattr__(self, "writers", tuple(self.writers))
+        stems = {os.path.splitext(self.output.file)[0]: "output.file"}
+        for index, writer in enumerate(self.writers):
+            key = f"writers[{index}]"
+            writer._check(key)
+            stem = os.path.splitext(writer.file)[0]  # the name of its segment folder and sidecar
+            if stem in stems:
+                raise SceneError(f"{key}.file = {writer.file!r} shares its name (without extension) with "
+                                 f"{stems[stem]}: its segments and sidecar would be the same files",
+                                 f"{key}.file")
+            stems[stem] = f"{key}.file"
 
     def wall_key(self, index: int) -> str:
         """How errors name wall pair ``index``: ``walls`` when there is one, else ``walls[index]``."""

@@ -19,5 +19,7 @@ class BoundaryPairs:
         ext = Rows(work.halo.x, rows["v"], rows["kind"], rows["body"])
         poly = PolymerRows(work.taud2, rows["c"]) if coef.polymer else None
         sph = spheres.table() if spheres is not None else None
-        boundary_pairs(work.pair_sums(), work.sf, cells, ext, work.fac, poly, coef.pair, coef.walls, sph)
+        work.wf = sim.scratch.array("wf", (sim.threads, 2 * len(sim.scene.walls), 3))
+        boundary_pairs(work.pair_sums(), work.sf, work.wf, cells, ext, work.fac, poly, coef.pair, coef.walls,
+                       sph)
         work.release()

@@ -234,15 +234,41 @@ def test_out_of_range(table, key, value, expected):
 @pytest.mark.parametrize(
     ("key", "value", "expected"),
     [
-        ("every", 0.0, "output.every = 0.0 is out of range"),
+        ("every", 0.0, "output: every = 0.0, every_steps = 0 and every_wall = 0.0 are all off"),
+        ("every", -1.0, "output.every = -1.0 is out of range"),
+        ("every_steps", -2, "output.every_steps = -2 is out of range"),
         ("log_every", 0, "output.log_every = 0 is out of range"),
         ("file", "", "output.file = '' is out of range"),
+        ("file", "../up.h5", "output.file = '../up.h5' is out of range: must be inside --out"),
+        ("file", "/tmp/abs.h5", "output.file = '/tmp/abs.h5' is out of range: must be a file name relative"),
+        ("file", "checkpoint.h5", "output.file = 'checkpoint.h5' is out of range: must be not a name sphve"),
+        ("fields", ["position", "pressure"], "output.fields = ['position', 'pressure'] is out of range"),
+        ("fields", "position", "output.fields = 'position' must be a list of strings"),
+        ("precision", "float16", "output.precision = 'float16' is out of range"),
+        ("bodies_every", -1, "output.bodies_every = -1 is out of range"),
+        ("checkpoint_every", -1.0, "output.checkpoint_every = -1.0 is out of range"),
     ],
 )
 def test_output_out_of_range(key, value, expected):
     data = minimal()
     data["output"] = {key: value}
     assert error(data).startswith(expected)
+
+
+def test_extra_writers():
+    """[[writers]]: a float32 positions-only file every 5 steps beside the main file; checked like output."""
+    data = minimal()
+    data["writers"] = [{"file": "pos.h5", "every_steps": 5, "fields": ["position"], "precision": "float32"}]
+    scene = load_scene(data)
+    assert scene.writers[0].fields == ("position",) and scene.writers[0].every_steps == 5
+    assert load_scene(scene_to_dict(scene)) == scene
+    data["writers"] = [{"file": "pos.h5"}]
+    assert error(data).startswith("writers[0]: every = 0.0, every_steps = 0 and every_wall = 0.0 are all off")
+    data["writers"] = [{"file": "sphve.hdf5", "every": 0.1}]
+    assert error(data).startswith("writers[0].file = 'sphve.hdf5' shares its name (without extension) with "
+                                  "output.file")
+    data["writers"] = [{"file": "b.h5", "every": 0.1, "colour": 1}]
+    assert "writers[0].colour" in error(data)
 
 
 def test_polymer_needs_relaxation_time():
