@@ -1,4 +1,5 @@
-"""Command line: `sphve run | scenes | info | validate`. Runs unchanged under `mpiexec -n N`."""
+"""Command line: `sphve run | scenes | info | validate | bench | post | profile`; runs unchanged under
+`mpiexec -n N`."""
 
 import argparse
 import json
@@ -130,6 +131,45 @@ def cmd_profile(args, comm):
     return 0
 
 
+def cmd_post(args, comm):
+    """Post-process an output file: body trajectories to CSV and a plot, a 2D slice of Tr(c) or |u|."""
+    from . import post
+
+    if comm.Get_rank() != 0:  # serial: rank 0 reads and plots
+        return 0
+    import h5py
+
+    path = args.file
+    try:
+        with h5py.File(path, "r") as f:
+            particles, observables = "particles" in f, "observables" in f
+    except OSError as exc:
+        _fail(comm, f"{path}: cannot open it as HDF5 ({exc})")
+    stem = os.path.splitext(path)[0]
+    chosen = args.csv or args.trajectory or args.slice
+    try:
+        bodies = post.bodies_file_of(path)
+        have_bodies = os.path.exists(bodies)
+        if args.csv or (not chosen and have_bodies):
+            out = args.csv or stem + "-bodies.csv"
+            n = post.bodies_csv(path, out)
+            logs.get().info(f"wrote {out} ({n} lines)")
+        spheres = have_bodies and "spheres/position" in post.read_observables(bodies)
+        if args.trajectory or (not chosen and spheres):
+            out = args.trajectory or stem + "-trajectories.png"
+            n = post.trajectory_plot(path, out, args.trajectory_plane)
+            logs.get().info(f"wrote {out} ({n} spheres)")
+        if args.slice or (not chosen and particles):
+            out = args.slice or f"{stem}-slice.png"
+            field, t, lo, hi = post.slice_plot(path, out, args.field, args.plane, args.frame)
+            logs.get().info(f"wrote {out} ({field} on {args.plane} at t = {t:.4g}: {lo:.4g} .. {hi:.4g})")
+    except (ValueError, KeyError, IndexError) as exc:
+        _fail(comm, f"sphve post {path}: {exc}")
+    if not (particles or observables):
+        _fail(comm, f"{path}: not an sphve output file (no particles, no observables)")
+    return 0
+
+
 def cmd_bench(args, comm):
     """Benchmark standard workloads on several layouts (each in its own mpiexec)."""
     from .bench import WORKLOADS, check_size, launch
@@ -214,6 +254,18 @@ def build_parser():
     b.add_argument("--no-start-up", action="store_true",
                    help="skip the cold/warm start-up measurement of a 1,000-particle run")
     b.set_defaults(func=cmd_bench)
+    po = sub.add_parser("post", help="body trajectories (CSV, plot), 2D slices of Tr(c) or |u| of output")
+    po.add_argument("file", help="a particle file (e.g. OUT/sphve.h5) or the per-body file (OUT/bodies.h5)")
+    po.add_argument("--csv", metavar="FILE", help="write the per-body rows as CSV")
+    po.add_argument("--trajectory", metavar="PNG", help="plot the sphere trajectories")
+    po.add_argument("--trajectory-plane", default="xz", choices=["xz", "xy", "yz", "zx"],
+                    help="plane of the trajectory plot (default xz: flow, gradient)")
+    po.add_argument("--slice", metavar="PNG", help="plot a 2D slice of --field on --plane at --frame")
+    po.add_argument("--field", default="auto", choices=["auto", "trc", "speed"],
+                    help="slice field: Tr(c), the speed |u|, or auto (Tr(c) with a polymer)")
+    po.add_argument("--plane", default="y", help="slice plane AXIS or AXIS=VALUE (default: the mid y plane)")
+    po.add_argument("--frame", type=int, default=-1, help="frame index of the slice (default -1: the last)")
+    po.set_defaults(func=cmd_post)
     pr = sub.add_parser("profile", help="plot u_x(z) of a channel run against the analytic solution")
     pr.add_argument("file", help="H5MD file written by `sphve run`")
     pr.add_argument("--png", default="profile.png", help="output image (default: profile.png)")

@@ -1,11 +1,15 @@
-"""Post-processing of sphve H5MD output: channel velocity profiles against the analytic solution."""
+"""Post-processing of sphve H5MD output (`sphve post`, `sphve profile`): body trajectories as CSV and plots,
+2D slices of Tr(c) or |u| on a plane (the paper's Figs. 4, 6, 7), channel velocity profiles against the
+analytic solution."""
 
+import csv
 import json
+import os
 
 import h5py
 import numpy as np
 
-from .io.h5md import read_frame
+from .io.h5md import read_frame, read_observables
 from .state import FLUID
 from .validation import analytic
 
@@ -40,13 +44,9 @@ def channel_exact(scene, z, t):
 
 def profile_plot(path, png, frames=None, nbins=None):
     """Plot the layer-averaged u_x(z) of fluid particles at several snapshots with the analytic curves."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
+    scene = scene_of(path)
     with h5py.File(path, "r") as f:
-        scene = json.loads(f["parameters"].attrs["scene_json"])
         times = f["particles/all/position/time"][:]
     if frames is None:  # early (transient, overshoot) to late (steady) snapshots
         want = [0.025, 0.05, 0.15, 1.0]
@@ -77,3 +77,162 @@ def profile_plot(path, png, frames=None, nbins=None):
     fig.savefig(png, dpi=120)
     plt.close(fig)
     return worst
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def scene_of(path):
+    """The resolved scene (a dict) stored in an sphve H5MD file."""
+    with h5py.File(path, "r") as f:
+        return json.loads(f["parameters"].attrs["scene_json"])
+
+
+def bodies_file_of(path):
+    """The per-body file of a run given its particle file or the per-body file itself."""
+    with h5py.File(path, "r") as f:
+        if "observables" in f and "particles" not in f:
+            return path
+    name = scene_of(path).get("output", {}).get("bodies_file", "bodies.h5")
+    return os.path.join(os.path.dirname(path), name)
+
+
+SPHERE_COLUMNS = (("position", "x y z"), ("velocity", "vx vy vz"), ("angular_velocity", "wx wy wz"),
+                  ("orientation", "q0 q1 q2 q3"), ("force", "fx fy fz"), ("torque", "tx ty tz"))
+
+
+def bodies_csv(path, out_csv):
+    """Write every row of the per-body file as CSV: one line per row and sphere (step, time, sphere,
+    position, velocity, angular velocity, orientation, force, torque), or per row only (diagnostics and
+    wall forces) without spheres. Returns the number of lines written."""
+    obs = read_observables(bodies_file_of(path))
+    if not obs:
+        raise ValueError(f"{path}: no per-body rows (output.bodies_every = 0?)")
+    scalars = [k for k in ("kinetic_energy", "max_density_error", "min_conformation_eigenvalue", "dt")
+               if k in obs]
+    walls = obs.get("walls/force")
+    n_sph = obs["spheres/position"].shape[1] if "spheres/position" in obs else 0
+    header = ["step", "time"] + scalars
+    if walls is not None:
+        header += [f"wall{b}_f{a}" for b in range(walls.shape[1]) for a in "xyz"]
+    if n_sph:
+        header += ["sphere"] + [c for _, cols in SPHERE_COLUMNS for c in cols.split()]
+    lines = 0
+    with open(out_csv, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for r in range(len(obs["step"])):
+            base = [int(obs["step"][r]), repr(float(obs["time"][r]))]
+            base += [repr(float(obs[k][r])) for k in scalars]
+            if walls is not None:
+                base += [repr(float(v)) for v in walls[r].ravel()]
+            if not n_sph:
+                w.writerow(base)
+                lines += 1
+            for k in range(n_sph):
+                vals = [v for name, _ in SPHERE_COLUMNS for v in obs[f"spheres/{name}"][r, k]]
+                w.writerow(base + [k] + [repr(float(v)) for v in vals])
+                lines += 1
+    return lines
+
+
+def trajectory_plot(path, png, plane="xz"):
+    """Plot each sphere's centre in a plane (default x-z: flow and gradient of the shear scenes) and its
+    height against time. Returns the number of spheres plotted."""
+    obs = read_observables(bodies_file_of(path))
+    if "spheres/position" not in obs:
+        raise ValueError(f"{path}: the run has no spheres to plot")
+    pos, t = obs["spheres/position"], obs["time"]
+    a, b = ("xyz".index(plane[0]), "xyz".index(plane[1]))
+    plt = _pyplot()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for k in range(pos.shape[1]):
+        ax.plot(pos[:, k, a], pos[:, k, b], "-", lw=1, label=f"sphere {k}" if pos.shape[1] <= 10 else None)
+        ax.plot(pos[0, k, a], pos[0, k, b], "o", ms=3, color="k")
+        bx.plot(t, pos[:, k, b], "-", lw=1)
+    ax.set_xlabel(plane[0])
+    ax.set_ylabel(plane[1])
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_title("sphere centres (dots: start)")
+    bx.set_xlabel("t")
+    bx.set_ylabel(plane[1])
+    bx.set_title(f"{plane[1]} of each sphere")
+    if pos.shape[1] <= 10:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    return pos.shape[1]
+
+
+def parse_plane(text, box_lo, box_hi):
+    """``"y=0.5"`` -> (axis 1, 0.5); ``"y"`` -> the mid-plane along y."""
+    axis_name, _, value = text.partition("=")
+    axis_name = axis_name.strip().lower()
+    if axis_name not in ("x", "y", "z"):
+        raise ValueError(f"--plane {text!r}: expected AXIS or AXIS=VALUE with AXIS one of x, y, z")
+    axis = "xyz".index(axis_name)
+    if not value.strip():
+        return axis, 0.5 * (box_lo[axis] + box_hi[axis])
+    try:
+        return axis, float(value)
+    except ValueError:
+        raise ValueError(f"--plane {text!r}: {value!r} is not a number") from None
+
+
+def slice_plot(path, png, field="auto", plane="y", frame=-1):
+    """A 2D map of Tr(c) (``trc``) or the speed |u| (``speed``) of the fluid particles within dx/2 of a
+    plane, averaged on the dx lattice of the plane, at one frame; solid particles in grey. Returns
+    (field, time, min, max) of the plotted values."""
+    scene = scene_of(path)
+    dx = scene["domain"]["dx"]
+    with h5py.File(path, "r") as f:
+        part = f["particles/all"]
+        lo = part["box/offset"][()]
+        hi = lo + part["box/edges/value"][frame]
+        have = set(part)
+    if field == "auto":
+        field = "trc" if "conformation_trace" in have else "speed"
+    need = {"trc": "conformation_trace", "speed": "velocity"}
+    if field not in need:
+        raise ValueError(f"--field {field!r}: expected trc, speed or auto")
+    if need[field] not in have:
+        raise ValueError(f"{path}: the file has no {need[field]!r} element for --field {field}")
+    axis, value = parse_plane(plane, lo, hi)
+    d = read_frame(path, frame, ("position", "id", "species", need[field]))
+    x = d["position"]
+    near = np.abs(x[:, axis] - value) <= 0.5 * dx
+    if not near.any():
+        raise ValueError(f"--plane {plane!r}: no particle within dx/2 of it (box {lo} to {hi})")
+    ia, ib = [k for k in range(3) if k != axis]
+    fluid = near & (d["species"] == FLUID)
+    vals = d["conformation_trace"] if field == "trc" else np.linalg.norm(d["velocity"], axis=1)
+    na = max(1, int(round((hi[ia] - lo[ia]) / dx)))
+    nb = max(1, int(round((hi[ib] - lo[ib]) / dx)))
+    ea, eb = np.linspace(lo[ia], hi[ia], na + 1), np.linspace(lo[ib], hi[ib], nb + 1)
+    s, _, _ = np.histogram2d(x[fluid, ia], x[fluid, ib], bins=(ea, eb), weights=vals[fluid])
+    n, _, _ = np.histogram2d(x[fluid, ia], x[fluid, ib], bins=(ea, eb))
+    img = np.where(n > 0, s / np.maximum(n, 1), np.nan)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 7 * (hi[ib] - lo[ib]) / max(hi[ia] - lo[ia], 1e-12) * 0.8 + 1.2))
+    mesh = ax.pcolormesh(ea, eb, img.T, shading="flat", cmap="viridis")
+    solid = near & (d["species"] != FLUID)
+    ax.plot(x[solid, ia], x[solid, ib], "s", ms=1.5, color="0.6", ls="none")
+    label = "Tr(c)" if field == "trc" else "|u|"
+    fig.colorbar(mesh, ax=ax, label=label, shrink=0.8)
+    names = "xyz"
+    ax.set_xlabel(names[ia])
+    ax.set_ylabel(names[ib])
+    ax.set_aspect("equal")
+    ax.set_title(f"{scene.get('name', '')}: {label} on {names[axis]} = {value:.4g}, t = {d['time']:.4g}")
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    ok = vals[fluid]
+    return field, d["time"], float(ok.min()), float(ok.max())

@@ -163,10 +163,11 @@ class ParticleFrames:
 
 class BodyRows:
     """The light per-body writer: a row of sphere state, wall forces and diagnostics every N steps, into
-    the observables of the main H5MD file (independent of its particle frames)."""
+    the observables of its own H5MD file (``output.bodies_file``; independent of the particle frames)."""
 
-    def __init__(self, frames, sim, every_steps, meta, resume_step=None):
-        self.file, self.meta, self.last_step = frames.file, meta, resume_step
+    def __init__(self, path, sim, every_steps, meta, resume_step=None):
+        self.path, self.meta, self.last_step = path, meta, resume_step
+        self.file = H5MDFile(path, sim.decomp, meta, resume_step=resume_step, particles=False)
         self.trigger = Every(steps=every_steps)
 
     def __call__(self, sim):
@@ -298,13 +299,14 @@ def default_actions(sim, out_dir, nsteps, signals, log=True, resume_step=None, c
     actions = [main] + [ParticleFrames(f, sim, w, meta, resume_step)
                         for f, w in zip(files[1:], scene.writers, strict=True)]
     if out.bodies_every:
-        actions.append(BodyRows(main, sim, out.bodies_every, meta, resume_step))
+        actions.append(BodyRows(os.path.join(out_dir, out.bodies_file), sim, out.bodies_every, meta,
+                                resume_step))
     if log:
         actions += [Progress(nsteps, Every(steps=out.log_every, at_start=False), sim.step_count),
                     AccelerationWatch()]
     wall = out.checkpoint_wall if checkpoint_wall is None else checkpoint_wall
     actions.append(Checkpoints(os.path.join(out_dir, CHECKPOINT_FILE), sim, out.checkpoint_every, wall,
-                               signals, [a.file for a in actions if isinstance(a, ParticleFrames)],
+                               signals, [a.file for a in actions if hasattr(a, "file")],
                                scene_to_dict(scene)))
     if resume_step is not None:  # what was due at the checkpoint's step has been written before it
         for a in actions:

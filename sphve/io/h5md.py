@@ -7,6 +7,10 @@ complete, and the index is rewritten to a temporary name and renamed after each 
 (SIGKILL, a crashed rank, a full batch limit) at any moment, also during a metadata update, leaves an index
 that opens and holds every frame completed before it (os.replace is atomic on POSIX file systems).
 
+The per-body writer's rows (sphere state, wall forces, diagnostics) go to their own file of observables
+(``bodies.h5``), on their own cadence: trajectory readers such as MDAnalysis pair the observables of a
+particle file with its frames row by row, so a particle file holds no observables.
+
 Particle frames are written in parallel through h5py's ``mpio`` driver where h5py has MPI (every rank at
 its Exscan offset), else gathered to rank 0. Rows are in global-id order in every frame (the ranks first
 exchange rows in blocks of id), so row i is the same particle in every frame and for every rank count,
@@ -126,16 +130,19 @@ class H5MDFile:
     the frames and observable rows up to that step (those after it are written again by the run).
     """
 
-    def __init__(self, path, decomp, meta, elements=None, precision="float64", resume_step=None):
+    def __init__(self, path, decomp, meta, elements=None, precision="float64", resume_step=None,
+                 particles=True):
         self.path, self.decomp, self.meta = path, decomp, meta
         self.root = decomp.rank == 0
         self.parallel = parallel_hdf5_available() and decomp.size > 1
-        warn_serial_once(decomp.size)
-        names = list(elements) if elements else list(ELEMENTS)
-        if not meta.polymer:
-            names = [n for n in names if n not in POLYMER_ELEMENTS]
-        if "id" not in names:
-            names.append("id")  # every frame names its rows
+        names = []
+        if particles:  # else a file of observables only (the per-body writer's)
+            warn_serial_once(decomp.size)
+            names = list(elements) if elements else list(ELEMENTS)
+            if not meta.polymer:
+                names = [n for n in names if n not in POLYMER_ELEMENTS]
+            if "id" not in names:
+                names.append("id")  # every frame names its rows
         self.names = names
         self.float_dtype = PRECISIONS[precision]
         self.segdir = segment_dir(path)
@@ -192,7 +199,7 @@ class H5MDFile:
         gives); a segment is written when ``flush_rows`` are buffered, and at every frame and `flush`."""
         if not self.root:
             return
-        self._buffer.append((int(step), float(time), {k: np.asarray(v, dtype=np.float64)
+        self._buffer.append((int(step), float(time), {k: np.array(v, dtype=np.float64)  # a copy
                                                         for k, v in values.items()}))
         if len(self._buffer) >= flush_rows:
             self.flush()
@@ -230,7 +237,7 @@ class H5MDFile:
                           {n: np.dtype(self.dtype(n)) for n in self.names})
 
     def _index(self, target):
-        meta, nf = self.meta, len(self.frames)
+        meta = self.meta
         rel = os.path.basename(self.segdir)
         steps = np.array([s for _, s, _ in self.frames], dtype=np.int64)
         times = np.array([t for _, _, t in self.frames], dtype=np.float64)
@@ -243,28 +250,8 @@ class H5MDFile:
             cr.attrs["version"] = __version__
             # provenance: how the frames were written (HDF5 driver, rank count)
             cr.attrs["io"] = f"{'mpio' if self.parallel else 'sec2'}, {self.decomp.size} rank(s)"
-            part = f.create_group("particles/all")
-            box = part.create_group("box")
-            box.attrs["dimension"] = 3
-            box.attrs["boundary"] = np.array(["periodic" if p else "none" for p in meta.periodic], dtype="S8")
-            # the edges as a time-dependent element (value/step/time): MDAnalysis reads only that form
-            edges = part.create_group("box/edges")
-            edges.create_dataset("value", data=np.tile(meta.box_hi - meta.box_lo, (nf, 1)))
-            edges.create_dataset("step", data=steps)
-            edges.create_dataset("time", data=times)
-            box.create_dataset("offset", data=meta.box_lo)
-            for n in self.names:
-                shape = (meta.n_total,) + ELEMENTS[n][1]
-                g = part.create_group(n)
-                if nf == 0:
-                    g.create_dataset("value", shape=(0,) + shape, dtype=self.dtype(n))
-                else:
-                    layout = h5py.VirtualLayout(shape=(nf,) + shape, dtype=self.dtype(n))
-                    for k, (seg, _, _) in enumerate(self.frames):
-                        layout[k] = h5py.VirtualSource(f"{rel}/{seg}", n, shape=shape)
-                    g.create_virtual_dataset("value", layout)
-                g.create_dataset("step", data=steps)
-                g.create_dataset("time", data=times)
+            if self.names:
+                self._index_particles(f, rel, steps, times)
             if self.obs_segments:
                 self._index_observables(f, rel)
             par = f.create_group("parameters")
@@ -278,6 +265,31 @@ class H5MDFile:
             seg.create_dataset("observables", data=np.array([s for s, _ in self.obs_segments], dtype="S32"))
             seg.create_dataset("observable_rows", data=np.array([r for _, r in self.obs_segments],
                                                                 dtype=np.int64))
+
+    def _index_particles(self, f, rel, steps, times):
+        meta, nf = self.meta, len(self.frames)
+        part = f.create_group("particles/all")
+        box = part.create_group("box")
+        box.attrs["dimension"] = 3
+        box.attrs["boundary"] = np.array(["periodic" if p else "none" for p in meta.periodic], dtype="S8")
+        # the edges as a time-dependent element (value/step/time): MDAnalysis reads only that form
+        edges = part.create_group("box/edges")
+        edges.create_dataset("value", data=np.tile(meta.box_hi - meta.box_lo, (nf, 1)))
+        edges.create_dataset("step", data=steps)
+        edges.create_dataset("time", data=times)
+        box.create_dataset("offset", data=meta.box_lo)
+        for n in self.names:
+            shape = (meta.n_total,) + ELEMENTS[n][1]
+            g = part.create_group(n)
+            if nf == 0:
+                g.create_dataset("value", shape=(0,) + shape, dtype=self.dtype(n))
+            else:
+                layout = h5py.VirtualLayout(shape=(nf,) + shape, dtype=self.dtype(n))
+                for k, (seg, _, _) in enumerate(self.frames):
+                    layout[k] = h5py.VirtualSource(f"{rel}/{seg}", n, shape=shape)
+                g.create_virtual_dataset("value", layout)
+            g.create_dataset("step", data=steps)
+            g.create_dataset("time", data=times)
 
     def _index_observables(self, f, rel):
         obs = f.create_group("observables")
@@ -305,8 +317,9 @@ class H5MDFile:
             frames = [s.decode() for s in seg["frames"][()]]
             obs = [s.decode() for s in seg["observables"][()]]
             used = seg["observable_rows"][()]
-            fsteps = f["particles/all/id/step"][()]
-            ftimes = f["particles/all/id/time"][()]
+            part = f.get("particles/all/id")
+            fsteps = part["step"][()] if part is not None else []
+            ftimes = part["time"][()] if part is not None else []
         self.frames = [(n, int(s), float(t)) for n, s, t in zip(frames, fsteps, ftimes, strict=True)
                        if s <= step]
         for name, rows in zip(obs, used, strict=True):

@@ -22,11 +22,14 @@ class OutputPathError(ValueError):
 
 
 def result_files(out_dir, scene):
-    """Every path a run of ``scene`` writes in ``out_dir``: (index files, all paths incl. segment folders)."""
+    """Every path a run of ``scene`` writes in ``out_dir``: (particle index files, all paths: those, the
+    per-body file, their segment folders and sidecars, the checkpoint)."""
     files = [os.path.join(out_dir, f) for f in [scene.output.file] + [w.file for w in scene.writers]]
     paths = []
     for f in files:
         paths += [f, segment_dir(f), sidecar_path(f)]
+    bodies = os.path.join(out_dir, scene.output.bodies_file)
+    paths += [bodies, segment_dir(bodies)]
     paths.append(os.path.join(out_dir, CHECKPOINT_FILE))
     return files, paths
 
@@ -45,7 +48,7 @@ def _rank0_prepare(out_dir, files, paths, overwrite, keep):
         os.remove(probe)
     except OSError as exc:
         return f"--out {out_dir}: the output folder is not writable ({exc.strerror or exc})"
-    for f in files:
+    for f in paths:  # the output files and their siblings (segment folders, sidecars)
         parent = os.path.dirname(f)
         if not os.path.isdir(parent):
             return f"{f}: its folder {parent} does not exist (output files go into existing folders of --out)"

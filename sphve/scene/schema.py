@@ -437,7 +437,8 @@ class Output:
     Particle frames: every ``every`` of simulated time, every ``every_steps`` steps and every ``every_wall``
     wall seconds (0 = off; any that is due writes a frame), at the start and at the end. ``fields`` selects
     elements (empty: all), ``precision`` stores float elements as float64 or float32. The per-body writer
-    (sphere state, wall forces, global diagnostics) writes a row every ``bodies_every`` steps (0 = off).
+    (sphere state, wall forces, global diagnostics) writes a row every ``bodies_every`` steps (0 = off) into
+    ``bodies_file``.
     Checkpoints (``checkpoint.h5`` in --out): every ``checkpoint_every`` of simulated time and every
     ``checkpoint_wall`` wall seconds (0 = off), and always at the end and on SIGTERM or SIGUSR1.
     """
@@ -450,6 +451,7 @@ class Output:
     fields: tuple[str, ...] = ()
     precision: str = "float64"
     bodies_every: int = 10
+    bodies_file: str = "bodies.h5"
     checkpoint_every: float = 0.0
     checkpoint_wall: float = 0.0
 
@@ -460,6 +462,10 @@ class Output:
             raise out_of_range("output.log_every", self.log_every, "> 0")
         _check_output_file("output.file", self.file)
         _check_fields("output", self.fields, self.precision)
+        _check_output_file("output.bodies_file", self.bodies_file)
+        if os.path.splitext(self.bodies_file)[0] == os.path.splitext(self.file)[0]:
+            raise SceneError(f"output.bodies_file = {self.bodies_file!r} shares its name (without extension) "
+                             f"with output.file = {self.file!r}", "output.bodies_file")
         if not self.bodies_every >= 0:
             raise out_of_range("output.bodies_every", self.bodies_every, ">= 0 (0 = off)")
         for name in ("checkpoint_every", "checkpoint_wall"):
@@ -524,7 +530,8 @@ class Scene:
             self._check_sphere(f"spheres[{index}]", sphere)
         self._check_sphere_overlaps()
         object.__setattr__(self, "writers", tuple(self.writers))
-        stems = {os.path.splitext(self.output.file)[0]: "output.file"}
+        stems = {os.path.splitext(self.output.file)[0]: "output.file",
+                 os.path.splitext(self.output.bodies_file)[0]: "output.bodies_file"}
         for index, writer in enumerate(self.writers):
             key = f"writers[{index}]"
             writer._check(key)
