@@ -110,8 +110,8 @@ def wait_for_frames(path, n, proc, limit=300):
 
 
 def check_after_kill(out):
-    """The index opens; its frames are consecutive and read completely; the checkpoint opens. Returns
-    (frame steps, checkpoint step)."""
+    """The index opens; its frames are consecutive and read completely; no completed frame file but the
+    one in flight is missing from it; the checkpoint opens. Returns (frame steps, checkpoint step)."""
     from sphve.io.checkpoint import read_header
     from sphve.io.h5md import read_frame
 
@@ -123,6 +123,11 @@ def check_after_kill(out):
         _require(fr["step"] == steps[k], f"frame {k}: step {fr['step']} != {steps[k]}")
         _require(bool(np.isfinite(fr["position"]).all()), f"frame {k}: non-finite positions")
         _require(len(np.unique(fr["id"])) == len(fr["id"]), f"frame {k}: repeated ids")
+    # a frame counts once the index lists it: at most the one in flight (its file renamed, the index not
+    # yet) may be in the folder unlisted
+    done = [f for f in os.listdir(os.path.join(out, "sphve.frames")) if f.startswith("frame-") and
+            f.endswith(".h5")]
+    _require(len(done) - len(steps) in (0, 1), f"{len(done)} frame files but {len(steps)} frames listed")
     head = read_header(os.path.join(out, "checkpoint.h5"))
     _require(int(head["step"]) > 0, "the checkpoint is at step 0")
     return steps, int(head["step"])

@@ -220,14 +220,28 @@ def start_up(as_json, workload="oldroyd-b-box", n=10):
     return res
 
 
-if __name__ == "__main__":
-    if sys.argv[1] == "--first-step":
-        from mpi4py import MPI
+def _worker_main(argv):
+    """The body of a worker process (`python -m sphve.bench ...`, launched by `launch` and `start_up`)."""
+    from mpi4py import MPI
 
+    if argv[1] == "--first-step":
         from .simulation import Simulation
 
-        Simulation(_scene(sys.argv[2], int(sys.argv[3])), MPI.COMM_WORLD).step()
+        Simulation(_scene(argv[2], int(argv[3])), MPI.COMM_WORLD).step()
     else:
-        res = worker(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))
+        res = worker(argv[1], int(argv[2]), int(argv[3]))
         if res is not None:
             print(json.dumps(res), flush=True)
+
+
+if __name__ == "__main__":
+    try:
+        _worker_main(sys.argv)
+    except SystemExit:
+        raise
+    except BaseException as exc:  # one failed rank ends the whole worker job (no rank left waiting)
+        from mpi4py import MPI
+
+        from .cli import abort_job
+
+        abort_job(MPI.COMM_WORLD, exc)

@@ -293,10 +293,10 @@ def main(argv=None):
     except SystemExit:
         raise
     except BaseException as exc:  # a bug, a crash, a KeyboardInterrupt: end the job on every rank
-        _abort(comm, exc)
+        abort_job(comm, exc)
 
 
-def _abort(comm, exc):
+def abort_job(comm, exc):
     """Print the traceback with the rank, then MPI Abort (several ranks) or exit 1 (one)."""
     import traceback
 

@@ -126,3 +126,27 @@ def test_migrate_from_root_and_idempotent(comm):
     again = migrate(dec, out)
     for key in ("x", "gid", "flag", "tau", "wall", "count"):
         np.testing.assert_array_equal(again[key], out[key])
+
+
+@pytest.mark.mpi(min_size=2)
+def test_exchange_rows_to_chosen_ranks():
+    """`exchange_rows` sends each row to the rank the caller names (here: blocks of gid, as the output
+    writer does): every row arrives once, with every field, and nothing else moves."""
+    from decomposition import exchange_rows
+
+    comm = MPI.COMM_WORLD
+    dec = Decomposition(comm, LO, HI, (T, T, T), 0.1)
+    rng = np.random.default_rng(7 + comm.rank)
+    gid = np.arange(comm.rank, N, comm.size)
+    rng.shuffle(gid)
+    x = LO + rng.random((len(gid), 3)) * (HI - LO)
+    dest = gid * comm.size // N
+    out = exchange_rows(dec, fields_for(gid, x), dest)
+    assert "unused" not in out  # None fields are left out
+    mine = np.sort(out["gid"])
+    assert np.array_equal(mine, np.arange(N)[(np.arange(N) * comm.size // N) == comm.rank])
+    ref = fields_for(out["gid"], out["x"])
+    for key in ("flag", "tau", "wall", "count"):
+        np.testing.assert_array_equal(out[key], ref[key])
+    with pytest.raises(DecompositionError, match="outside"):
+        exchange_rows(dec, {"gid": gid}, np.full(len(gid), comm.size))
