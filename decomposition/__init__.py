@@ -8,6 +8,7 @@ communicator, so the physics reads like serial code and never calls MPI itself.
 from .domain import Decomposition, DecompositionError
 from .halo import Halo
 from .migrate import exchange_rows, migrate
-from .reduce import first_message
+from .reduce import first_message, ranks_on_node
 
-__all__ = ["Decomposition", "DecompositionError", "Halo", "exchange_rows", "first_message", "migrate"]
+__all__ = ["Decomposition", "DecompositionError", "Halo", "exchange_rows", "first_message", "migrate",
+           "ranks_on_node"]

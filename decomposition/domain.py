@@ -126,6 +126,10 @@ class Decomposition:
         """Element-wise global maximum of a float array (several maxima in one Allreduce)."""
         return reduce.allreduce_max(self.comm, buf)
 
+    def allgather_rows(self, row):
+        """Every rank's float row stacked in rank order (size, len) on every rank (one Allgather)."""
+        return reduce.allgather_rows(self.comm, row)
+
     def first_message(self, message):
         """The message (a str, or None) of the lowest rank that has one, on every rank (collective)."""
         return reduce.first_message(self.comm, message)

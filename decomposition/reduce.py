@@ -30,6 +30,23 @@ def allreduce_max(comm, buf):
     return out
 
 
+def allgather_rows(comm, row):
+    """Every rank's float row (same length on all), stacked in rank order on every rank: one Allgather."""
+    a = np.ascontiguousarray(row, dtype=np.float64)
+    out = np.empty((comm.Get_size(),) + a.shape, dtype=np.float64)
+    comm.Allgather(a, out)
+    return out
+
+
+def ranks_on_node(comm):
+    """How many ranks of ``comm`` share this rank's node (its shared-memory group)."""
+    node = comm.Split_type(MPI.COMM_TYPE_SHARED)
+    try:
+        return node.Get_size()
+    finally:
+        node.Free()
+
+
 def first_message(comm, message):
     """The message (a str or None) of the lowest rank that has one, on every rank; None if none has.
 

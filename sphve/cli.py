@@ -52,8 +52,16 @@ def cmd_run(args, comm):
                 raise SceneError(f"--set {item}: a restart may change only time.t_end, time.max_steps and "
                                  "output.* (the physics continues as checkpointed)", key)
         scene = load_scene(read_header(args.restart)["scene"], overrides)
+    max_memory = None
+    if args.max_memory is not None:
+        from .resources import parse_size
+
+        try:
+            max_memory = parse_size(args.max_memory)
+        except ValueError as exc:
+            _fail(comm, str(exc))
     sim, _ = run_scene(scene, comm, out_dir=args.out, max_steps=args.max_steps, overwrite=args.overwrite,
-                       restart=args.restart, checkpoint_wall=args.checkpoint_wall)
+                       restart=args.restart, checkpoint_wall=args.checkpoint_wall, max_memory=max_memory)
     if sim.stop_signal is not None:
         from .signals import name_of
 
@@ -128,6 +136,103 @@ def cmd_profile(args, comm):
     if comm.Get_rank() == 0:  # a serial post-processing step: rank 0 reads and plots
         worst = profile_plot(args.file, args.png)
         logs.get().info(f"wrote {args.png}; max |u - u_exact| over the plotted snapshots = {worst:.4g}")
+    return 0
+
+
+def cmd_study(args, comm):
+    """A validation case at a ladder of resolutions: error against run time, for each model asked."""
+    from .study import STUDIES, plot, run_study, write_tables
+
+    if args.case not in STUDIES:
+        _fail(comm, f"unknown study case {args.case!r}; cases: {', '.join(STUDIES)}")
+    if args.ranks is not None and args.ranks != comm.Get_size():
+        if args.ranks < 1:
+            _fail(comm, f"--ranks {args.ranks}: must be >= 1")
+        if comm.Get_size() > 1:
+            _fail(comm, f"--ranks {args.ranks}: already running on {comm.Get_size()} ranks; launch once")
+        import shutil
+        import subprocess
+
+        mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
+        argv = [a for a in sys.argv[1:]]
+        k = argv.index("--ranks")
+        del argv[k:k + 2]
+        return subprocess.call([mpiexec, "-n", str(args.ranks), sys.executable, "-m", "sphve.cli", *argv])
+    try:
+        levels = [int(v) for v in args.res.split(",")] if args.res else None
+    except ValueError:
+        _fail(comm, f"--res {args.res!r}: expected a comma-separated list of integers, e.g. 10,20,40")
+    if levels and (len(levels) < 2 or min(levels) < 2):
+        _fail(comm, f"--res {args.res!r}: at least two levels, each >= 2")
+    models = args.models.split(",")
+    for m in models:
+        from .scene.schema import MODELS
+
+        if m not in MODELS:
+            _fail(comm, f"--models {args.models!r}: {m!r} is not one of {', '.join(MODELS)}")
+
+    def report(row):
+        if args.json:
+            logs.get().info(json.dumps(row))
+        else:
+            order = "" if row.get("order") is None else f", order {row['order']:.2f}"
+            head = f"{row['case']} [{' '.join(row['overrides'])}] {row['res_name']} = {row['res']}"
+            logs.get().info(f"{head}: {row['n_particles']} particles, {row['steps']} steps, wall "
+                            f"{row['wall_s']:.1f} s (predicted {row['predicted_wall_s']:.1f} s), error "
+                            f"{row['error']:.4%}{order}")
+
+    series = []
+    for m in models:
+        rows = run_study(args.case, comm, levels, [f"model={m}", *(args.set or [])], report)
+        series.append((f"model = {m!r}" + (f", {' '.join(args.set)}" if args.set else ""), rows))
+    if comm.Get_rank() == 0 and args.out:
+        stem = f"study-{args.case}" + (f"-{args.tag}" if args.tag else "")
+        paths = write_tables([r for _, rows in series for r in rows], args.out, stem)
+        png = plot(series, os.path.join(args.out, stem + ".png"),
+                   f"{args.case}: error against wall time on {comm.Get_size()} rank(s)")
+        logs.get().info(f"wrote {paths[0]}, {paths[1]}, {png}")
+    return 0
+
+
+def cmd_plan(args, comm):
+    """What a run costs before it starts: particles, dt and its limit, steps, memory, time."""
+    from .resources import plan
+    from .scene import load_scene
+
+    if args.ranks < 1 or args.threads < 1:
+        _fail(comm, f"--ranks {args.ranks} --threads {args.threads}: both must be >= 1")
+    overrides = list(args.set or [])
+    if args.t_end is not None:
+        overrides.append(f"time.t_end={args.t_end}")
+    r = plan(load_scene(args.scene, overrides), args.ranks, args.threads)
+    if args.json:
+        logs.get().info(json.dumps(r))
+        return 0
+    log = logs.get()
+    log.info(f"{r['scene']}: {r['n_particles']:,} particles; dt = {r['dt']:.4e} set by the {r['dt_limit']} "
+             f"limit (the run may shrink it after its first accelerations); {r['steps']:,} steps to "
+             f"t = {r['t_end']:g}")
+    log.info(f"memory ~{r['memory_bytes'] / 1e9:.3g} GB in all ({r['bytes_per_particle']:.0f} B per "
+             f"particle, {r['workload']} as measured by sphve bench, + 150 MB per rank)")
+    h = r["predicted_wall_s"] / 3600
+    log.info(f"predicted wall time on {r['ranks']} rank(s) x {r['threads']} thread(s): "
+             f"{r['predicted_wall_s']:.4g} s ({h:.3g} h), {r['predicted_core_hours']:.3g} core-hours "
+             f"(throughput: {r['throughput_source']})")
+    return 0
+
+
+def cmd_stability(args, comm):
+    """The stability matrix: each cell stable, or stopped / refused with the exact reason."""
+    from .stability import run_matrix
+
+    def report(row):
+        if args.json:
+            logs.get().info(json.dumps(row))
+        else:
+            what = row["outcome"] + (f": {row['reason']}" if row["reason"] else "")
+            logs.get().info(f"{row['group']:17s} {row['cell']:38s} {row['steps']:4d} steps  {what}")
+
+    run_matrix(comm, quick=args.quick, report=report)
     return 0
 
 
@@ -223,6 +328,8 @@ def build_parser():
                    "are continued when --out is the checkpoint's folder")
     r.add_argument("--checkpoint-wall", type=float, metavar="SECONDS",
                    help="also write the checkpoint every SECONDS of wall time")
+    r.add_argument("--max-memory", metavar="SIZE",
+                   help="refuse a scene whose estimated memory (all ranks) exceeds SIZE, e.g. 20G")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key, e.g. fluid.beta=0.5")
     r.add_argument("--t-end", type=float, help="override time.t_end")
@@ -254,6 +361,30 @@ def build_parser():
     b.add_argument("--no-start-up", action="store_true",
                    help="skip the cold/warm start-up measurement of a 1,000-particle run")
     b.set_defaults(func=cmd_bench)
+    sy = sub.add_parser("study", help="a validation case at a ladder of resolutions: error against run time")
+    sy.add_argument("case", help="couette-startup, poiseuille-startup, sphere-rotation-newtonian, "
+                    "periodic-array-drag")
+    sy.add_argument("--res", help="comma-separated resolution levels (default: the case's ladder)")
+    sy.add_argument("--models", default="sphve",
+                    help="comma-separated models, e.g. sphve,paper (default sphve)")
+    sy.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key at every level")
+    sy.add_argument("--ranks", type=int, help="launch the study on N ranks (mpiexec -n N)")
+    sy.add_argument("--out", help="folder for the CSV and Markdown tables and the plot")
+    sy.add_argument("--tag", help="suffix of the output names (e.g. the lever being varied)")
+    sy.add_argument("--json", action="store_true", help="one JSON object per level and line")
+    sy.set_defaults(func=cmd_study)
+    pl = sub.add_parser("plan", help="what a run costs before it starts: particles, dt, steps, memory, time")
+    pl.add_argument("scene")
+    pl.add_argument("--ranks", type=int, default=1, help="ranks of the planned run (default 1)")
+    pl.add_argument("--threads", type=int, default=1, help="numba threads per rank (default 1)")
+    pl.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key")
+    pl.add_argument("--t-end", type=float, help="override time.t_end")
+    pl.add_argument("--json", action="store_true", help="one JSON object")
+    pl.set_defaults(func=cmd_plan)
+    st = sub.add_parser("stability", help="short runs on stiff and extreme parameters: stable or why not")
+    st.add_argument("--quick", action="store_true", help="the subset the test suite runs (under a minute)")
+    st.add_argument("--json", action="store_true", help="one JSON object per cell and line")
+    st.set_defaults(func=cmd_stability)
     po = sub.add_parser("post", help="body trajectories (CSV, plot), 2D slices of Tr(c) or |u| of output")
     po.add_argument("file", help="a particle file (e.g. OUT/sphve.h5) or the per-body file (OUT/bodies.h5)")
     po.add_argument("--csv", metavar="FILE", help="write the per-body rows as CSV")
@@ -281,15 +412,23 @@ def main(argv=None):
     logs.configure(comm)
     from decomposition import DecompositionError
 
+    from .guards import GuardViolation
     from .io.checkpoint import CheckpointError
     from .io.paths import OutputPathError
+    from .resources import ResourceError
     from .scene import SceneError
     from .timestep import TimeStepError
 
     try:
         return args.func(args, comm)
-    except (SceneError, TimeStepError, DecompositionError, OutputPathError, CheckpointError) as exc:
+    except (SceneError, TimeStepError, DecompositionError, OutputPathError, CheckpointError,
+            ResourceError) as exc:
         _fail(comm, str(exc))
+    except GuardViolation as exc:  # the run went wrong: every rank stopped together (exit 3)
+        files = getattr(exc, "files", None)
+        where = f"; last frame in {files[0]}, its state in {files[1]}" if files else ""
+        logs.configure(comm).error(f"sphve: stopped: {exc}{where}")
+        sys.exit(3)
     except SystemExit:
         raise
     except BaseException as exc:  # a bug, a crash, a KeyboardInterrupt: end the job on every rank

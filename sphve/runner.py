@@ -6,21 +6,25 @@ is called when it is due, after every step, then finishes (last frame, last chec
 a signal stops the run (`default_actions`, `run_actions`).
 """
 
-import math
 import os
 import time
 
 import numpy as np
 
+from decomposition import ranks_on_node
+
 from . import lattice, logs, state
+from .guards import GuardViolation, StepGuards, TimeStepControl
 from .io.checkpoint import CheckpointError, write_checkpoint
 from .io.h5md import H5MDFile, OutputMeta, parallel_hdf5_available
 from .io.paths import prepare_output, result_files
 from .physics import diagnostics
+from .resources import check_memory
 from .scene import scene_to_dict
-from .scene.schema import CHECKPOINT_FILE
+from .scene.schema import CHECKPOINT_FILE, GUARD_CHECKPOINT
 from .signals import CAUGHT, StopSignals, name_of
 from .simulation import Simulation
+from .timestep import steps_to
 from .triggers import Every
 
 
@@ -72,6 +76,19 @@ def short_range_line(sim):
         parts.append(f"repulsion F_rep {k.rep_force:.4g}, tau {k.tau:.4g}, cut at {k.rep_cut / k.tau:.4g}"
                      + (", with the walls" if k.rep_walls else ""))
     return "short range: " + "; ".join(parts)
+
+
+def scene_warnings(scene):
+    """Lines for scene keys that have no effect in this combination (a warning, not an error)."""
+    notes = []
+    fl = scene.fluid
+    if not fl.polymer and fl.relaxation_time > 0:
+        notes.append(f"warning: fluid.relaxation_time = {fl.relaxation_time:g} has no effect: fluid.beta = 0 "
+                     "(a Newtonian solvent, no conformation tensor)")
+    note = model_warning(scene)
+    if note:
+        notes.append(note)
+    return notes
 
 
 def model_warning(scene):
@@ -197,6 +214,7 @@ class Checkpoints:
         self.last_step = None
         self.written = 0
         self.reason = None
+        self.final_reason = None  # a guard's stop names itself in the last checkpoint
         self.stop_signal = None
         if self.time_trigger is not None and sim.step_count:  # a restart: the next multiple of every
             self.time_trigger.fired(sim)
@@ -235,7 +253,9 @@ class Checkpoints:
 
     def finish(self, sim):
         if self.last_step != sim.step_count:
-            if self.stop_signal is None:
+            if self.final_reason:
+                self.reason = self.final_reason
+            elif self.stop_signal is None:
                 self.reason = "end"
             self(sim)
 
@@ -267,43 +287,26 @@ class Progress:
         pass
 
 
-class AccelerationWatch:
-    """Warn (once) when a step's accelerations would need a smaller dt than the run's."""
-
-    def __init__(self):
-        self.trigger = Every(steps=1, at_start=False)
-        self.warned = False
-
-    def __call__(self, sim):
-        if not self.warned and sim.acceleration_limit() < sim.dt:
-            self.warned = True
-            logs.get().warning(f"warning: step {sim.step_count}: max |a| = {sim.max_accel:.4g} sets an "
-                               f"acceleration limit {sim.acceleration_limit():.4e} below dt = {sim.dt:.4e} "
-                               "(reported once)")
-
-    def finish(self, sim):
-        pass
-
-    def close(self):
-        pass
-
-
-def default_actions(sim, out_dir, nsteps, signals, log=True, resume_step=None, checkpoint_wall=None):
-    """The actions of `sphve run`: the particle writers (``output`` and every ``[[writers]]`` entry), the
-    per-body writer, with ``log`` the progress line and the acceleration watch, and the checkpoints last.
-    ``resume_step``: a restart appending to the files in ``out_dir`` (their frames up to it are kept)."""
+def default_actions(sim, out_dir, nsteps, signals, log=True, resume_step=None, checkpoint_wall=None,
+                    t_end=None):
+    """The actions of `sphve run`: the time-step control and the guards first (a violation stops the step
+    before anything is written of it), the particle writers (``output`` and every ``[[writers]]`` entry),
+    the per-body writer, with ``log`` the progress line, and the checkpoints last. ``resume_step``: a
+    restart appending to the files in ``out_dir`` (their frames up to it are kept)."""
     scene, out = sim.scene, sim.scene.output
     meta = output_meta(sim)
     files, _ = result_files(out_dir, scene)
     main = ParticleFrames(files[0], sim, out, meta, resume_step)
-    actions = [main] + [ParticleFrames(f, sim, w, meta, resume_step)
-                        for f, w in zip(files[1:], scene.writers, strict=True)]
+    actions = [TimeStepControl(sim, scene.time.t_end if t_end is None else t_end)]
+    if scene.guards.enabled:
+        actions.append(StepGuards(sim))
+    actions += [main] + [ParticleFrames(f, sim, w, meta, resume_step)
+                         for f, w in zip(files[1:], scene.writers, strict=True)]
     if out.bodies_every:
         actions.append(BodyRows(os.path.join(out_dir, out.bodies_file), sim, out.bodies_every, meta,
                                 resume_step))
     if log:
-        actions += [Progress(nsteps, Every(steps=out.log_every, at_start=False), sim.step_count),
-                    AccelerationWatch()]
+        actions.append(Progress(nsteps, Every(steps=out.log_every, at_start=False), sim.step_count))
     wall = out.checkpoint_wall if checkpoint_wall is None else checkpoint_wall
     actions.append(Checkpoints(os.path.join(out_dir, CHECKPOINT_FILE), sim, out.checkpoint_every, wall,
                                signals, [a.file for a in actions if hasattr(a, "file")],
@@ -314,21 +317,18 @@ def default_actions(sim, out_dir, nsteps, signals, log=True, resume_step=None, c
     return actions
 
 
-def steps_to(sim, t_end, max_steps):
-    """The step count at which a run to ``t_end`` (capped at ``max_steps`` steps in all) ends."""
-    nsteps = math.ceil(t_end / sim.dt - 1e-9)
-    return nsteps if max_steps is None else min(nsteps, max_steps)
-
-
 def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, overwrite=False, restart=None,
-              checkpoint_wall=None):
+              checkpoint_wall=None, max_memory=None):
     """Run `scene` on `comm`, writing its files into ``out_dir``; returns (simulation, main file path).
 
     ``restart``: a checkpoint to continue from (its scene is ``scene``, with any time/output overrides);
     the files in ``out_dir`` are continued when the checkpoint lies there, else written anew. The
-    simulation's ``stop_signal`` is set when SIGTERM or SIGUSR1 stopped the run early.
+    simulation's ``stop_signal`` is set when SIGTERM or SIGUSR1 stopped the run early. The estimated
+    memory is checked against ``max_memory`` (bytes) and the node's available memory before anything is
+    allocated (`resources.check_memory`).
     """
     log_ = logs.configure(comm)
+    check_memory(scene, comm.Get_size(), ranks_on_node(comm), max_memory)
     t_end = scene.time.t_end if t_end is None else t_end
     max_steps = max_steps if max_steps is not None else (scene.time.max_steps or None)
     append = False
@@ -359,18 +359,27 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
         log_.info(sim.timestep.describe() if restart is None else f"dt = {sim.dt:.6e} (from the checkpoint)")
         if short_range_line(sim):
             log_.info(short_range_line(sim))
-        note = model_warning(scene)
-        if note:
+        for note in scene_warnings(scene):
             log_.warning(note)
+    sim.end_step = nsteps
+    sim.end = (t_end, max_steps)
     with StopSignals() as signals:
         actions = default_actions(sim, out_dir, nsteps, signals, log, resume_step=sim.step_count if append
-                                  else None, checkpoint_wall=checkpoint_wall)
+                                  else None, checkpoint_wall=checkpoint_wall, t_end=t_end)
+        ck = actions[-1]
         try:
-            run_actions(sim, actions, nsteps)
+            run_actions(sim, actions)
+        except GuardViolation as exc:
+            # the last frame and the state that broke, beside (never over) the last good checkpoint
+            ck.path = os.path.join(out_dir, GUARD_CHECKPOINT)
+            ck.final_reason = f"guard {exc.guard}"
+            for a in actions:
+                a.finish(sim)
+            exc.files = (path, ck.path)
+            raise
         finally:
             for a in actions:
                 a.close()
-    ck = actions[-1]
     sim.stop_signal = ck.stop_signal
     if log:
         frames = ", ".join(f"{a.path} ({a.frames} frames)" for a in actions if isinstance(a, ParticleFrames))
@@ -378,9 +387,10 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
     return sim, path
 
 
-def run_actions(sim, actions, nsteps):
-    """Step to ``nsteps``, calling every action whose trigger is due (at the start and after each step),
-    until the end or a stop request (a signal), then let each finish (the last frame, the checkpoint)."""
+def run_actions(sim, actions):
+    """Step to ``sim.end_step`` (an adapting dt moves it), calling every action whose trigger is due (at
+    the start and after each step), until the end or a stop request (a signal), then let each finish (the
+    last frame, the checkpoint). A guard's `GuardViolation` propagates from the step that broke."""
 
     def due():
         for a in actions:
@@ -390,7 +400,7 @@ def run_actions(sim, actions, nsteps):
 
     sim.stop_requested = False
     due()
-    while sim.step_count < nsteps and not sim.stop_requested:
+    while sim.step_count < sim.end_step and not sim.stop_requested:
         sim.step()
         due()
     for a in actions:

@@ -69,3 +69,10 @@ def choose_dt(scene, max_speed=0.0, max_accel=0.0):
         return TimeStep(dt, lim, "fixed")
     nsteps = max(1, math.ceil(t_end / dt_max - 1e-9))
     return TimeStep(t_end / nsteps, lim, binding)
+
+
+def steps_to(sim, t_end, max_steps):
+    """The step count at which a run from its present state to ``t_end`` at its present dt (capped at
+    ``max_steps`` steps in all) ends; a millionth of a step short of t_end counts as there."""
+    nsteps = sim.step_count + max(0, math.ceil((t_end - sim.t) / sim.dt - 1e-6))
+    return nsteps if max_steps is None else min(nsteps, max_steps)

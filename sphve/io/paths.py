@@ -12,7 +12,7 @@ import tempfile
 
 from decomposition import first_message
 
-from ..scene.schema import CHECKPOINT_FILE
+from ..scene.schema import CHECKPOINT_FILE, GUARD_CHECKPOINT
 from .h5md import segment_dir
 from .xdmf import sidecar_path
 
@@ -30,7 +30,7 @@ def result_files(out_dir, scene):
         paths += [f, segment_dir(f), sidecar_path(f)]
     bodies = os.path.join(out_dir, scene.output.bodies_file)
     paths += [bodies, segment_dir(bodies)]
-    paths.append(os.path.join(out_dir, CHECKPOINT_FILE))
+    paths += [os.path.join(out_dir, CHECKPOINT_FILE), os.path.join(out_dir, GUARD_CHECKPOINT)]
     return files, paths
 
 

@@ -54,3 +54,57 @@ def min_conformation_eigenvalue(c, select):
         if select[i]:
             worst = min(worst, sym3_min_eigenvalue(c[i, 0], c[i, 1], c[i, 2], c[i, 3], c[i, 4], c[i, 5]))
     return worst
+
+
+#: The per-particle guards of `guard_scan`, in the order of its outputs.
+SCAN = ("non-finite", "conformation", "density", "wall", "mach")
+
+
+@njit(cache=True)
+def guard_scan(x, v, c, d, kind, fluid_code, mass, rho_ref, c_s, lo, hi, polymer, out, where):
+    """One pass over this rank's rows for the step guards: ``out`` gets, per entry of `SCAN`, the worst
+    value (1 for a non-finite row; -smallest leading minor of c, > 0 when c is not positive definite; the
+    density error |m d - rho|/rho; the depth beyond a wall plane [lo, hi] in length units; max|v|/c_s),
+    ``where`` the row of each worst value (-1 if none)."""
+    for k in range(out.shape[0]):
+        out[k] = -np.inf
+        where[k] = -1
+    for i in range(x.shape[0]):
+        bad = False
+        for m in range(3):
+            if not (math.isfinite(x[i, m]) and math.isfinite(v[i, m])):
+                bad = True
+        if polymer:
+            for m in range(6):
+                if not math.isfinite(c[i, m]):
+                    bad = True
+        if bad:
+            if out[0] < 1.0:
+                out[0] = 1.0
+                where[0] = i
+            continue
+        if kind[i] != fluid_code:
+            continue
+        if polymer:
+            # Sylvester: c is SPD iff its leading minors are > 0; the guard value is minus the smallest
+            cxx, cxy, cxz, cyy, cyz, czz = c[i, 0], c[i, 1], c[i, 2], c[i, 3], c[i, 4], c[i, 5]
+            m2 = cxx * cyy - cxy * cxy
+            m3 = cxx * (cyy * czz - cyz * cyz) - cxy * (cxy * czz - cyz * cxz) + cxz * (cxy * cyz - cyy * cxz)
+            worst = -min(cxx, min(m2, m3))
+            if worst > out[1]:
+                out[1] = worst
+                where[1] = i
+        err = abs(mass * d[i] - rho_ref) / rho_ref
+        if err > out[2]:
+            out[2] = err
+            where[2] = i
+        depth = 0.0
+        for m in range(3):
+            depth = max(depth, max(lo[m] - x[i, m], x[i, m] - hi[m]))
+        if depth > out[3]:
+            out[3] = depth
+            where[3] = i
+        ma = math.sqrt(v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2]) / c_s
+        if ma > out[4]:
+            out[4] = ma
+            where[4] = i

@@ -21,6 +21,7 @@ from .schema import (
     MODELS,
     Domain,
     Fluid,
+    Guards,
     Lubrication,
     Output,
     Repulsion,
@@ -51,6 +52,7 @@ _TABLES: dict[str, tuple[type, bool]] = {
     "repulsion": (Repulsion, False),
     "time": (Time, True),
     "output": (Output, False),
+    "guards": (Guards, False),
 }
 _TOP_SCALARS = ("name", "description", "model")
 # The array of tables [[spheres]]: one Sphere per entry, read as tables spheres[0], spheres[1], ...
@@ -259,6 +261,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         repulsion=Repulsion(**tables.get("repulsion", {})),
         time=time,
         output=output,
+        guards=Guards(**tables.get("guards", {})),
         writers=tuple(writers),
     )
 

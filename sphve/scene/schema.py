@@ -42,8 +42,10 @@ DEFAULT_MODEL = "sphve"
 OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
                    "conformation_trace")
 PRECISIONS = ("float64", "float32")
-#: The checkpoint's file name in --out (no output.file may take it).
+#: The checkpoint's file name in --out, and where a guard's stop leaves the state that broke (no
+#: output.file may take them).
 CHECKPOINT_FILE = "checkpoint.h5"
+GUARD_CHECKPOINT = "checkpoint-guard.h5"
 MULTIPLE_RTOL = 1e-9  # relative tolerance for "size is an integer multiple of dx"
 
 # Vector aliases; the loader maps these annotation names to "list of 3 numbers/integers" in the file.
@@ -393,6 +395,25 @@ class Time:
             raise out_of_range("time.max_steps", self.max_steps, ">= 0 (0 = unlimited)")
 
 
+@dataclass(frozen=True, kw_only=True)
+class Guards:
+    """Checks after every step that stop a run going wrong (exit status 3, a last frame and
+    ``checkpoint-guard.h5``): non-finite values, a conformation tensor that is not positive definite, a
+    density error above ``density_error``, a Mach number max|v|/c_s above ``mach``, a fluid particle more
+    than ``wall_margin`` dx beyond a wall plane, overlapping spheres, and a fixed dt above the acceleration
+    limit (an automatic dt adapts instead)."""
+
+    enabled: bool = True
+    density_error: float = 0.3  # max |m d - rho| / rho over the fluid
+    mach: float = 0.5  # max |v| / c_s over the fluid (weakly compressible SPH wants <= 0.1)
+    wall_margin: float = 0.5  # in dx, beyond a wall plane
+
+    def __post_init__(self) -> None:
+        for name in ("density_error", "mach", "wall_margin"):
+            if not getattr(self, name) > 0:
+                raise out_of_range(f"guards.{name}", getattr(self, name), "> 0")
+
+
 def _check_output_file(key: str, name: str) -> None:
     """An output file name: relative, inside --out (no '..' part), not empty, not a folder."""
     parts = name.replace("\\", "/").split("/")
@@ -402,9 +423,9 @@ def _check_output_file(key: str, name: str) -> None:
         raise out_of_range(key, name, "a file name relative to --out, not an absolute path")
     if ".." in parts:
         raise out_of_range(key, name, "inside --out (no '..' component)")
-    if name.lower().endswith((".frames", ".tmp", ".xmf")) or parts[-1] == CHECKPOINT_FILE:
+    if name.lower().endswith((".frames", ".tmp", ".xmf")) or parts[-1] in (CHECKPOINT_FILE, GUARD_CHECKPOINT):
         raise out_of_range(key, name, f"not a name sphve keeps for itself (*.frames, *.tmp, *.xmf, "
-                           f"{CHECKPOINT_FILE})")
+                           f"{CHECKPOINT_FILE}, {GUARD_CHECKPOINT})")
 
 
 def _check_cadence(key: str, obj: Any) -> None:
@@ -507,6 +528,7 @@ class Scene:
     repulsion: Repulsion = field(default_factory=Repulsion)
     time: Time
     output: Output
+    guards: Guards = field(default_factory=Guards)
     writers: tuple[Writer, ...] = ()
 
     def __post_init__(self) -> None:

@@ -53,7 +53,7 @@ def start_linear_shear(sim, gamma, H):
     sim.p["v"][fl, 0] = gamma * (sim.p["x"][fl, 2] - 0.5 * H)
 
 
-def _rotation(case, comm, quick, overrides):
+def _rotation(case, comm, quick, overrides, res=None):
     """Free neutrally buoyant sphere at mid-gap: Omega_y -> gamma/2 (physics.md 8.6), lateral force ~ 0.
 
     Started from the linear profile with the sphere at rest; Omega is averaged over the last quarter of
@@ -61,7 +61,8 @@ def _rotation(case, comm, quick, overrides):
     walls 2a/H apart (< 1% expected at 2a/H = 0.2-0.33, physics.md 8.6) and the inertia one (< 0.2%).
     """
     p = ROTATION
-    res, box = (p["res_quick"], p["box_quick"]) if quick else (p["res"], p["box"])
+    level, box = (p["res_quick"], p["box_quick"]) if quick else (p["res"], p["box"])
+    res = res or level  # `sphve study` sets the resolution a/dx
     t_end = p["t_end_quick"] if quick else p["t_end"]
     tol = p["tol_quick"] if quick else p["tol"]
     scene = load_scene(rotation_scene(res, box, p["gamma"], p["re"], p["ma"], t_end, case), overrides)

@@ -1,0 +1,66 @@
+"""Measure this machine's throughput and memory per particle with `sphve bench` and keep them in
+sphve/data/throughput.json, which `sphve plan` and the memory check of `sphve run` read.
+
+    .venv/bin/python scripts/update_throughput.py [--n 50] [--repeat 3]
+
+Runs every bench workload on 1 rank x 1 thread, the Oldroyd-B box on 2 x 1 for the parallel efficiency,
+and a small Couette cell (n = 12) on 1 and 2 ranks for the fixed cost of a step, alternating the layouts
+--repeat times (medians), then writes the file with the command, the date and the machine it came from.
+"""
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TARGET = os.path.join(HERE, "..", "sphve", "data", "throughput.json")
+
+
+def bench(args):
+    cmd = [sys.executable, "-m", "sphve.cli", "bench", "--json", "--no-start-up", *args]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    rows = [json.loads(line) for line in out.stdout.splitlines() if line.startswith("{")]
+    return [r for r in rows if "particle_steps_per_s" in r]  # the measurements, not the efficiency lines
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--n", type=int, default=50)
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args()
+    common = ["--n", str(a.n), "--repeat", str(a.repeat)]
+    singles = bench(["--layouts", "1x1", *common])
+    pair = bench(["--layouts", "1x1,2x1", "--workloads", "oldroyd-b-box", *common])
+    one = next(r for r in pair if r.get("ranks") == 1)
+    two = next(r for r in pair if r.get("ranks") == 2)
+    # the fixed cost of a step (Python, halo and reduction latency) from a small box, beyond N / rate
+    small = bench(["--layouts", "1x1,2x1", "--workloads", "couette-cell", "--n", "12", "--steps", "40",
+                   "--repeat", str(a.repeat)])
+    rate = {r["workload"]: r["particle_steps_per_s_per_core"] for r in singles}["couette-cell"]
+    eff = two["particle_steps_per_s"] / (2 * one["particle_steps_per_s"])
+    overhead = {}
+    for r in small:
+        cores = r["ranks"] * r["threads"]
+        share = 1.0 if cores == 1 else eff
+        overhead[str(r["ranks"])] = max(0.0, r["s_per_step"] - r["n_particles"] / (rate * cores * share))
+    data = {
+        "source": (f"scripts/update_throughput.py --n {a.n} --repeat {a.repeat} on {platform.node()} "
+                   f"({os.cpu_count()} cores), {datetime.date.today().isoformat()}"),
+        "bytes_per_particle": {r["workload"]: round(r["bytes_per_particle"], 1) for r in singles},
+        "particle_steps_per_s_per_core": {r["workload"]: round(r["particle_steps_per_s_per_core"], -2)
+                                          for r in singles},
+        "parallel_efficiency": round(eff, 3),
+        "step_overhead_s": {k: round(v, 6) for k, v in overhead.items()},
+    }
+    with open(TARGET, "w") as f:
+        json.dump(data, f, indent=2)
+        f.write("\n")
+    print(json.dumps(data))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,153 @@
+"""What a run will cost before it starts: particles, memory (refused beyond what the machine has) and,
+for `sphve plan`, time, from the throughput and bytes per particle `sphve bench` measured on this kind
+of machine (kept in ``sphve/data/throughput.json``, refreshed by scripts/update_throughput.py)."""
+
+import json
+import math
+import os
+from importlib import resources
+
+from . import lattice
+
+
+class ResourceError(ValueError):
+    """A run that would not fit: ``str()`` is one line with the estimate and the limit."""
+
+
+#: Python, numpy, numba and MPI of one rank before any particle (measured: ~150 MB of RSS).
+RANK_OVERHEAD = 150e6
+
+
+def measured():
+    """The `sphve bench` figures this estimate uses (bytes per particle, particle-steps per second)."""
+    with resources.files("sphve").joinpath("data/throughput.json").open() as f:
+        return json.load(f)
+
+
+def workload_of(scene):
+    """The bench workload closest to a scene: its bytes per particle and throughput stand for it."""
+    if scene.spheres:
+        return "sphere-suspension"
+    if scene.walls:
+        return "couette-cell"
+    return "oldroyd-b-box" if scene.fluid.polymer else "newtonian-box"
+
+
+def estimate_particles(scene):
+    """An upper bound of the particle count: every lattice site of the box with its wall layers (a
+    sphere's boundary shells replace at most the fluid sites inside it)."""
+    return lattice.n_lattice_sites(scene)
+
+
+def estimate_bytes(scene, ranks):
+    """Peak bytes of a run on ``ranks`` ranks: particles x measured bytes per particle (the particle
+    arrays and one step's temporaries) plus a fixed overhead per rank."""
+    per = measured()["bytes_per_particle"][workload_of(scene)]
+    return estimate_particles(scene) * per + ranks * RANK_OVERHEAD, per
+
+
+def available_bytes():
+    """MemAvailable of this node (bytes), or None where /proc/meminfo is missing."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        return None
+    return None
+
+
+def parse_size(text):
+    """'20G', '512M', '1.5T' or a number of bytes -> bytes; ValueError naming the text otherwise."""
+    units = {"K": 1e3, "M": 1e6, "G": 1e9, "T": 1e12}
+    t = str(text).strip().upper().removesuffix("B")
+    try:
+        value = float(t[:-1]) * units[t[-1]] if t and t[-1] in units else float(t)
+    except (ValueError, KeyError):
+        raise ValueError(f"--max-memory {text!r}: expected a size such as 20G, 512M or a number of "
+                         "bytes") from None
+    if not value > 0:
+        raise ValueError(f"--max-memory {text!r}: must be > 0")
+    return value
+
+
+def _gb(b):
+    """Bytes as GB, or TB from 1000 GB."""
+    return f"{b / 1e12:.3g} TB" if b >= 1e12 else f"{b / 1e9:.3g} GB"
+
+
+def check_memory(scene, ranks, node_ranks, max_memory=None):
+    """Refuse (ResourceError) a run whose estimated memory exceeds ``max_memory`` (bytes, all ranks) or the
+    available memory of this node for its ``node_ranks`` ranks; returns the estimate (bytes, all ranks)."""
+    total, per = estimate_bytes(scene, ranks)
+    n = estimate_particles(scene)
+    what = f"~{_gb(total)} for {n:.4g} particles ({per:.0f} B per particle measured by sphve bench, + " \
+           f"{RANK_OVERHEAD / 1e6:.0f} MB per rank)"
+    if max_memory is not None and total > max_memory:
+        raise ResourceError(f"the scene needs {what}, more than --max-memory {_gb(max_memory)}: use a "
+                            "coarser domain.dx or a smaller domain.size")
+    avail = available_bytes()
+    if avail is not None:
+        here = total * node_ranks / ranks
+        if here > avail:
+            raise ResourceError(f"the scene needs {what}; the {node_ranks} rank(s) on this node would need "
+                                f"~{_gb(here)}, more than its {_gb(avail)} available: use more nodes, a "
+                                "coarser domain.dx or a smaller domain.size")
+    return total
+
+
+def predicted_seconds(scene, steps, ranks, threads=1):
+    """Wall seconds of ``steps`` steps on ``ranks`` x ``threads`` cores: per step a fixed cost (measured on
+    1 and 2 ranks; more ranks take the 2-rank one) plus the particles over the measured single-core
+    throughput times the measured 2-rank parallel efficiency (an estimate: docs/accuracy.md checks it)."""
+    m = measured()
+    rate = m["particle_steps_per_s_per_core"][workload_of(scene)]
+    cores = ranks * threads
+    eff = 1.0 if cores == 1 else m.get("parallel_efficiency", 0.8)
+    over = m.get("step_overhead_s", {})
+    fixed = over.get(str(min(ranks, 2)), 0.0)
+    return steps * (fixed + count_particles(scene) / (rate * cores * eff))
+
+
+def env_cores():
+    """Cores this process may use (affinity), for the plan's default."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def count_particles(scene):
+    """The particle count of a scene without building it: lattice sites with the wall layers, less the
+    fluid sites inside each sphere (its volume over dx^3), plus each sphere's boundary shells."""
+    from .bodies.spheres import sphere_offsets
+
+    dx = scene.domain.dx
+    n = lattice.n_lattice_sites(scene)
+    shells = {}
+    for sp in scene.spheres:
+        key = (sp.radius, sp.all_shells)
+        if key not in shells:
+            shells[key] = len(sphere_offsets(scene, sp))
+        n += shells[key] - 4.0 / 3.0 * 3.141592653589793 * sp.radius ** 3 / dx ** 3
+    return int(round(n))
+
+
+def plan(scene, ranks=1, threads=1):
+    """What a run of ``scene`` costs: particles, dt and its binding limit, steps, memory, predicted wall
+    time and core-hours (a dict; `sphve plan` prints it)."""
+    from .timestep import choose_dt
+
+    ts = choose_dt(scene)
+    steps = max(1, math.ceil(scene.time.t_end / ts.dt - 1e-6))
+    if scene.time.max_steps:
+        steps = min(steps, scene.time.max_steps)
+    total, per = estimate_bytes(scene, ranks)
+    wall = predicted_seconds(scene, steps, ranks, threads)
+    m = measured()
+    return {"scene": scene.name, "n_particles": count_particles(scene), "dt": ts.dt, "dt_limit": ts.binding,
+            "limits": ts.limits, "steps": steps, "t_end": scene.time.t_end, "memory_bytes": total,
+            "bytes_per_particle": per, "ranks": ranks, "threads": threads, "predicted_wall_s": wall,
+            "predicted_core_hours": wall * ranks * threads / 3600.0, "workload": workload_of(scene),
+            "throughput_source": m.get("source", "")}
