@@ -16,13 +16,14 @@ def fmt(v, spec=".3g"):
 
 def main(path):
     rows = [json.loads(line) for line in open(path) if line.startswith("{")]
-    print("| group | cell | outcome | steps | dt (start -> end) | dt set by | max density error | "
+    print("| group | cell | outcome | steps | t | dt (start -> end) | dt set by | max density error | "
           "min eig c | reason |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         dt = f"{fmt(r.get('dt0'), '.3e')} -> {fmt(r.get('dt'), '.3e')}" if r.get("dt0") else ""
         reason = r["reason"].replace("|", "/")
-        print(f"| {r['group']} | {r['cell']} | **{r['outcome']}** | {r['steps']}/{r['steps_asked']} | {dt} | "
+        t = fmt(r.get("t"), ".4g")
+        print(f"| {r['group']} | {r['cell']} | **{r['outcome']}** | {r['steps']} | {t} | {dt} | "
               f"{r.get('binding', '')} | {fmt(r.get('max_density_error'))} | {fmt(r.get('min_eig_c'))} | "
               f"{reason} |")
 

@@ -102,7 +102,7 @@ class StepGuards:
                        f"{self.bounds[2]:g}",
             "wall": f"is {value / sim.dx:.3g} dx beyond a wall plane (guards.wall_margin = "
                     f"{self.bounds[3] / sim.dx:g} dx): it left the fluid through a wall",
-            "mach": f"moves at Mach {value:.4g} (|v|/c_s above guards.mach = {self.bounds[4]:g})",
+            "mach": f"moves at Mach {value:.4g} (speed / c_s above guards.mach = {self.bounds[4]:g})",
         }[SCAN[k]]
         return f"{at} {what}"
 

@@ -29,6 +29,7 @@ def _couette(wi, beta, res=10):
     v = d["walls"]["velocity_high"][0]
     gamma = 2 * v / L
     d["domain"]["dx"] = L / res
+    d["time"]["t_end"] = 6.0 * L / (2 * v)  # a strain of 12
     d["fluid"]["beta"] = beta
     d["fluid"]["relaxation_time"] = wi / gamma
     d["name"] = f"couette Wi={wi:g} beta={beta:g}"
@@ -63,11 +64,14 @@ def _scaled(key, factor, scene="couette-startup"):
 
 
 def _fixed_dt(factor):
-    """couette-startup with a fixed dt of ``factor`` times the automatic limit (forced above it)."""
+    """couette-startup with a fixed dt of ``factor`` times the automatic limit (forced above it): the limit
+    a run takes, with the wall speed in the sound limit, before the initial-acceleration check."""
+    from .model import Coefficients
     from .timestep import choose_dt
 
     d = scene_data("couette-startup")
-    limit = choose_dt(load_scene(d)).dt
+    scene = load_scene(d)
+    limit = min(choose_dt(scene, max_speed=Coefficients.from_scene(scene).surface_speed).limits.values())
     d["time"]["dt"] = factor * limit
     d["time"]["force_dt"] = factor > 1
     d["name"] = f"couette-startup fixed dt = {factor:g} x automatic"
@@ -80,9 +84,10 @@ def cells(quick=False):
     wis = (0.01, 100.0) if quick else (0.01, 1.0, 10.0, 100.0)
     betas = (0.1, 0.99) if quick else (0.1, 0.5, 0.9, 0.99)
     steps = 50 if quick else 200
-    for wi in wis:
+    for wi in wis:  # to a strain of 12 (t_end), long enough for c to grow at high Wi (c_xx ~ 2 (gamma t)^2)
         for beta in betas:
-            out.append(("oldroyd-b couette", f"Wi = {wi:g}, beta = {beta:g}", _couette(wi, beta), steps))
+            out.append(("oldroyd-b couette", f"Wi = {wi:g}, beta = {beta:g}", _couette(wi, beta),
+                        steps if quick else 20000))
     for de in (() if quick else (2.0, 5.0)):
         out.append(("sphere in shear", f"De = {de:g}, beta = 0.9", _sphere_shear(de), steps))
     for kind, label in (("close", "lubrication from s = 2 s_min"),
@@ -102,7 +107,7 @@ def cells(quick=False):
 def run_cell(group, label, data, steps, comm):
     """Run one cell for ``steps`` steps under the guards; returns its row (outcome "stable", "stopped" or
     "refused", with the reason)."""
-    row = {"group": group, "cell": label, "steps_asked": steps}
+    row = {"group": group, "cell": label, "steps_asked": steps}  # or to the scene's t_end, if sooner
     t0 = time.perf_counter()
     try:
         scene = load_scene(data)
