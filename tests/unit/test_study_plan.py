@@ -26,7 +26,8 @@ def test_study_writes_rows_tables_and_plot(tmp_path, capsys):
     assert rows[1]["n_particles"] > rows[0]["n_particles"]
     lines = (tmp_path / "study-couette-startup.csv").read_text().splitlines()
     assert len(lines) == 5 and lines[0].startswith("case,res,")
-    assert "| couette-startup | model=paper | L/dx = 12 |" in (tmp_path / "study-couette-startup.md").read_text()
+    table = (tmp_path / "study-couette-startup.md").read_text()
+    assert "| couette-startup | model=paper | L/dx = 12 |" in table
     assert (tmp_path / "study-couette-startup.png").stat().st_size > 10_000
 
 
