@@ -29,7 +29,7 @@ def _couette(wi, beta, res=10):
     v = d["walls"]["velocity_high"][0]
     gamma = 2 * v / L
     d["domain"]["dx"] = L / res
-    d["time"]["t_end"] = 6.0 * L / (2 * v)  # a strain of 12
+    d["time"]["t_end"] = 6.0 * L / (2 * v)  # a strain gamma_dot t of 6
     d["fluid"]["beta"] = beta
     d["fluid"]["relaxation_time"] = wi / gamma
     d["name"] = f"couette Wi={wi:g} beta={beta:g}"
@@ -84,7 +84,7 @@ def cells(quick=False):
     wis = (0.01, 100.0) if quick else (0.01, 1.0, 10.0, 100.0)
     betas = (0.1, 0.99) if quick else (0.1, 0.5, 0.9, 0.99)
     steps = 50 if quick else 200
-    for wi in wis:  # to a strain of 12 (t_end), long enough for c to grow at high Wi (c_xx ~ 2 (gamma t)^2)
+    for wi in wis:  # to a strain of 6 (t_end), long enough for c to grow at high Wi (c_xx ~ (gamma t)^2)
         for beta in betas:
             out.append(("oldroyd-b couette", f"Wi = {wi:g}, beta = {beta:g}", _couette(wi, beta),
                         steps if quick else 20000))

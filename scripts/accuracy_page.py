@@ -1,0 +1,35 @@
+"""Write the tables of docs/accuracy.md from the studies' JSON lines (docs/accuracy/*.jsonl): one table per
+case (both models, every lever) and the check of `sphve plan`'s time model against the measured times.
+
+    .venv/bin/python scripts/accuracy_page.py docs/accuracy/*.jsonl > docs/accuracy/tables.md
+"""
+
+import json
+import sys
+
+
+def main(paths):
+    rows = [json.loads(line) for p in paths for line in open(p) if line.startswith("{")]
+    cases = {}
+    for r in rows:
+        cases.setdefault(r["case"], []).append(r)
+    for case, rs in cases.items():
+        print(f"### {case}\n")
+        print("| settings | level | particles | steps | dt | wall s (2 ranks) | core-s | plan's prediction | "
+              "error | order |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
+        for r in rs:
+            order = "" if r.get("order") is None else f"{r['order']:.2f}"
+            print(f"| {' '.join(r['overrides'])} | {r['res_name']} = {r['res']} | {r['n_particles']} | "
+                  f"{r['steps']} | {r['dt']:.3e} | {r['wall_s']:.1f} | {r['core_s']:.1f} | "
+                  f"{r['predicted_wall_s']:.1f} s ({r['predicted_wall_s'] / r['wall_s'] - 1:+.0%}) | "
+                  f"{r['error']:.3%} | {order} |")
+        print()
+    dev = [r["predicted_wall_s"] / r["wall_s"] - 1 for r in rows]
+    within = sum(abs(d) <= 0.3 for d in dev)
+    print(f"The plan's time model against the {len(rows)} measured levels: {within} within 30%, the "
+          f"largest deviations {min(dev):+.0%} and {max(dev):+.0%}.")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
