@@ -83,6 +83,7 @@ def test_quick_squeeze_pair_at_one_dx_cutoff():
     assert res["passed"] and not res["missing_gaps"], res["gaps"]
 
 
+@pytest.mark.slow  # ~4 min: the known shortfall stays recorded (`pytest -m slow`), off the default suite
 @pytest.mark.xfail(strict=True, reason="measured shortfall: with the recommended cut-off 2 dx the "
                    "SPH-resolved part of the squeeze is counted twice, -19% at s = 0.2 a (docs/validation)")
 def test_quick_squeeze_pair_at_the_default_cutoff():
