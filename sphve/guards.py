@@ -65,10 +65,11 @@ class StepGuards:
         self.bounds = np.array([0.5, 0.0, g.density_error, g.wall_margin * dx, g.mach])
         self.out = np.zeros(len(SCAN))
         self.where = np.zeros(len(SCAN), dtype=np.int64)
+        self.no_c = np.zeros((0, 6))
 
     def __call__(self, sim):
         p, coef = sim.p, sim.coef
-        c = p["c"] if sim.polymer else np.zeros((len(p["x"]), 6))
+        c = p["c"] if sim.polymer else self.no_c  # the scan reads c only with a polymer
         guard_scan(p["x"], p["v"], c, p["d"], p["kind"], state.FLUID, coef.mass, sim.scene.fluid.rho,
                    sim.scene.fluid.c_s, self.lo, self.hi, sim.polymer, self.out, self.where)
         excess = np.where(np.isfinite(self.out), self.out - self.bounds, -np.inf)

@@ -97,17 +97,21 @@ def check_memory(scene, ranks, node_ranks, max_memory=None):
     return total
 
 
-def predicted_seconds(scene, steps, ranks, threads=1):
-    """Wall seconds of ``steps`` steps on ``ranks`` x ``threads`` cores: per step a fixed cost (measured on
-    1 and 2 ranks; more ranks take the 2-rank one) plus the particles over the measured single-core
-    throughput times the measured 2-rank parallel efficiency (an estimate: docs/accuracy.md checks it)."""
+def seconds_for(n_particles, steps, ranks, threads, workload):
+    """The time model: per step a fixed cost (measured on 1 and 2 ranks; more ranks take the 2-rank one)
+    plus the particles over the measured single-core throughput of ``workload`` times the measured 2-rank
+    parallel efficiency (an estimate: docs/accuracy.md checks it)."""
     m = measured()
-    rate = m["particle_steps_per_s_per_core"][workload_of(scene)]
+    rate = m["particle_steps_per_s_per_core"][workload]
     cores = ranks * threads
     eff = 1.0 if cores == 1 else m.get("parallel_efficiency", 0.8)
-    over = m.get("step_overhead_s", {})
-    fixed = over.get(str(min(ranks, 2)), 0.0)
-    return steps * (fixed + count_particles(scene) / (rate * cores * eff))
+    fixed = m.get("step_overhead_s", {}).get(str(min(ranks, 2)), 0.0)
+    return steps * (fixed + n_particles / (rate * cores * eff))
+
+
+def predicted_seconds(scene, steps, ranks, threads=1):
+    """Wall seconds of ``steps`` steps of ``scene`` on ``ranks`` x ``threads`` cores (`seconds_for`)."""
+    return seconds_for(count_particles(scene), steps, ranks, threads, workload_of(scene))
 
 
 def env_cores():

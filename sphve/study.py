@@ -14,7 +14,7 @@ import math
 import os
 import time
 
-from .resources import measured
+from .resources import seconds_for
 
 
 def _startup(case, kind):
@@ -52,15 +52,6 @@ STUDIES = {
 }
 
 
-def predicted_wall(n_particles, steps, ranks, workload):
-    """The `sphve plan` time model for a level's measured particles and steps."""
-    m = measured()
-    rate = m["particle_steps_per_s_per_core"][workload]
-    eff = 1.0 if ranks == 1 else m.get("parallel_efficiency", 0.8)
-    fixed = m.get("step_overhead_s", {}).get(str(min(ranks, 2)), 0.0)
-    return steps * (fixed + n_particles / (rate * ranks * eff))
-
-
 def run_study(case, comm, levels=None, overrides=(), report=None):
     """Run ``case`` at each level; returns the rows (the same on every rank)."""
     label, default, workload, runner = STUDIES[case]
@@ -70,7 +61,7 @@ def run_study(case, comm, levels=None, overrides=(), report=None):
         row = {"case": case, "res": res, "res_name": label, "overrides": list(overrides),
                "n_particles": r["n_particles"], "steps": r["steps"], "dt": r["dt"], "wall_s": r["wall_s"],
                "core_s": r["wall_s"] * r["ranks"], "ranks": r["ranks"], "error": r["error"],
-               "predicted_wall_s": predicted_wall(r["n_particles"], r["steps"], r["ranks"], workload)}
+               "predicted_wall_s": seconds_for(r["n_particles"], r["steps"], r["ranks"], 1, workload)}
         if rows:
             prev = rows[-1]
             row["order"] = (math.log(prev["error"] / row["error"]) / math.log(res / prev["res"])
