@@ -2,14 +2,22 @@
 case (both models, every lever) and the check of `sphve plan`'s time model against the measured times.
 
     .venv/bin/python scripts/accuracy_page.py docs/accuracy/*.jsonl > docs/accuracy/tables.md
+
+The plan's prediction of each level is computed here from its particle counts and steps with the present
+time model and throughput file (sphve/data/throughput.json), the one `sphve plan` uses now.
 """
 
 import json
 import sys
 
+from sphve.resources import measured, seconds_for
+
 
 def main(paths):
     rows = [json.loads(line) for p in paths for line in open(p) if line.startswith("{")]
+    for r in rows:
+        r["predicted_wall_s"] = seconds_for(r["n_of_kinds"], r["steps"], r["ranks"], 1, r["polymer"])
+    print(f"(plan's predictions from {measured()['source']})\n")
     cases = {}
     for r in rows:
         cases.setdefault(r["case"], []).append(r)

@@ -3,9 +3,11 @@ sphve/data/throughput.json, which `sphve plan` and the memory check of `sphve ru
 
     .venv/bin/python scripts/update_throughput.py [--n 50] [--repeat 3]
 
-Runs every bench workload on 1 rank x 1 thread, the Oldroyd-B box on 2 x 1 for the parallel efficiency,
-and a small Couette cell (n = 12) on 1 and 2 ranks for the fixed cost of a step, alternating the layouts
---repeat times (medians), then writes the file with the command, the date and the machine it came from.
+Runs every bench workload on 1 rank x 1 thread (all of them in turn, --repeat rounds, medians), from
+which the cost of a fluid, a wall and a sphere particle of each fluid model follows; the Oldroyd-B box
+on 2 x 1 for the parallel efficiency, and a small Couette cell (n = 12) on 1 and 2 ranks for the fixed
+cost of a step (layouts alternated --repeat times), then writes the file with the command, the date and
+the machine it came from.
 """
 
 import argparse
@@ -27,13 +29,44 @@ def bench(args):
     return [r for r in rows if "particle_steps_per_s" in r]  # the measurements, not the efficiency lines
 
 
+def cost_per_particle(rows):
+    """Seconds per particle-step of each particle kind on one core, for each fluid model, from the 1 x 1
+    runs: a fluid particle from the periodic box (all fluid), a wall particle from what the Couette cell
+    costs beyond its fluid, a sphere's boundary particle from what the suspension costs beyond its fluid."""
+    by = {r["workload"]: r for r in rows}
+    out = {}
+    for model, (box, walls, spheres) in {"oldroyd-b": ("oldroyd-b-box", "couette-cell", "sphere-suspension"),
+                                         "newtonian": ("newtonian-box", "newtonian-couette",
+                                                       "newtonian-suspension")}.items():
+        fluid = 1.0 / by[box]["particle_steps_per_s_per_core"]
+        cost = {"fluid": fluid}
+        for kind, w in (("wall", walls), ("sphere", spheres)):
+            r = by[w]
+            n = r["n_of_kinds"]
+            extra = r["n_particles"] / r["particle_steps_per_s_per_core"] - n["fluid"] * fluid
+            if extra <= 0:
+                raise SystemExit(f"{w}: costs no more per step than its fluid alone ({extra:.3g} s): the "
+                                 "machine's speed changed between the runs; measure again with more --repeat")
+            cost[kind] = extra / n[kind]
+        out[model] = {k: float(f"{v:.4g}") for k, v in cost.items()}
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=50)
     ap.add_argument("--repeat", type=int, default=3)
     a = ap.parse_args()
+    from sphve.bench import WORKLOADS
+
+    # every workload once per round, --repeat rounds (a change of the machine's speed hits all alike); each
+    # workload's median round by its step time
+    runs = {}
+    for _ in range(a.repeat):
+        for w in WORKLOADS:
+            runs.setdefault(w, []).extend(bench(["--layouts", "1x1", "--workloads", w, "--n", str(a.n)]))
+    singles = [sorted(rs, key=lambda r: r["s_per_step"])[(len(rs) - 1) // 2] for rs in runs.values()]
     common = ["--n", str(a.n), "--repeat", str(a.repeat)]
-    singles = bench(["--layouts", "1x1", *common])
     pair = bench(["--layouts", "1x1,2x1", "--workloads", "oldroyd-b-box", *common])
     one = next(r for r in pair if r.get("ranks") == 1)
     two = next(r for r in pair if r.get("ranks") == 2)
@@ -53,6 +86,7 @@ def main():
         "bytes_per_particle": {r["workload"]: round(r["bytes_per_particle"], 1) for r in singles},
         "particle_steps_per_s_per_core": {r["workload"]: round(r["particle_steps_per_s_per_core"], -2)
                                           for r in singles},
+        "s_per_particle_step": cost_per_particle(singles),
         "parallel_efficiency": round(eff, 3),
         "step_overhead_s": {k: round(v, 6) for k, v in overhead.items()},
     }

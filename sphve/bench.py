@@ -23,6 +23,10 @@ WORKLOADS = {
     # 125 free spheres on a 5^3 grid in the Oldroyd-B box (radius 0.3 of the grid spacing, >= 2 dx),
     # settling under a small force (the paper's sedimentation set-up, without lubrication yet)
     "sphere-suspension": [],
+    # the same two with a Newtonian fluid (no conformation work): `sphve plan` times Newtonian scenes by them
+    "newtonian-couette": ["fluid.beta=0.0", "walls.normal='z'", "walls.velocity_low=[-1.0, 0.0, 0.0]",
+                          "walls.velocity_high=[1.0, 0.0, 0.0]"],
+    "newtonian-suspension": ["fluid.beta=0.0"],
 }
 SUSPENSION_GRID = 5
 
@@ -32,7 +36,7 @@ def check_size(workload, n):
     if n < 8:
         raise ValueError(f"--n {n}: the box needs at least 8 particles per side (two cut-offs)")
     spacing = 1.0 / SUSPENSION_GRID
-    if workload == "sphere-suspension" and not 2 * max(0.3 * spacing, 2.0 / n) < spacing:
+    if workload.endswith("suspension") and not 2 * max(0.3 * spacing, 2.0 / n) < spacing:
         raise ValueError(f"--n {n}: sphere-suspension needs n > {4 * SUSPENSION_GRID} (spheres of radius "
                          f">= 2 dx on a {SUSPENSION_GRID}^3 grid would touch)")
 
@@ -53,7 +57,7 @@ def _scene(workload, n):
     over = [f"domain.dx={dx!r}", "domain.size=[1.0, 1.0, 1.0]"] + WORKLOADS[workload]
     data = scene_data("periodic-box-oldroyd-b")
     apply_overrides(data, over)
-    if workload == "sphere-suspension":
+    if workload.endswith("suspension"):
         data["spheres"] = suspension_spheres(n)
     return load_scene(data)
 
@@ -124,6 +128,7 @@ def worker(workload, n, steps):
     step_s = [dec.max(b - a) for a, b in zip(marks[:-1], marks[1:], strict=True)]
     phases = {k: dec.max(v) for k, v in sorted(sim.timers.total.items())}  # same phase set on all ranks
     n_total = sim.n_total()
+    kinds = sim.n_of_kinds()
     pairs = _count_pairs(sim)
     rss = dec.sum_int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
     array_bytes = dec.sum_int(_step_array_bytes(sim))
@@ -131,7 +136,8 @@ def worker(workload, n, steps):
         return None
     ranks, threads = dec.size, numba.get_num_threads()
     return {
-        "workload": workload, "n_particles": int(n_total), "ranks": ranks, "threads": threads,
+        "workload": workload, "n_particles": int(n_total), "n_of_kinds": kinds, "ranks": ranks,
+        "threads": threads,
         "steps": steps, "s_per_step": wall / steps, "s_per_step_median": statistics.median(step_s),
         "particle_steps_per_s": n_total * steps / wall,
         "particle_steps_per_s_per_core": n_total * steps / wall / (ranks * threads),

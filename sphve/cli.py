@@ -209,9 +209,10 @@ def cmd_plan(args, comm):
         logs.get().info(json.dumps(r))
         return 0
     log = logs.get()
-    log.info(f"{r['scene']}: {r['n_particles']:,} particles; dt = {r['dt']:.4e} set by the {r['dt_limit']} "
-             f"limit (the run may shrink it after its first accelerations); {r['steps']:,} steps to "
-             f"t = {r['t_end']:g}")
+    kinds = ", ".join(f"{n:,} {k}" for k, n in r["n_of_kinds"].items() if n)
+    log.info(f"{r['scene']}: {r['n_particles']:,} particles ({kinds}); dt = {r['dt']:.4e} set by the "
+             f"{r['dt_limit']} limit (the run may shrink it after its first accelerations); "
+             f"{r['steps']:,} steps to t = {r['t_end']:g}")
     log.info(f"memory ~{r['memory_bytes'] / 1e9:.3g} GB in all ({r['bytes_per_particle']:.0f} B per "
              f"particle, {r['workload']} as measured by sphve bench, + 150 MB per rank)")
     h = r["predicted_wall_s"] / 3600
@@ -363,7 +364,7 @@ def build_parser():
     b.set_defaults(func=cmd_bench)
     sy = sub.add_parser("study", help="a validation case at a ladder of resolutions: error against run time")
     sy.add_argument("case", help="couette-startup, poiseuille-startup, sphere-rotation-newtonian, "
-                    "periodic-array-drag")
+                    "periodic-array-drag, squeeze-pair, sphere-rotation-de1")
     sy.add_argument("--res", help="comma-separated resolution levels (default: the case's ladder)")
     sy.add_argument("--models", default="sphve",
                     help="comma-separated models, e.g. sphve,paper (default sphve)")

@@ -24,13 +24,15 @@ def measured():
         return json.load(f)
 
 
+#: the bench workload of a scene by its solids (spheres, else walls, else none) and whether it has a polymer
+_WORKLOADS = {("spheres", True): "sphere-suspension", ("spheres", False): "newtonian-suspension",
+              ("walls", True): "couette-cell", ("walls", False): "newtonian-couette",
+              ("box", True): "oldroyd-b-box", ("box", False): "newtonian-box"}
 def workload_of(scene):
-    """The bench workload closest to a scene: its bytes per particle and throughput stand for it."""
-    if scene.spheres:
-        return "sphere-suspension"
-    if scene.walls:
-        return "couette-cell"
-    return "oldroyd-b-box" if scene.fluid.polymer else "newtonian-box"
+    """The bench workload closest to a scene (spheres, else walls, else a periodic box; Oldroyd-B or
+    Newtonian): its bytes per particle and throughput stand for it."""
+    solids = "spheres" if scene.spheres else "walls" if scene.walls else "box"
+    return _WORKLOADS[(solids, bool(scene.fluid.polymer))]
 
 
 def estimate_particles(scene):
@@ -97,21 +99,23 @@ def check_memory(scene, ranks, node_ranks, max_memory=None):
     return total
 
 
-def seconds_for(n_particles, steps, ranks, threads, workload):
+def seconds_for(kinds, steps, ranks, threads, polymer):
     """The time model: per step a fixed cost (measured on 1 and 2 ranks; more ranks take the 2-rank one)
-    plus the particles over the measured single-core throughput of ``workload`` times the measured 2-rank
-    parallel efficiency (an estimate: docs/accuracy.md checks it)."""
+    plus, for each particle kind of ``kinds`` ({"fluid": n, "wall": n, "sphere": n}), its count times its
+    measured single-core cost per particle-step in this fluid model (a wall or sphere particle costs the
+    fluid-boundary pairs it takes part in), over the cores times the measured 2-rank parallel efficiency
+    (an estimate: docs/accuracy.md checks it against the studies)."""
     m = measured()
-    rate = m["particle_steps_per_s_per_core"][workload]
+    cost = m["s_per_particle_step"]["oldroyd-b" if polymer else "newtonian"]
     cores = ranks * threads
-    eff = 1.0 if cores == 1 else m.get("parallel_efficiency", 0.8)
-    fixed = m.get("step_overhead_s", {}).get(str(min(ranks, 2)), 0.0)
-    return steps * (fixed + n_particles / (rate * cores * eff))
+    eff = 1.0 if cores == 1 else m["parallel_efficiency"]
+    fixed = m["step_overhead_s"][str(min(ranks, 2))]
+    return steps * (fixed + sum(n * cost[k] for k, n in kinds.items()) / (cores * eff))
 
 
 def predicted_seconds(scene, steps, ranks, threads=1):
     """Wall seconds of ``steps`` steps of ``scene`` on ``ranks`` x ``threads`` cores (`seconds_for`)."""
-    return seconds_for(count_particles(scene), steps, ranks, threads, workload_of(scene))
+    return seconds_for(particle_kinds(scene), steps, ranks, threads, scene.fluid.polymer)
 
 
 def env_cores():
@@ -122,20 +126,26 @@ def env_cores():
         return os.cpu_count() or 1
 
 
-def count_particles(scene):
-    """The particle count of a scene without building it: lattice sites with the wall layers, less the
-    fluid sites inside each sphere (its volume over dx^3), plus each sphere's boundary shells."""
+def particle_kinds(scene):
+    """The particle count of each kind without building the scene: the lattice's fluid sites less the
+    fluid sites inside each sphere (its volume over dx^3), its wall layers, each sphere's boundary shells."""
     from .bodies.spheres import sphere_offsets
 
     dx = scene.domain.dx
-    n = lattice.n_lattice_sites(scene)
-    shells = {}
+    n_box = int(math.prod(int(v) for v in lattice.lattice_counts(scene)))
+    fluid, spheres, shells = float(n_box), 0, {}
     for sp in scene.spheres:
         key = (sp.radius, sp.all_shells)
         if key not in shells:
             shells[key] = len(sphere_offsets(scene, sp))
-        n += shells[key] - 4.0 / 3.0 * 3.141592653589793 * sp.radius ** 3 / dx ** 3
-    return int(round(n))
+        spheres += shells[key]
+        fluid -= 4.0 / 3.0 * math.pi * sp.radius ** 3 / dx ** 3
+    return {"fluid": int(round(fluid)), "wall": lattice.n_lattice_sites(scene) - n_box, "sphere": spheres}
+
+
+def count_particles(scene):
+    """The particle count of a scene without building it (`particle_kinds` summed)."""
+    return sum(particle_kinds(scene).values())
 
 
 def plan(scene, ranks=1, threads=1):
@@ -150,8 +160,9 @@ def plan(scene, ranks=1, threads=1):
     total, per = estimate_bytes(scene, ranks)
     wall = predicted_seconds(scene, steps, ranks, threads)
     m = measured()
-    return {"scene": scene.name, "n_particles": count_particles(scene), "dt": ts.dt, "dt_limit": ts.binding,
-            "limits": ts.limits, "steps": steps, "t_end": scene.time.t_end, "memory_bytes": total,
-            "bytes_per_particle": per, "ranks": ranks, "threads": threads, "predicted_wall_s": wall,
-            "predicted_core_hours": wall * ranks * threads / 3600.0, "workload": workload_of(scene),
-            "throughput_source": m.get("source", "")}
+    kinds = particle_kinds(scene)
+    return {"scene": scene.name, "n_particles": sum(kinds.values()), "n_of_kinds": kinds, "dt": ts.dt,
+            "dt_limit": ts.binding, "limits": ts.limits, "steps": steps, "t_end": scene.time.t_end,
+            "memory_bytes": total, "bytes_per_particle": per, "ranks": ranks, "threads": threads,
+            "predicted_wall_s": wall, "predicted_core_hours": wall * ranks * threads / 3600.0,
+            "workload": workload_of(scene), "throughput_source": m.get("source", "")}

@@ -93,6 +93,12 @@ class Simulation:
         """Number of particles on all ranks (a collective call)."""
         return self.decomp.sum_int(self.n_owned)
 
+    def n_of_kinds(self):
+        """Particles of each kind on all ranks, {"fluid": n, "wall": n, "sphere": n} (a collective call)."""
+        kinds = sorted(state.KIND_NAMES)
+        local = np.array([np.count_nonzero(self.p["kind"][:self.n_owned] == k) for k in kinds], dtype=float)
+        return {state.KIND_NAMES[k]: int(v) for k, v in zip(kinds, self.decomp.sum(local), strict=True)}
+
     def fluid_mask(self):
         """Boolean mask of this rank's fluid particles."""
         return self.p["kind"] == state.FLUID

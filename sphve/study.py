@@ -5,7 +5,9 @@ Each level reports particles, steps, dt, wall time, core-seconds, the error agai
 and the wall time `sphve plan`'s model predicts for it; the table goes to CSV and Markdown, the error
 against wall time to a log-log plot with the observed convergence order between levels. The sound speed
 is not scaled with the level: the Mach number is fixed, so the error levels off at the compressibility
-error O(Ma^2) once the resolution error is below it (the `--set fluid.c_s=...` lever shows it).
+error O(Ma^2) once the resolution error is below it (the `--set fluid.c_s=...` lever shows it). A case
+without an analytic reference (the paper's rotation at De = 1) measures its levels against the Richardson
+extrapolate of the finest ones.
 """
 
 import csv
@@ -13,7 +15,10 @@ import json
 import math
 import os
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 
+from . import logs
 from .resources import seconds_for
 
 
@@ -43,32 +48,125 @@ def _drag(comm, res, overrides):
                        {"signed_error": r["signed_error"]})
 
 
-#: case -> (the resolution's name, default levels, workload of the time model, runner(comm, res, overrides))
+def _squeeze(comm, res, overrides):
+    """The quick squeeze-pair geometry (8a box, from s = 1.5 a; gaps 0.5, 0.2, 0.1 a) at a/dx = res: the
+    largest error of the approach speed against the exact two-sphere resistance."""
+    from .validation.shortrange_cases import _squeeze as squeeze
+
+    return squeeze("squeeze-pair", comm, True, overrides, res=res)
+
+
+#: the paper's rotation at De = 1: Omega_y / (gamma/2) at t = ROTATION_DE1_LAMBDAS relaxation times
+ROTATION_DE1_LAMBDAS = 2
+
+
+def _rotation_de1(comm, res, overrides):
+    """A free sphere in Oldroyd-B shear at De = 1, beta = 0.385 (6a cube, walls at -+3a) at a/dx = res:
+    its rotation rate at t = 2 lambda; the error is set against the Richardson extrapolate (`richardson`)."""
+    from .validation.rotation_studies import viscoelastic
+
+    r = viscoelastic(comm, res=res, lambdas=ROTATION_DE1_LAMBDAS, overrides=overrides)
+    return {**r, "value": r["omega_ratio_at_lambda"][str(ROTATION_DE1_LAMBDAS)], "error": None}
+
+
+def richardson(res, values):
+    """The Richardson extrapolate of a quantity known at resolutions ``res`` (levels, e.g. a/dx): from the
+    three finest levels the order p and the limit f0 of f = f0 + C (1/res)^p; from two, p = 1 (the first
+    order of the sphere torque, docs/validation.md). Returns (f0, p, how) where ``how`` says which."""
+    h = [1.0 / r for r in res]
+    f = list(values)
+    if len(f) >= 3:
+        (h1, h2, h3), (f1, f2, f3) = h[-3:], f[-3:]
+        ratio = (f1 - f2) / (f2 - f3) if f2 != f3 else math.inf
+
+        def g(p):
+            return (h1 ** p - h2 ** p) / (h2 ** p - h3 ** p) - ratio
+
+        lo, hi = 0.05, 10.0
+        if math.isfinite(ratio) and ratio > 0 and g(lo) * g(hi) < 0:
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if g(lo) * g(mid) > 0 else (lo, mid)
+            p = 0.5 * (lo + hi)
+            how = "order fitted to the three finest levels"
+        else:
+            p = 1.0
+            how = "the three finest levels do not converge monotonically: order 1 assumed"
+    else:
+        p = 1.0
+        how = "two levels: order 1 assumed"
+    (ha, hb), (fa, fb) = h[-2:], f[-2:]
+    f0 = fb + (fb - fa) * hb ** p / (ha ** p - hb ** p)
+    return f0, p, how
+
+
+def _against_extrapolate(rows):
+    """Set each level's error to |f / f0 - 1| against the Richardson extrapolate f0 of the levels."""
+    f0, p, how = richardson([r["res"] for r in rows], [r["value"] for r in rows])
+    for r in rows:
+        r["error"] = abs(r["value"] / f0 - 1.0)
+        r["reference"] = {"richardson_extrapolate": f0, "order": p, "how": how}
+    return rows
+
+
+@dataclass(frozen=True)
+class Study:
+    """One case's ladder: the resolution's name, its default levels, the runner ``(comm, res, overrides) ->
+    result`` and, where the reference comes from the levels themselves, a ``finish(rows)`` that sets their
+    errors."""
+
+    res_name: str
+    levels: tuple
+    runner: Callable
+    finish: Callable | None = None
+
+
 STUDIES = {
-    "couette-startup": ("L/dx", (10, 20, 40, 80), "couette-cell", _startup("couette-startup", "couette")),
-    "poiseuille-startup": ("L/dx", (10, 20, 40, 80), "couette-cell", _startup("poiseuille-startup", "pois")),
-    "sphere-rotation-newtonian": ("a/dx", (3, 4, 5, 6), "sphere-suspension", _rotation),
-    "periodic-array-drag": ("L/dx", (16, 24, 32), "sphere-suspension", _drag),
+    "couette-startup": Study("L/dx", (10, 20, 40, 80), _startup("couette-startup", "couette")),
+    "poiseuille-startup": Study("L/dx", (10, 20, 40, 80), _startup("poiseuille-startup", "pois")),
+    "sphere-rotation-newtonian": Study("a/dx", (3, 4, 5, 6), _rotation),
+    "periodic-array-drag": Study("L/dx", (16, 24, 32), _drag),
+    "squeeze-pair": Study("a/dx", (3, 4, 5), _squeeze),
+    "sphere-rotation-de1": Study("a/dx", (3, 4, 5), _rotation_de1, _against_extrapolate),
 }
+
+
+def _order(prev, row):
+    if prev["error"] > 0 and row["error"] > 0:
+        return math.log(prev["error"] / row["error"]) / math.log(row["res"] / prev["res"])
+    return None
 
 
 def run_study(case, comm, levels=None, overrides=(), report=None):
     """Run ``case`` at each level; returns the rows (the same on every rank)."""
-    label, default, workload, runner = STUDIES[case]
+    st = STUDIES[case]
     rows = []
-    for res in levels or default:
-        r = runner(comm, res, list(overrides))
-        row = {"case": case, "res": res, "res_name": label, "overrides": list(overrides),
+    for res in levels or st.levels:
+        r = st.runner(comm, res, list(overrides))
+        row = {"case": case, "res": res, "res_name": st.res_name, "overrides": list(overrides),
                "n_particles": r["n_particles"], "steps": r["steps"], "dt": r["dt"], "wall_s": r["wall_s"],
                "core_s": r["wall_s"] * r["ranks"], "ranks": r["ranks"], "error": r["error"],
-               "predicted_wall_s": seconds_for(r["n_particles"], r["steps"], r["ranks"], 1, workload)}
-        if rows:
-            prev = rows[-1]
-            row["order"] = (math.log(prev["error"] / row["error"]) / math.log(res / prev["res"])
-                            if prev["error"] > 0 and row["error"] > 0 else None)
+               "n_of_kinds": r["n_of_kinds"], "polymer": r["polymer"],
+               "predicted_wall_s": seconds_for(r["n_of_kinds"], r["steps"], r["ranks"], 1, r["polymer"])}
+        for key in ("value", "signed_error", "gaps"):  # the quantity, its sign, the squeeze's per-gap errors
+            if key in r:
+                row[key] = r[key]
         rows.append(row)
-        if report:
-            report(row)
+        if st.finish is not None:  # the errors come from all the levels: say where it stands meanwhile
+            logs.get().info(f"{case} [{' '.join(overrides)}] {st.res_name} = {res}: {r['value']:.6g} after "
+                            f"{r['wall_s']:.1f} s ({r['n_particles']} particles, {r['steps']} steps)")
+        else:
+            if len(rows) > 1:
+                row["order"] = _order(rows[-2], row)
+            if report:
+                report(row)
+    if st.finish is not None:
+        st.finish(rows)
+        for k, row in enumerate(rows):
+            if k:
+                row["order"] = _order(rows[k - 1], row)
+            if report:
+                report(row)
     return rows
 
 

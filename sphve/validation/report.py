@@ -19,6 +19,8 @@ def case_result(case, quantity, error, tol, sim, t0, params, extra=None):
         "passed": bool(tol is None or error <= tol),  # tol None: a report-only case
         "wall_s": round(time.perf_counter() - t0, 3),
         "n_particles": sim.n_total(),
+        "n_of_kinds": sim.n_of_kinds(),
+        "polymer": bool(sim.scene.fluid.polymer),
         "ranks": sim.decomp.size,
         "steps": sim.step_count,
         "dt": sim.dt,

@@ -23,16 +23,17 @@ from ..simulation import Simulation
 from .sphere_cases import rotation_scene, start_linear_shear
 
 
-def viscoelastic(comm, model="sphve", res=4, box=6, De=1.0, beta=0.385, lambdas=5, re=0.05, ma=0.05):
+def viscoelastic(comm, model="sphve", res=4, box=6, De=1.0, beta=0.385, lambdas=5, re=0.05, ma=0.05,
+                 overrides=()):
     """Omega_y/(gamma/2) of a free sphere in Oldroyd-B shear at t = 1 .. lambdas lambda (mean over the last
-    quarter lambda before each), gamma = 1, lambda = De/gamma."""
+    quarter lambda before each), gamma = 1, lambda = De/gamma; ``overrides`` are scene KEY=VALUE strings."""
     gamma = 1.0
     lam = De / gamma
     d = rotation_scene(res, box, gamma, re, ma, name="sphere-rotation-oldroyd-b")
     d["model"] = model
     d["fluid"].update(beta=beta, relaxation_time=lam)
     d["time"]["t_end"] = lambdas * lam
-    scene = load_scene(d)
+    scene = load_scene(d, list(overrides))
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
     start_linear_shear(sim, gamma, scene.domain.size[2])
@@ -49,11 +50,12 @@ def viscoelastic(comm, model="sphve", res=4, box=6, De=1.0, beta=0.385, lambdas=
     for k in range(1, lambdas + 1):
         w = (t_s > (k - 0.25) * lam) & (t_s <= k * lam + 1e-9)
         at[f"{k}"] = float(om[w].mean())
-    return {"study": "viscoelastic-rotation", "model": model, "a/dx": res,
+    return {"study": "viscoelastic-rotation", "model": scene.model, "a/dx": res,
             "box": f"{box}a cube, walls at -+{box / 2}a",
             "De": De, "beta": beta, "Re": re, "Ma": ma, "omega_ratio_at_lambda": at,
-            "n_particles": sim.n_total(), "steps": sim.step_count, "dt": sim.dt,
-            "wall_s": round(time.perf_counter() - t0, 1), "ranks": sim.decomp.size}
+            "n_particles": sim.n_total(), "n_of_kinds": sim.n_of_kinds(),
+            "polymer": bool(scene.fluid.polymer), "steps": sim.step_count,
+            "dt": sim.dt, "wall_s": round(time.perf_counter() - t0, 1), "ranks": sim.decomp.size}
 
 
 def torque(comm, model="sphve", res=4, box=4, omega=0.1, re=0.05, t_end=4.0):

@@ -113,11 +113,14 @@ SQUEEZE = dict(res=5, box=10, s0=2.5, res_quick=4, box_quick=8, s0_quick=1.5, ga
                tol=0.10)
 
 
-def _squeeze(case, comm, quick, overrides, wall=False):
+def _squeeze(case, comm, quick, overrides, wall=False, res=None):
     """Two spheres (or a sphere and a wall) squeezed by constant forces: approach speed against the exact
-    Stokes resistance (physics.md 8.5) at gaps 1a ... 0.01a (SPH far field and lubrication together)."""
+    Stokes resistance (physics.md 8.5) at gaps 1a ... 0.01a (SPH far field and lubrication together).
+    ``res`` (a/dx) replaces the form's resolution (`sphve study` runs the quick form's geometry at each)."""
     p = SQUEEZE
-    res, box, s0 = (p["res_quick"], p["box_quick"], p["s0_quick"]) if quick else (p["res"], p["box"], p["s0"])
+    form = ("res_quick", "box_quick", "s0_quick") if quick else ("res", "box", "s0")
+    level, box, s0 = (p[k] for k in form)
+    res = res or level
     gaps = p["gaps_quick"] if quick else GAPS
     t0 = time.perf_counter()
     sim, samples, F = squeeze_run(case, comm, res, box, gaps, overrides, wall=wall, s0=s0)

@@ -57,3 +57,87 @@ def test_plan_command(capsys):
     assert "1,920 particles" in out and "set by the sound limit" in out and "core-hours" in out
     r = plan(load_scene("couette-startup"), ranks=2)
     assert r["steps"] == 1200 and r["predicted_wall_s"] > 0 and r["memory_bytes"] > 1920 * 100
+
+
+@pytest.mark.parametrize("p", [1.0, 2.0, 1.5])
+def test_richardson_recovers_limit_and_order(p):
+    """A quantity f = f0 + C (1/res)^p sampled at a/dx = 3, 4, 5 (unequal ratios): the extrapolate is f0
+    and the fitted order p, to the bisection's precision."""
+    from sphve.study import richardson
+
+    res = [3, 4, 5]
+    f0, order, how = richardson(res, [0.8 + 0.3 * (1 / r) ** p for r in res])
+    assert f0 == pytest.approx(0.8, abs=1e-9) and order == pytest.approx(p, abs=1e-6)
+    assert how.startswith("order fitted")
+
+
+def test_richardson_falls_back_to_first_order_without_monotone_levels():
+    """Levels that go up then down fit no order: order 1 from the two finest, and it says so."""
+    from sphve.study import richardson
+
+    f0, order, how = richardson([3, 4, 5], [0.90, 0.80, 0.85])
+    assert order == 1.0 and "do not converge monotonically" in how
+    assert f0 == pytest.approx(0.85 + 0.05 * (1 / 5) / (1 / 4 - 1 / 5))
+
+
+def test_study_against_extrapolate_sets_errors_and_orders():
+    """A case without an analytic reference: each level's error is against the extrapolate of all."""
+    from sphve.study import _against_extrapolate
+
+    rows = [{"res": r, "value": 1.0 + 0.2 / r ** 2} for r in (3, 4, 5)]
+    _against_extrapolate(rows)
+    assert [r["error"] for r in rows] == pytest.approx([0.2 / r ** 2 for r in (3, 4, 5)], rel=1e-6)
+    assert rows[0]["reference"]["richardson_extrapolate"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("name, workload", [("couette-startup", "couette-cell"),
+                                            ("poiseuille-newtonian", "newtonian-couette"),
+                                            ("periodic-box-oldroyd-b", "oldroyd-b-box"),
+                                            ("sphere-in-shear", "sphere-suspension")])
+def test_plan_times_a_scene_by_its_fluid_model_and_solids(name, workload):
+    """The bench workload that times a scene follows its solids and whether it has a polymer (a Newtonian
+    scene runs about twice as fast per particle: no conformation work)."""
+    from sphve.resources import workload_of
+
+    scene = load_scene(name)
+    assert workload_of(scene) == workload
+    newtonian = load_scene(name, ["fluid.beta=0.0"])
+    assert workload_of(newtonian) == {"couette-cell": "newtonian-couette", "oldroyd-b-box": "newtonian-box",
+                                      "sphere-suspension": "newtonian-suspension"}.get(workload, workload)
+
+
+def test_run_study_with_a_reference_from_its_levels(monkeypatch):
+    """`run_study` of a case whose reference is the Richardson extrapolate: the errors and orders are set
+    once every level ran, and each row carries its value, counts and the plan's predicted time."""
+    from sphve import study
+
+    def runner(comm, res, overrides):
+        return {"n_particles": 100 * res, "n_of_kinds": {"fluid": 90 * res, "wall": 10 * res, "sphere": 0},
+                "polymer": True, "steps": 10 * res, "dt": 1.0 / res, "wall_s": 0.1 * res, "ranks": 1,
+                "value": 0.8 + 0.4 / res ** 2, "error": None}
+
+    fake = study.Study("a/dx", (3, 4, 5), runner, study._against_extrapolate)
+    monkeypatch.setitem(study.STUDIES, "fake", fake)
+    seen = []
+    rows = study.run_study("fake", None, overrides=["model=sphve"], report=seen.append)
+    assert seen == rows and [r["res"] for r in rows] == [3, 4, 5]
+    assert [r["error"] for r in rows] == pytest.approx([0.5 / r ** 2 for r in (3, 4, 5)], rel=1e-6)
+    assert rows[1]["order"] == pytest.approx(2.0, rel=1e-6) and "order" not in rows[0]
+    assert all(r["predicted_wall_s"] > 0 for r in rows)
+
+
+@pytest.mark.parametrize("workload", ["oldroyd-b-box", "newtonian-box", "couette-cell", "newtonian-couette",
+                                      "sphere-suspension", "newtonian-suspension"])
+def test_time_model_reproduces_the_bench_it_came_from(workload):
+    """The per-kind costs of sphve/data/throughput.json, applied to the bench scenes they were measured on
+    (n = 50, counted without building them), give back each workload's measured single-core throughput
+    (2%: the counts are estimates, the sphere's fluid sites by its volume)."""
+    from sphve.bench import _scene
+    from sphve.resources import measured, particle_kinds, seconds_for
+
+    scene = _scene(workload, 50)
+    kinds = particle_kinds(scene)
+    fixed = measured()["step_overhead_s"]["1"]
+    per_step = seconds_for(kinds, 1, 1, 1, scene.fluid.polymer) - fixed
+    rate = measured()["particle_steps_per_s_per_core"][workload]
+    assert sum(kinds.values()) / per_step == pytest.approx(rate, rel=0.02)
