@@ -22,16 +22,23 @@ def main(paths):
     for r in rows:
         cases.setdefault(r["case"], []).append(r)
     for case, rs in cases.items():
+        valued = "value" in rs[0]  # a case measured against the extrapolate of its own levels
         print(f"### {case}\n")
         print("| settings | level | particles | steps | dt | wall s (2 ranks) | core-s | plan's prediction | "
-              "error | order |")
-        print("|---|---|---|---|---|---|---|---|---|---|")
+              + ("value | " if valued else "") + "error | order |")
+        print("|---|---|---|---|---|---|---|---|---|---|" + ("---|" if valued else ""))
         for r in rs:
             order = "" if r.get("order") is None else f"{r['order']:.2f}"
+            value = f"{r['value']:.4f} | " if valued else ""
             print(f"| {' '.join(r['overrides'])} | {r['res_name']} = {r['res']} | {r['n_particles']} | "
                   f"{r['steps']} | {r['dt']:.3e} | {r['wall_s']:.1f} | {r['core_s']:.1f} | "
                   f"{r['predicted_wall_s']:.1f} s ({r['predicted_wall_s'] / r['wall_s'] - 1:+.0%}) | "
-                  f"{r['error']:.3%} | {order} |")
+                  f"{value}{r['error']:.3%} | {order} |")
+        if valued:
+            refs = {" ".join(r["overrides"]): r["reference"] for r in rs}
+            print("\nThe reference of each settings: " + "; ".join(
+                f"{k}: {v['richardson_extrapolate']:.4f} (order {v['order']:.2f}, {v['how']})"
+                for k, v in refs.items()) + ".")
         print()
     dev = [r["predicted_wall_s"] / r["wall_s"] - 1 for r in rows]
     within = sum(abs(d) <= 0.3 for d in dev)

@@ -4,7 +4,8 @@ sphve/data/throughput.json, which `sphve plan` and the memory check of `sphve ru
     .venv/bin/python scripts/update_throughput.py [--n 50] [--repeat 3]
 
 Runs every bench workload on 1 rank x 1 thread (all of them in turn, --repeat rounds, medians), from
-which the cost of a fluid, a wall and a sphere particle of each fluid model follows; the Oldroyd-B box
+which the cost of a particle of a periodic and of a walled box and of a sphere's boundary particle follow
+for each fluid model; the Oldroyd-B box
 on 2 x 1 for the parallel efficiency, and a small Couette cell (n = 12) on 1 and 2 ranks for the fixed
 cost of a step (layouts alternated --repeat times), then writes the file with the command, the date and
 the machine it came from.
@@ -30,24 +31,24 @@ def bench(args):
 
 
 def cost_per_particle(rows):
-    """Seconds per particle-step of each particle kind on one core, for each fluid model, from the 1 x 1
-    runs: a fluid particle from the periodic box (all fluid), a wall particle from what the Couette cell
-    costs beyond its fluid, a sphere's boundary particle from what the suspension costs beyond its fluid."""
+    """Seconds per particle-step on one core, for each fluid model, from the 1 x 1 runs: a fluid particle of
+    a periodic box, a fluid or wall particle of a walled cell (the Couette cell: its wall particles take
+    over fluid-fluid pairs with fluid-wall ones, a wash that a per-kind split cannot resolve), and what a
+    sphere's boundary particle adds (the suspension beyond its fluid at the box's cost)."""
     by = {r["workload"]: r for r in rows}
     out = {}
     for model, (box, walls, spheres) in {"oldroyd-b": ("oldroyd-b-box", "couette-cell", "sphere-suspension"),
                                          "newtonian": ("newtonian-box", "newtonian-couette",
                                                        "newtonian-suspension")}.items():
-        fluid = 1.0 / by[box]["particle_steps_per_s_per_core"]
-        cost = {"fluid": fluid}
-        for kind, w in (("wall", walls), ("sphere", spheres)):
-            r = by[w]
-            n = r["n_of_kinds"]
-            extra = r["n_particles"] / r["particle_steps_per_s_per_core"] - n["fluid"] * fluid
-            if extra <= 0:
-                raise SystemExit(f"{w}: costs no more per step than its fluid alone ({extra:.3g} s): the "
-                                 "machine's speed changed between the runs; measure again with more --repeat")
-            cost[kind] = extra / n[kind]
+        periodic = 1.0 / by[box]["particle_steps_per_s_per_core"]
+        r = by[spheres]
+        n = r["n_of_kinds"]
+        extra = r["n_particles"] / r["particle_steps_per_s_per_core"] - n["fluid"] * periodic
+        if extra <= 0:
+            raise SystemExit(f"{spheres}: costs no more per step than its fluid alone ({extra:.3g} s): the "
+                             "machine's speed changed between the runs; measure again with more --repeat")
+        cost = {"periodic": periodic, "walled": 1.0 / by[walls]["particle_steps_per_s_per_core"],
+                "sphere": extra / n["sphere"]}
         out[model] = {k: float(f"{v:.4g}") for k, v in cost.items()}
     return out
 
@@ -56,6 +57,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=50)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--raw", help="also write every bench run (JSON lines) to this file")
     a = ap.parse_args()
     from sphve.bench import WORKLOADS
 
@@ -66,6 +68,9 @@ def main():
         for w in WORKLOADS:
             runs.setdefault(w, []).extend(bench(["--layouts", "1x1", "--workloads", w, "--n", str(a.n)]))
     singles = [sorted(rs, key=lambda r: r["s_per_step"])[(len(rs) - 1) // 2] for rs in runs.values()]
+    if a.raw:
+        with open(a.raw, "w") as f:
+            f.writelines(json.dumps(r) + "\n" for rs in runs.values() for r in rs)
     common = ["--n", str(a.n), "--repeat", str(a.repeat)]
     pair = bench(["--layouts", "1x1,2x1", "--workloads", "oldroyd-b-box", *common])
     one = next(r for r in pair if r.get("ranks") == 1)

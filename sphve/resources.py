@@ -101,16 +101,19 @@ def check_memory(scene, ranks, node_ranks, max_memory=None):
 
 def seconds_for(kinds, steps, ranks, threads, polymer):
     """The time model: per step a fixed cost (measured on 1 and 2 ranks; more ranks take the 2-rank one)
-    plus, for each particle kind of ``kinds`` ({"fluid": n, "wall": n, "sphere": n}), its count times its
-    measured single-core cost per particle-step in this fluid model (a wall or sphere particle costs the
-    fluid-boundary pairs it takes part in), over the cores times the measured 2-rank parallel efficiency
-    (an estimate: docs/accuracy.md checks it against the studies)."""
+    plus the particles of ``kinds`` ({"fluid": n, "wall": n, "sphere": n}) at their measured single-core
+    cost per particle-step in this fluid model (fluid and wall particles at a walled box's cost where there
+    are walls, a periodic box's otherwise; each sphere particle at what it adds, its fluid-boundary pairs),
+    over the cores times the measured 2-rank parallel efficiency (an estimate: docs/accuracy.md checks it
+    against the studies)."""
     m = measured()
     cost = m["s_per_particle_step"]["oldroyd-b" if polymer else "newtonian"]
     cores = ranks * threads
     eff = 1.0 if cores == 1 else m["parallel_efficiency"]
     fixed = m["step_overhead_s"][str(min(ranks, 2))]
-    return steps * (fixed + sum(n * cost[k] for k, n in kinds.items()) / (cores * eff))
+    box = cost["walled" if kinds.get("wall") else "periodic"]
+    work = (kinds.get("fluid", 0) + kinds.get("wall", 0)) * box + kinds.get("sphere", 0) * cost["sphere"]
+    return steps * (fixed + work / (cores * eff))
 
 
 def predicted_seconds(scene, steps, ranks, threads=1):

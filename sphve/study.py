@@ -194,6 +194,13 @@ def write_tables(rows, out_dir, stem):
     return csv_path, md_path
 
 
+def ylabel(case):
+    """The error axis of a case's plot: what its reference is."""
+    if STUDIES[case].finish is not None:
+        return "error against each model's Richardson extrapolate"
+    return "error against the reference"
+
+
 def plot(series, png, title):
     """Log-log error against wall time, one line per (label, rows) series, each level annotated."""
     import matplotlib
@@ -212,7 +219,7 @@ def plot(series, png, title):
             ax.annotate(note, (r["wall_s"], r["error"]), textcoords="offset points", xytext=(4, 4),
                         fontsize=7)
     ax.set_xlabel("wall time on the study's ranks [s]")
-    ax.set_ylabel("error against the reference")
+    ax.set_ylabel(ylabel(series[0][1][0]["case"]))
     ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
