@@ -28,6 +28,8 @@ def measured():
 _WORKLOADS = {("spheres", True): "sphere-suspension", ("spheres", False): "newtonian-suspension",
               ("walls", True): "couette-cell", ("walls", False): "newtonian-couette",
               ("box", True): "oldroyd-b-box", ("box", False): "newtonian-box"}
+
+
 def workload_of(scene):
     """The bench workload closest to a scene (spheres, else walls, else a periodic box; Oldroyd-B or
     Newtonian): its bytes per particle and throughput stand for it."""

@@ -4,8 +4,9 @@ run time report (docs/accuracy.md).
 Each level reports particles, steps, dt, wall time, core-seconds, the error against the case's reference
 and the wall time `sphve plan`'s model predicts for it; the table goes to CSV and Markdown, the error
 against wall time to a log-log plot with the observed convergence order between levels. The sound speed
-is not scaled with the level: the Mach number is fixed, so the error levels off at the compressibility
-error O(Ma^2) once the resolution error is below it (the `--set fluid.c_s=...` lever shows it). A case
+is not scaled with the level: the Mach number is fixed, so the error levels off where the resolution error
+falls below the errors that do not shrink with dx (compressibility O(Ma^2), the background pressure's
+lattice error, the time step; the `--set fluid.c_s=...` lever shows which, docs/accuracy.md). A case
 without an analytic reference (the paper's rotation at De = 1) measures its levels against the Richardson
 extrapolate of the finest ones.
 """
