@@ -41,11 +41,16 @@ def vector_options():
     _VECTOR_OPTIONS_SET = True
 
 
+def default_dir():
+    """The installed kernel cache, <package>/__pycache__/numba-<hash> (jobs/ seeds job caches from it)."""
+    return Path(__file__).resolve().parent / "__pycache__" / f"numba-{source_hash()}"
+
+
 def configure():
-    """Point numba's cache at <package>/__pycache__/numba-<hash> unless the user chose a directory."""
+    """Point numba's cache at default_dir() unless the user chose a directory (NUMBA_CACHE_DIR)."""
     vector_options()
     if os.environ.get("NUMBA_CACHE_DIR"):
         return
     import numba
 
-    numba.config.CACHE_DIR = str(Path(__file__).resolve().parent / "__pycache__" / f"numba-{source_hash()}")
+    numba.config.CACHE_DIR = str(default_dir())

@@ -213,6 +213,10 @@ def cmd_plan(args, comm):
     log.info(f"{r['scene']}: {r['n_particles']:,} particles ({kinds}); dt = {r['dt']:.4e} set by the "
              f"{r['dt_limit']} limit (the run may shrink it after its first accelerations); "
              f"{r['steps']:,} steps to t = {r['t_end']:g}")
+    if r["numbers"]:
+        from .scene.numbers import describe
+
+        log.info(describe(r["numbers"]))
     log.info(f"memory ~{r['memory_bytes'] / 1e9:.3g} GB in all ({r['bytes_per_particle']:.0f} B per "
              f"particle, {r['workload']} as measured by sphve bench, + 150 MB per rank)")
     h = r["predicted_wall_s"] / 3600
@@ -245,7 +249,11 @@ def cmd_post(args, comm):
         return 0
     import h5py
 
-    path = args.file
+    if args.benchmark:
+        return _post_benchmark(args, comm)
+    if len(args.files) != 1:
+        _fail(comm, f"sphve post: give one file ({len(args.files)} given); several runs go with --benchmark")
+    path = args.files[0]
     try:
         with h5py.File(path, "r") as f:
             particles, observables = "particles" in f, "observables" in f
@@ -273,6 +281,26 @@ def cmd_post(args, comm):
         _fail(comm, f"sphve post {path}: {exc}")
     if not (particles or observables):
         _fail(comm, f"{path}: not an sphve output file (no particles, no observables)")
+    return 0
+
+
+def _post_benchmark(args, comm):
+    """`sphve post --benchmark BENCH RUN...`: the paper figure of a benchmark from its runs, and one line (or
+    JSON object) per run with the measured quantity."""
+    from .paper_figures import benchmark_figure
+
+    png = args.png or f"{args.benchmark}.png"
+    try:
+        rows = benchmark_figure(args.benchmark, args.files, png)
+    except (ValueError, KeyError, IndexError, OSError) as exc:
+        _fail(comm, f"sphve post --benchmark {args.benchmark}: {exc}")
+    for r in rows:
+        if args.json:
+            print(json.dumps(r), flush=True)
+        else:
+            logs.get().info("  ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                                      for k, v in r.items() if not isinstance(v, list)))
+    logs.get().info(f"wrote {png} ({len(rows)} runs)")
     return 0
 
 
@@ -387,7 +415,13 @@ def build_parser():
     st.add_argument("--json", action="store_true", help="one JSON object per cell and line")
     st.set_defaults(func=cmd_stability)
     po = sub.add_parser("post", help="body trajectories (CSV, plot), 2D slices of Tr(c) or |u| of output")
-    po.add_argument("file", help="a particle file (e.g. OUT/sphve.h5) or the per-body file (OUT/bodies.h5)")
+    po.add_argument("files", nargs="+", metavar="file",
+                    help="a particle file (e.g. OUT/sphve.h5) or the per-body file (OUT/bodies.h5); with "
+                    "--benchmark, the runs (folders or any file in them)")
+    po.add_argument("--benchmark", choices=["rotation", "migration", "pair", "sedimentation"],
+                    help="the paper figure of a benchmark from several runs (Fig. 2, 3-4, 5/8, 9)")
+    po.add_argument("--png", help="image of --benchmark (default: BENCH.png)")
+    po.add_argument("--json", action="store_true", help="with --benchmark: one JSON object per run")
     po.add_argument("--csv", metavar="FILE", help="write the per-body rows as CSV")
     po.add_argument("--trajectory", metavar="PNG", help="plot the sphere trajectories")
     po.add_argument("--trajectory-plane", default="xz", choices=["xz", "xy", "yz", "zx"],

@@ -8,6 +8,7 @@ import os
 from importlib import resources
 
 from . import lattice
+from .scene.numbers import dimensionless
 
 
 class ResourceError(ValueError):
@@ -170,4 +171,5 @@ def plan(scene, ranks=1, threads=1):
             "dt_limit": ts.binding, "limits": ts.limits, "steps": steps, "t_end": scene.time.t_end,
             "memory_bytes": total, "bytes_per_particle": per, "ranks": ranks, "threads": threads,
             "predicted_wall_s": wall, "predicted_core_hours": wall * ranks * threads / 3600.0,
-            "workload": workload_of(scene), "throughput_source": m.get("source", "")}
+            "workload": workload_of(scene), "throughput_source": m.get("source", ""),
+            "numbers": dimensionless(scene)}

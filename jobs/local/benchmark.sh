@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# One of the paper's four benchmarks on local ranks, every case of its table (jobs/sweeps/BENCH-SIZE.txt)
+# in turn, then its figure with `sphve post`:
+#   jobs/local/benchmark.sh BENCH [--size small|paper] [-n RANKS] [--piece SECONDS] [--out ROOT] [CASE ...]
+# BENCH: rotation, migration, pair or sedimentation (jobs/local/<BENCH>.sh is this with BENCH given).
+# --piece S stops the running case with SIGUSR1 after S seconds (it checkpoints and exits 138) and ends
+# the launcher: run the same command again to continue. Finished cases are skipped, so a long table runs
+# in restartable pieces. Cases named on the command line run alone (default: all, in table order).
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+bench="${1:?usage: jobs/local/benchmark.sh BENCH [--size small|paper] [-n RANKS] [--piece S] [--out ROOT] [CASE ...]}"
+shift
+size=small; np=2; piece=0; root=runs; only=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --size) size="$2"; shift 2 ;;
+    -n) np="$2"; shift 2 ;;
+    --piece) piece="$2"; shift 2 ;;
+    --out) root="$2"; shift 2 ;;
+    -*) echo "unknown option $1" >&2; exit 2 ;;
+    *) only+=("$1"); shift ;;
+  esac
+done
+source jobs/lib/benchmark.sh
+table=$(sweep_file "$bench" "$size") || exit 2
+export SPHVE_PY=.venv/bin/python SPHVE_BIN=.venv/bin/sphve
+source scripts/mpi-env.sh
+export NUMBA_NUM_THREADS=1
+dir="$root/$bench-$size"
+mkdir -p "$dir"
+seed_numba_cache "$dir/numba-cache"
+launch="mpiexec.openmpi -n $np"
+if [ "$piece" != 0 ]; then launch="timeout --preserve-status -s USR1 $piece $launch"; fi
+rc=0
+while read -r name args <&3; do   # fd 3: mpiexec would swallow stdin
+  if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $name "* ]]; then continue; fi
+  start=$(date +%s)
+  # shellcheck disable=SC2086
+  run_case "$launch" "$bench-$size" "$dir/$name" $args < /dev/null; rc=$?
+  echo "== $dir/$name: exit $rc after $(( $(date +%s) - start )) s"
+  [ $rc -eq 0 ] || break
+done 3< <(sweep_cases "$table")
+if [ $rc -eq 0 ]; then
+  .venv/bin/sphve post --benchmark "$bench" "$dir"/*/bodies.h5 --png "$dir/$bench.png" || rc=$?
+fi
+exit $rc

@@ -1,0 +1,326 @@
+"""The paper's four benchmarks from run output (`sphve post --benchmark`): the quantity each figure of the
+paper shows, measured from the per-body file of each run, and the figure drawn with the literature data
+of sphve/data/literature next to it.
+
+* rotation (Fig. 2): Omega_y/(gamma/2) against De = lambda gamma, one point per run;
+* migration (Figs. 3-4): (z - z_c)/a against gamma t, one curve per start;
+* pair (Figs. 5, 8): sphere 1 relative to sphere 2, (x1 - x2, z1 - z2)/2a, one curve per run;
+* sedimentation (Fig. 9): the sphere centres (x-z) at the paper's times scaled by the fall height.
+"""
+
+import csv
+import glob
+import json
+import math
+import os
+from importlib import resources
+
+import h5py
+import numpy as np
+
+from .io.h5md import read_observables
+
+BENCHMARKS = ("rotation", "migration", "pair", "sedimentation")
+#: the paper's Fig. 9 snapshot times and the fall height of its top spheres (64a box, 3.2a grid: 64 - 1.6 - 1)
+PAPER_SEDIMENTATION_TIMES = (31.0, 52.0, 73.0, 94.0)
+PAPER_FALL = 61.4
+
+
+def run_dir(path):
+    """The run folder of a path: the folder itself, or the folder holding a file of the run."""
+    return path if os.path.isdir(path) else os.path.dirname(os.path.abspath(path))
+
+
+def run_scene(path):
+    """The resolved scene (dict) of the run in ``path``: from its particle file, else its checkpoint."""
+    d = run_dir(path)
+    for name in sorted(glob.glob(os.path.join(d, "*.h5"))):
+        with h5py.File(name, "r") as f:
+            if "parameters" in f and "scene_json" in f["parameters"].attrs:
+                return json.loads(f["parameters"].attrs["scene_json"])
+            if "scene_json" in f.attrs:
+                return json.loads(f.attrs["scene_json"])
+    raise ValueError(f"{path}: no sphve particle file or checkpoint with the scene in {d}")
+
+
+def run_bodies(path):
+    """The per-body rows of the run in ``path`` (read_observables of its bodies file)."""
+    scene = run_scene(path)
+    name = os.path.join(run_dir(path), scene.get("output", {}).get("bodies_file", "bodies.h5"))
+    obs = read_observables(name)
+    if "spheres/position" not in obs:
+        raise ValueError(f"{name}: no sphere rows (output.bodies_every = 0, or a scene without spheres)")
+    return scene, obs
+
+
+def shear_rate(scene):
+    """gamma = (V_high - V_low)/H of a scene's single wall pair normal to z (x velocities)."""
+    walls = scene.get("walls")
+    walls = walls[0] if isinstance(walls, list) else walls
+    if not walls or walls.get("normal", "z") != "z":
+        raise ValueError(f"scene {scene.get('name')!r}: needs one wall pair normal to z for a shear rate")
+    return (walls["velocity_high"][0] - walls["velocity_low"][0]) / scene["domain"]["size"][2]
+
+
+def literature(name):
+    """Rows of sphve/data/literature/NAME.csv as dicts (numbers as floats where they parse)."""
+    text = resources.files("sphve").joinpath("data", "literature", f"{name}.csv").read_text()
+    rows = []
+    for row in csv.DictReader(line for line in text.splitlines() if not line.startswith("#")):
+        out = {}
+        for k, v in row.items():
+            try:
+                out[k] = float(v)
+            except ValueError:
+                out[k] = v
+        rows.append(out)
+    return rows
+
+
+def window_means(t, y, w):
+    """Mean of y over the last window w of t, and over the window before it (nan if t spans less than 2w)."""
+    t, y = np.asarray(t), np.asarray(y)
+    last = t > t[-1] - w
+    before = (t > t[-1] - 2 * w) & ~last
+    return float(y[last].mean()), (float(y[before].mean()) if t[0] <= t[-1] - 2 * w else math.nan)
+
+
+def rotation_point(path):
+    """Omega_y/(gamma/2) of one run: the mean over the last max(lambda, t_end/5), and the mean over the window
+    before it (``earlier``: how steady the value is)."""
+    scene, obs = run_bodies(path)
+    gamma = shear_rate(scene)
+    fl = scene["fluid"]
+    lam = fl.get("relaxation_time", 0.0) if fl.get("beta", 0.0) > 0 else 0.0
+    t = obs["time"]
+    ratio = obs["spheres/angular_velocity"][:, 0, 1] / (0.5 * gamma)
+    w = max(lam, 0.2 * t[-1])
+    value, earlier = window_means(t, ratio, w)
+    return {"run": os.path.basename(run_dir(path)), "De": lam * gamma, "beta": fl.get("beta", 0.0),
+            "a/dx": 1.0 / scene["domain"]["dx"], "t_end": float(t[-1]), "window": w,
+            "omega_ratio": value, "earlier": earlier}
+
+
+def migration_curve(path):
+    """(gamma t, (z - z_c)/a) of the first sphere of one run, with the start and the drift summary."""
+    scene, obs = run_bodies(path)
+    gamma = shear_rate(scene)
+    zc = 0.5 * scene["domain"]["size"][2]
+    a = scene["spheres"][0]["radius"]
+    z = (obs["spheres/position"][:, 0, 2] - zc) / a
+    strain = gamma * obs["time"]
+    k = max(1, len(z) // 5)
+    rate = float((z[-1] - z[-k - 1]) / (strain[-1] - strain[-k - 1])) if len(z) > k else math.nan
+    return {"run": os.path.basename(run_dir(path)), "start": float(z[0]), "end": float(z[-1]),
+            "strain_end": float(strain[-1]), "drift_per_strain_last_fifth": rate,
+            "De": scene["fluid"].get("relaxation_time", 0.0) * gamma}, strain, z
+
+
+def classify_pair(X, Z):
+    """The outcome of a relative trajectory (X, Z) = (x1 - x2, z1 - z2)/2a: ``tumbling`` (Z changes sign),
+    ``passing`` (X changes sign, Z keeps its sign), ``returning`` (|X| grows again, by more than 0.05, without
+    crossing) or ``approaching`` (none of them yet)."""
+    X, Z = np.asarray(X), np.asarray(Z)
+    if np.any(np.sign(Z) != np.sign(Z[0])):
+        return "tumbling"
+    if np.any(np.sign(X) != np.sign(X[0])):
+        return "passing"
+    if np.abs(X).min() < np.abs(X[-1]) - 0.05:
+        return "returning"
+    return "approaching"
+
+
+def pair_curve(path):
+    """Sphere 1 relative to sphere 2 of one run, (x1 - x2, z1 - z2)/2a with x taken at the minimum image, and
+    its outcome (classify_pair) and the lateral offset once sphere 1 is as far past sphere 2 as it started
+    before it (``zt_mirror``: below ``zt_start`` is an inward shift, fore-aft symmetry keeps it equal)."""
+    scene, obs = run_bodies(path)
+    pos = obs["spheres/position"]
+    if pos.shape[1] != 2:
+        raise ValueError(f"{path}: the pair benchmark needs two spheres, the run has {pos.shape[1]}")
+    a = scene["spheres"][0]["radius"]
+    L = scene["domain"]["size"][0]
+    dxr = pos[:, 0, 0] - pos[:, 1, 0]
+    dxr = np.unwrap(dxr * (2 * np.pi / L)) * (L / (2 * np.pi))  # continuous in time across the x period
+    dzr = pos[:, 0, 2] - pos[:, 1, 2]
+    X, Z = dxr / (2 * a), dzr / (2 * a)
+    outcome = classify_pair(X, Z)
+    sep = np.hypot(dxr, dzr) - 2 * a
+    fl = scene["fluid"]
+    rep = scene.get("repulsion", {})
+    crossed = np.nonzero(np.sign(X) != np.sign(X[0]))[0]
+    after = np.nonzero((np.sign(X) != np.sign(X[0])) & (np.abs(X) >= abs(X[0])))[0]
+    return {"run": os.path.basename(run_dir(path)), "zt_start": float(Z[0]), "zt_end": float(Z[-1]),
+            "zt_mirror": float(Z[after[0]]) if len(after) else math.nan,
+            "outcome": outcome, "min_gap_over_a": float(sep.min() / a),
+            "strain_cross": float(shear_rate(scene) * obs["time"][crossed[0]]) if len(crossed) else math.nan,
+            "strain_end": float(shear_rate(scene) * obs["time"][-1]),
+            "De": fl.get("relaxation_time", 0.0) * shear_rate(scene) if fl.get("beta", 0.0) > 0 else 0.0,
+            "F_rep": rep.get("force", 0.0), "tau": rep.get("tau", 0.0)}, X, Z
+
+
+def sedimentation_summary(path):
+    """Heights of the spheres over time: mean and lowest/highest centre, the number settled (speed below a
+    tenth of the isolated Stokes velocity V_s = F/(6 pi eta a)), and the snapshot times scaled from the
+    paper's by the fall height of the top spheres."""
+    scene, obs = run_bodies(path)
+    sph = scene["spheres"]
+    a = sph[0]["radius"]
+    F = abs(sph[0].get("force", [0, 0, 0])[2])
+    vs = F / (6 * math.pi * scene["fluid"]["eta"] * a)
+    z = obs["spheres/position"][:, :, 2]
+    v = np.linalg.norm(obs["spheres/velocity"], axis=2)
+    t = obs["time"]
+    settled = ((v < 0.1 * vs) & (t[:, None] > 1.0)).sum(axis=1)
+    fall = max(s["centre"][2] for s in sph) - a
+    times = [tp * fall / PAPER_FALL for tp in PAPER_SEDIMENTATION_TIMES]
+    rep = scene.get("repulsion", {})
+    return {"run": os.path.basename(run_dir(path)), "n_spheres": len(sph), "V_s": vs,
+            "F_rep": rep.get("force", 0.0), "tau": rep.get("tau", 0.0), "t_end": float(t[-1]),
+            "mean_height_start": float(z[0].mean()), "mean_height_end": float(z[-1].mean()),
+            "settled_end": int(settled[-1]), "snapshot_times": times}, t, z, settled
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(plt, fig, ax, png, xlabel, ylabel, title):
+    """Label a one-panel figure, add its legend, and write it."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+
+
+def rotation_figure(paths, png):
+    """Omega/(gamma/2) against De (one marker per beta and resolution) over the literature bands."""
+    rows = sorted((rotation_point(p) for p in paths), key=lambda r: (r["beta"], r["a/dx"], r["De"]))
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for k, lit in enumerate(literature("rotation")):
+        ax.plot([lit["Wi"]] * 2, [lit["low"], lit["high"]], "-", color="0.7", lw=6, solid_capstyle="butt",
+                label="literature range (physics.md 9.2, memory-grade)" if k == 0 else None)
+    newt = [r for r in rows if r["beta"] == 0]
+    for r in newt:
+        ax.plot(0, r["omega_ratio"], "k*", ms=10, label=f"Newtonian (a/dx = {r['a/dx']:g})")
+    groups = sorted({(r["beta"], r["a/dx"]) for r in rows if r["beta"] > 0})
+    for k, (beta, res) in enumerate(groups):
+        g = [r for r in rows if (r["beta"], r["a/dx"]) == (beta, res)]
+        label = f"sphve, beta = {beta:g}, a/dx = {res:g}"
+        if len(g) == 1:  # a single point (e.g. the second resolution at De = 1)
+            ax.plot(g[0]["De"], g[0]["omega_ratio"], "s", color=f"C{k}", mfc="none", label=label)
+            continue
+        start = [(0.0, newt[0]["omega_ratio"])] if newt else []  # the curve starts at the Newtonian limit
+        x, y = zip(*(start + [(r["De"], r["omega_ratio"]) for r in g]), strict=True)
+        ax.plot(x, y, "o-", color=f"C{k}", label=label)
+    ax.axhline(1.0, color="k", lw=0.6, ls=":")
+    _save(plt, fig, ax, png, "De = lambda gamma", "Omega_y / (gamma/2)",
+          "Benchmark A: sphere rotation in Oldroyd-B shear (cf. the paper's Fig. 2)")
+    return rows
+
+
+def migration_figure(paths, png):
+    """(z - z_c)/a against gamma t for each start, with the walls' contact positions."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    rows = []
+    for k, p in enumerate(sorted(paths)):
+        row, strain, z = migration_curve(p)
+        rows.append(row)
+        ax.plot(strain, z, "-", color=f"C{k}", label=f"start {row['start']:.2g} a ({row['run']})")
+    scene = run_scene(paths[0])
+    contact = 0.5 * scene["domain"]["size"][2] / scene["spheres"][0]["radius"] - 1
+    ax.axhline(contact, color="k", lw=0.8, ls="--", label="contact with the wall")
+    ax.axhline(0, color="k", lw=0.6, ls=":")
+    _save(plt, fig, ax, png, "gamma t", "(z - z_c) / a",
+          "Benchmark B: lateral migration in Oldroyd-B Couette flow (cf. Figs. 3-4)")
+    return rows
+
+
+def pair_figure(paths, png):
+    """Relative trajectories (x1 - x2, z1 - z2)/2a: no repulsion (left), with repulsion (right)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    rows = []
+    for k, p in enumerate(sorted(paths)):
+        row, X, Z = pair_curve(p)
+        rows.append(row)
+        ax = axes[1] if row["F_rep"] > 0 else axes[0]
+        if row["F_rep"] > 0:
+            label = f"F_rep = {row['F_rep']:g}, tau = {row['tau']:g}"
+        else:
+            label = f"z~ = {row['zt_start']:.3g}" + (" Newtonian" if row["De"] == 0 else "")
+        ax.plot(X, Z, "--" if row["De"] == 0 else "-", color=f"C{k % 10}", lw=1.2,
+                label=f"{label}: {row['outcome']}")
+    th = [r for r in literature("pair") if r["quantity"] == "tumbling_threshold_zt"]
+    titles = ("hydrodynamic only (cf. Fig. 5)", "with the repulsion of Eq. 9 (cf. Fig. 8)")
+    for ax, title in zip(axes, titles, strict=True):
+        ax.axvline(0, color="k", lw=0.5, ls=":")
+        ax.axhline(0, color="k", lw=0.5, ls=":")
+        ax.set_xlabel("(x1 - x2) / 2a")
+        ax.set_title(title, fontsize=10)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    for r in th:
+        axes[0].axhspan(r["low"], r["high"], color="0.85", zorder=0)
+    axes[0].set_ylabel("(z1 - z2) / 2a")
+    fig.suptitle("Benchmark C: two spheres in Oldroyd-B shear, sphere 1 relative to sphere 2 "
+                 "(grey: the paper's tumbling threshold)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    return rows
+
+
+def sedimentation_figure(paths, png):
+    """Sphere centres in the x-z plane at the paper's snapshot times (scaled), one row per run."""
+    plt = _pyplot()
+    paths = sorted(paths)
+    fig, axes = plt.subplots(len(paths), 5, figsize=(11, 4.2 * len(paths)), squeeze=False)
+    rows = []
+    for i, p in enumerate(paths):
+        row, t, z, settled = sedimentation_summary(p)
+        rows.append(row)
+        scene, obs = run_bodies(p)
+        L = scene["domain"]["size"]
+        a = scene["spheres"][0]["radius"]
+        pos = obs["spheres/position"]
+        for j, ts in enumerate([0.0] + row["snapshot_times"]):
+            k = int(np.argmin(np.abs(t - ts)))
+            ax = axes[i, j]
+            for c in pos[k]:
+                ax.add_patch(plt.Circle((c[0], c[2]), a, color=f"C{i}", alpha=0.6))
+            ax.set_xlim(0, L[0])
+            ax.set_ylim(0, L[2])
+            ax.set_aspect("equal")
+            ax.set_title(f"{row['run']}: t = {t[k]:.3g}" + ("" if abs(t[k] - ts) < 0.5 else " (last)"),
+                         fontsize=8)
+            ax.tick_params(labelsize=7)
+    fig.suptitle("Benchmark D: sedimentation in a closed Oldroyd-B box, x-z projection "
+                 "(cf. Fig. 9; the paper's t = 31, 52, 73, 94 scaled by the fall height)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return rows
+
+
+FIGURES = {"rotation": rotation_figure, "migration": migration_figure, "pair": pair_figure,
+           "sedimentation": sedimentation_figure}
+
+
+def benchmark_figure(bench, paths, png):
+    """Draw ``bench``'s figure from the runs in ``paths`` (folders or files of runs); returns the rows."""
+    if bench not in FIGURES:
+        raise ValueError(f"--benchmark {bench!r}: expected one of {', '.join(BENCHMARKS)}")
+    if not paths:
+        raise ValueError(f"--benchmark {bench}: no runs given")
+    return FIGURES[bench](list(paths), png)

@@ -1,0 +1,214 @@
+"""The paper's four benchmarks as scenes, case tables and figures (issue 16): every scene's header states the
+dimensionless numbers its parameters give, every case line of jobs/sweeps loads and means what its name
+says, the launchers' shell is sound, and `sphve post --benchmark` measures what the figures show."""
+
+import math
+import re
+import shlex
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sphve.cli import main
+from sphve.paper_figures import classify_pair, literature, window_means
+from sphve.scene import builtin_scenes, load_scene
+from sphve.scene.numbers import dimensionless
+
+ROOT = Path(__file__).resolve().parents[2]
+BENCHMARKS = ("rotation", "migration", "pair", "sedimentation")
+SCENES = [f"{b}-{s}" for b in BENCHMARKS for s in ("small", "paper")]
+# a header number after its key ("De = lambda gamma = 0.5", "blockage 2a/H = 0.2"), the definition optional
+HEADER = {"De": r"\bDe = (?:[A-Za-z][^=,]*= )?([0-9.]+)", "beta": r"\bbeta = (?:[A-Za-z][^=,]*= )?([0-9.]+)",
+          "Re": r"\bRe = (?:[A-Za-z][^=,]*= )?([0-9.]+)", "Ma": r"\bMa = (?:[A-Za-z][^=,]*= )?([0-9.]+)",
+          "blockage": r"blockage 2a/H = ([0-9.]+)", "solid_fraction": r"solid fraction [^=]*= ([0-9.]+)"}
+
+
+def header(name):
+    """The comment lines of a built-in scene file, joined."""
+    text = (ROOT / "sphve" / "scenes" / f"{name}.toml").read_text()
+    return " ".join(line[1:].strip() for line in text.splitlines() if line.startswith("#"))
+
+
+def cases(name):
+    """(NAME, argv) of each line of jobs/sweeps/NAME.txt."""
+    out = []
+    for line in (ROOT / "jobs" / "sweeps" / f"{name}.txt").read_text().splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            words = shlex.split(line)
+            out.append((words[0], words[1:]))
+    return out
+
+
+def overrides(argv):
+    """The scene overrides of a case's `sphve run` arguments (--set and --t-end)."""
+    out, it = [], iter(argv)
+    for word in it:
+        if word == "--set":
+            out.append(next(it))
+        elif word == "--t-end":
+            out.append(f"time.t_end={next(it)}")
+        else:
+            raise AssertionError(f"unexpected argument {word!r} in a case line")
+    return out
+
+
+def test_every_benchmark_has_both_sizes_and_tables():
+    assert set(SCENES) <= set(builtin_scenes())
+    for b in BENCHMARKS:
+        for s in ("small", "paper"):
+            assert cases(f"{b}-{s}"), f"jobs/sweeps/{b}-{s}.txt has no case"
+        assert (ROOT / "jobs" / "local" / f"{b}.sh").exists()
+        assert (ROOT / "jobs" / "slurm" / f"{b}.sbatch").exists()
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_header_states_the_numbers_its_parameters_give(name):
+    """Reference: scene.numbers.dimensionless of the loaded scene; the header rounds to 3 significant digits
+    (<= 0.5%), so 1% is the tolerance."""
+    nums = dimensionless(load_scene(name))
+    text = header(name)
+    want = ["De", "beta", "Re", "Ma", "blockage" if nums["kind"] == "shear" else "solid_fraction"]
+    for key in want:
+        m = re.search(HEADER[key], text)
+        assert m, f"{name}: the header does not state {key}"
+        stated = float(m.group(1).rstrip("."))
+        assert stated == pytest.approx(nums[key], rel=0.01), f"{name}: {key} {stated} vs {nums[key]}"
+
+
+def test_small_scenes_stay_within_re_and_ma_limits():
+    """The issue's bounds for the reduced scenes: Re <= 0.1 where raised (sedimentation keeps the paper's
+    0.119, from the paper's own force and viscosity) and Ma <= 0.1."""
+    for b in BENCHMARKS:
+        nums = dimensionless(load_scene(f"{b}-small"))
+        assert nums["Ma"] <= 0.1 + 1e-12
+        paper = dimensionless(load_scene(f"{b}-paper"))
+        assert nums["Re"] <= max(0.1, paper["Re"]) + 1e-12
+
+
+def test_sedimentation_force_gives_the_stated_stokes_velocity():
+    """F_b = 161 (the paper's) with eta_t = 8.46: V_s = F/(6 pi eta a) = 1.010 as the headers state."""
+    for s in ("small", "paper"):
+        scene = load_scene(f"sedimentation-{s}")
+        assert all(sp.force == (0.0, 0.0, -161.0) for sp in scene.spheres)
+        assert dimensionless(scene)["V_s"] == pytest.approx(161 / (6 * math.pi * 8.46))
+        assert "V_s = F_b/(6 pi eta_t a) = 1.010" in header(f"sedimentation-{s}")
+    assert len(load_scene("sedimentation-paper").spheres) == 125
+    assert len(load_scene("sedimentation-small").spheres) == 27
+
+
+@pytest.mark.parametrize("table", [f"{b}-{s}" for b in BENCHMARKS for s in ("small", "paper")])
+def test_every_case_loads_and_names_are_unique(table):
+    bench = table.rsplit("-", 1)[0]
+    names = [n for n, _ in cases(table)]
+    assert len(names) == len(set(names))
+    for name, argv in cases(table):
+        scene = load_scene(table, overrides(argv))
+        nums = dimensionless(scene)
+        m = re.search(r"De([0-9.]+)", name)
+        if m and bench == "rotation":
+            assert nums["De"] == pytest.approx(float(m.group(1)), rel=1e-4), name
+        m = re.search(r"^b([0-9.]+)-", name)
+        if m:
+            assert scene.fluid.beta == float(m.group(1)), name
+        if "newtonian" in name:
+            assert not scene.fluid.polymer, name
+        m = re.search(r"^zt([0-9.]+)", name)
+        if m:  # z~ = (z1 - z2)/2a of the two spheres' starts
+            z1, z2 = scene.spheres[0].centre[2], scene.spheres[1].centre[2]
+            assert (z1 - z2) / 2 == pytest.approx(float(m.group(1))), name
+            assert (z1 + z2) / 2 == pytest.approx(scene.domain.size[2] / 2), name
+        m = re.search(r"^start([0-9.]+)", name)
+        if m:
+            assert scene.spheres[0].centre[2] - scene.domain.size[2] / 2 == pytest.approx(float(m.group(1)))
+        m = re.search(r"F([0-9.]+)-tau([0-9.]+)|^tau([0-9.]+)", name)
+        if m:
+            F, tau = (m.group(1), m.group(2)) if m.group(1) else (None, m.group(3))
+            assert scene.repulsion.tau == float(tau), name
+            if F:
+                assert scene.repulsion.force == float(F), name
+
+
+def test_launchers_parse_and_restart_args():
+    """bash -n on every launcher; the restart keeps only --t-end/--max-steps (a restart refuses --set)."""
+    for path in sorted((ROOT / "jobs").rglob("*.sh")) + sorted((ROOT / "jobs").rglob("*.sbatch")):
+        subprocess.run(["bash", "-n", str(path)], check=True)
+    out = subprocess.run(["bash", "-c", "source jobs/lib/benchmark.sh; restart_args --set a=1 --t-end 5 "
+                          "--set b=2 --max-steps 9"], cwd=ROOT, check=True, capture_output=True, text=True)
+    assert out.stdout.split() == ["--t-end", "5", "--max-steps", "9"]
+
+
+def test_classify_pair_outcomes():
+    x = np.linspace(-2, 2, 50)
+    assert classify_pair(x, np.full(50, 0.8)) == "passing"
+    assert classify_pair(x, np.linspace(0.8, -0.3, 50)) == "tumbling"
+    back = np.concatenate([np.linspace(-2, -0.5, 25), np.linspace(-0.5, -1.5, 25)])
+    assert classify_pair(back, np.full(50, 0.8)) == "returning"
+    assert classify_pair(np.linspace(-2, -1, 50), np.full(50, 0.8)) == "approaching"
+
+
+def test_window_means():
+    t = np.linspace(0, 10, 1001)
+    m, before = window_means(t, t, 2.0)
+    assert m == pytest.approx(9.0, abs=0.01) and before == pytest.approx(7.0, abs=0.01)
+    assert math.isnan(window_means(t, t, 6.0)[1])
+
+
+def test_literature_files_carry_their_source():
+    for name in ("rotation", "pair", "migration"):
+        rows = literature(name)
+        assert rows and all(r["source"] and r["grade"] for r in rows)
+    rot = literature("rotation")
+    assert rot[0]["Wi"] == 0.0 and rot[0]["low"] == rot[0]["high"] == 1.0  # the exact Newtonian limit
+
+
+def test_post_benchmark_pair_on_a_short_run(tmp_path, capsys):
+    """The figure's measurement on real output: a coarse pair run of 6 steps starts at z~ = 0.8 (the scene's)
+    and the spheres have not met yet."""
+    out = tmp_path / "zt0.8"
+    assert main(["run", "pair-small", "--out", str(out), "--max-steps", "6", "--set", "domain.dx=0.5",
+                 "--set", "output.bodies_every=2", "--set", "output.every=100"]) == 0
+    capsys.readouterr()
+    png = tmp_path / "pair.png"
+    assert main(["post", "--benchmark", "pair", str(out), "--png", str(png), "--json"]) == 0
+    import json
+
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines() if line.startswith("{")]
+    assert len(rows) == 1 and png.stat().st_size > 0
+    assert rows[0]["zt_start"] == pytest.approx(0.8, abs=1e-6) and rows[0]["outcome"] == "approaching"
+    assert rows[0]["De"] == pytest.approx(0.5)
+    with pytest.raises(SystemExit):
+        main(["post", "--benchmark", "rotation", str(tmp_path / "missing"), "--png", str(png)])
+
+
+def _smoke_env(tmp_path):
+    """Environment of a launcher smoke test: a 4-step coarse case, one thread, runs under tmp_path."""
+    import os
+
+    env = dict(os.environ, NUMBA_NUM_THREADS="1", SPHVE_RUNS=str(tmp_path / "runs"),
+               SPHVE_EXTRA="--max-steps 4 --set domain.dx=0.5 --set output.every=100 "
+               "--set output.bodies_every=2")
+    env.pop("OMPI_COMM_WORLD_SIZE", None)
+    return env
+
+
+def test_slurm_body_runs_a_case_and_skips_it_when_done(tmp_path):
+    """jobs/slurm/benchmark.sh with a stand-in `srun` (runs the command itself): array task 2 of
+    pair-small is its z~ = 0.8 line; the case writes .done and a second submission skips it."""
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "srun").write_text('#!/bin/sh\nexec "$@"\n')
+    (fake / "srun").chmod(0o755)
+    env = _smoke_env(tmp_path)
+    env.update(PATH=f"{fake}:{env['PATH']}", SLURM_ARRAY_TASK_ID="2", SLURM_SUBMIT_DIR=str(ROOT),
+               SPHVE_PY=str(ROOT / ".venv/bin/python"), SPHVE_BIN=str(ROOT / ".venv/bin/sphve"))
+    cmd = ["bash", "-c", "source jobs/slurm/benchmark.sh pair small"]
+    first = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert first.returncode == 0, first.stdout + first.stderr
+    case = tmp_path / "runs" / "pair-small" / "zt0.8"
+    assert (case / ".done").exists() and (case / "bodies.h5").exists() and (case / "numba-cache").is_dir()
+    again = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert again.returncode == 0 and "done, skipped" in again.stdout
+    env["SLURM_ARRAY_TASK_ID"] = "99"
+    assert subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True).returncode == 2
