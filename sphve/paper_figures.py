@@ -86,15 +86,16 @@ def window_means(t, y, w):
 
 
 def rotation_point(path):
-    """Omega_y/(gamma/2) of one run: the mean over the last max(lambda, t_end/5), and the mean over the window
-    before it (``earlier``: how steady the value is)."""
+    """Omega_y/(gamma/2) of one run: the mean over the last max(lambda, 2/gamma) (two strain units average
+    out the +-1.5% lattice ripple of the rotating shell at a/dx = 4), and the mean over the window before
+    it (``earlier``: how steady the value is)."""
     scene, obs = run_bodies(path)
     gamma = shear_rate(scene)
     fl = scene["fluid"]
     lam = fl.get("relaxation_time", 0.0) if fl.get("beta", 0.0) > 0 else 0.0
     t = obs["time"]
     ratio = obs["spheres/angular_velocity"][:, 0, 1] / (0.5 * gamma)
-    w = max(lam, 0.2 * t[-1])
+    w = max(lam, 2.0 / abs(gamma))
     value, earlier = window_means(t, ratio, w)
     return {"run": os.path.basename(run_dir(path)), "De": lam * gamma, "beta": fl.get("beta", 0.0),
             "a/dx": 1.0 / scene["domain"]["dx"], "t_end": float(t[-1]), "window": w,
@@ -282,7 +283,8 @@ def pair_figure(paths, png):
 
 
 def sedimentation_figure(paths, png):
-    """Sphere centres in the x-z plane at the paper's snapshot times (scaled), one row per run."""
+    """Sphere centres in the x-z plane at the paper's snapshot times (scaled), one row per run; the colour is
+    the depth y (viridis: dark at y = 0)."""
     plt = _pyplot()
     paths = sorted(paths)
     fig, axes = plt.subplots(len(paths), 5, figsize=(11, 4.2 * len(paths)), squeeze=False)
@@ -297,8 +299,8 @@ def sedimentation_figure(paths, png):
         for j, ts in enumerate([0.0] + row["snapshot_times"]):
             k = int(np.argmin(np.abs(t - ts)))
             ax = axes[i, j]
-            for c in pos[k]:
-                ax.add_patch(plt.Circle((c[0], c[2]), a, color=f"C{i}", alpha=0.6))
+            for c in sorted(pos[k], key=lambda c: -c[1]):  # the nearest (small y) drawn last, on top
+                ax.add_patch(plt.Circle((c[0], c[2]), a, color=plt.cm.viridis(c[1] / L[1]), alpha=0.8))
             ax.set_xlim(0, L[0])
             ax.set_ylim(0, L[2])
             ax.set_aspect("equal")

@@ -212,3 +212,24 @@ def test_slurm_body_runs_a_case_and_skips_it_when_done(tmp_path):
     assert again.returncode == 0 and "done, skipped" in again.stdout
     env["SLURM_ARRAY_TASK_ID"] = "99"
     assert subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True).returncode == 2
+
+
+def test_post_benchmark_migration_and_sedimentation_on_short_runs(tmp_path, capsys):
+    """The start of B is the scene's (z - z_c)/a = 2.3; D has 27 spheres, V_s = 161/(6 pi 8.46) and the
+    paper's snapshot times scaled by the fall height of its top spheres (20 - 10/6 - 1 against 61.4)."""
+    import json
+
+    rows = {}
+    for bench in ("migration", "sedimentation"):
+        out = tmp_path / bench
+        assert main(["run", f"{bench}-small", "--out", str(out), "--max-steps", "4", "--set", "domain.dx=0.5",
+                     "--set", "output.bodies_every=2", "--set", "output.every=100"]) == 0
+        capsys.readouterr()
+        assert main(["post", "--benchmark", bench, str(out), "--png", str(tmp_path / f"{bench}.png"),
+                     "--json"]) == 0
+        rows[bench] = [json.loads(x) for x in capsys.readouterr().out.splitlines() if x.startswith("{")][0]
+    assert rows["migration"]["start"] == pytest.approx(2.3) and abs(rows["migration"]["end"] - 2.3) < 0.05
+    sed = rows["sedimentation"]
+    assert sed["n_spheres"] == 27 and sed["V_s"] == pytest.approx(161 / (6 * math.pi * 8.46))
+    fall = 20 - 10 / 6 - 1  # the scene file gives the centre to 4 decimals: rel 1e-4
+    assert sed["snapshot_times"] == pytest.approx([t * fall / 61.4 for t in (31, 52, 73, 94)], rel=1e-4)
