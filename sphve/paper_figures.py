@@ -118,13 +118,19 @@ def migration_curve(path):
 
 
 def classify_pair(X, Z):
-    """The outcome of a relative trajectory (X, Z) = (x1 - x2, z1 - z2)/2a: ``tumbling`` (Z changes sign),
-    ``passing`` (X changes sign, Z keeps its sign), ``returning`` (|X| grows again, by more than 0.05, without
-    crossing) or ``approaching`` (none of them yet)."""
+    """The outcome of a relative trajectory (X, Z) = (x1 - x2, z1 - z2)/2a: ``passing`` (X changes sign, Z
+    keeps its sign), ``tumbling`` (both change sign: the pair turns as a doublet, the kissing-tumbling of
+    the paper's Fig. 6), ``swapping`` (Z changes sign, X does not: the spheres exchange streamlines and
+    turn back, the reversing trajectories of confined shear), ``returning`` (|X| grows again by more than
+    0.05 with neither sign changed) or ``approaching`` (none of them yet)."""
     X, Z = np.asarray(X), np.asarray(Z)
-    if np.any(np.sign(Z) != np.sign(Z[0])):
+    x_flip = bool(np.any(np.sign(X) != np.sign(X[0])))
+    z_flip = bool(np.any(np.sign(Z) != np.sign(Z[0])))
+    if x_flip and z_flip:
         return "tumbling"
-    if np.any(np.sign(X) != np.sign(X[0])):
+    if z_flip:
+        return "swapping"
+    if x_flip:
         return "passing"
     if np.abs(X).min() < np.abs(X[-1]) - 0.05:
         return "returning"

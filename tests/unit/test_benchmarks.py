@@ -142,8 +142,10 @@ def test_launchers_parse_and_restart_args():
 def test_classify_pair_outcomes():
     x = np.linspace(-2, 2, 50)
     assert classify_pair(x, np.full(50, 0.8)) == "passing"
-    assert classify_pair(x, np.linspace(0.8, -0.3, 50)) == "tumbling"
+    theta = np.linspace(0.6 * np.pi, -0.3 * np.pi, 50)  # a doublet turning clockwise past the vertical
+    assert classify_pair(-np.cos(theta), np.sin(theta)) == "tumbling"
     back = np.concatenate([np.linspace(-2, -0.5, 25), np.linspace(-0.5, -1.5, 25)])
+    assert classify_pair(back, np.concatenate([np.full(25, 0.3), np.full(25, -0.3)])) == "swapping"
     assert classify_pair(back, np.full(50, 0.8)) == "returning"
     assert classify_pair(np.linspace(-2, -1, 50), np.full(50, 0.8)) == "approaching"
 
