@@ -117,12 +117,19 @@ def migration_curve(path):
             "De": scene["fluid"].get("relaxation_time", 0.0) * gamma}, strain, z
 
 
-def classify_pair(X, Z):
-    """The outcome of a relative trajectory (X, Z) = (x1 - x2, z1 - z2)/2a: ``passing`` (X changes sign, Z
-    keeps its sign), ``tumbling`` (both change sign: the pair turns as a doublet, the kissing-tumbling of
-    the paper's Fig. 6), ``swapping`` (Z changes sign, X does not: the spheres exchange streamlines and
-    turn back, the reversing trajectories of confined shear), ``returning`` (|X| grows again by more than
-    0.05 with neither sign changed) or ``approaching`` (none of them yet)."""
+#: a pair closer than this gap (in units of a) at the end of a run is still a touching doublet
+DOUBLET_GAP = 0.05
+
+
+def classify_pair(X, Z, gap_end=np.inf):
+    """The outcome of a relative trajectory (X, Z) = (x1 - x2, z1 - z2)/2a with the final gap ``gap_end``/a:
+    ``tumbling`` (both change sign: the pair has turned as a doublet past the flow direction, the
+    kissing-tumbling of the paper's Fig. 6), ``doublet`` (X has changed sign but the spheres still touch,
+    gap < DOUBLET_GAP: a kissing pair turning towards the flow direction, tumbling or passing not decided
+    yet), ``passing`` (X changes sign, Z keeps its sign, the spheres apart), ``swapping`` (Z changes sign,
+    X does not: the spheres exchange streamlines and turn back, the reversing trajectories of confined
+    shear), ``returning`` (|X| grows again by more than 0.05 with neither sign changed) or ``approaching``
+    (none of them yet)."""
     X, Z = np.asarray(X), np.asarray(Z)
     x_flip = bool(np.any(np.sign(X) != np.sign(X[0])))
     z_flip = bool(np.any(np.sign(Z) != np.sign(Z[0])))
@@ -131,7 +138,7 @@ def classify_pair(X, Z):
     if z_flip:
         return "swapping"
     if x_flip:
-        return "passing"
+        return "doublet" if gap_end < DOUBLET_GAP else "passing"
     if np.abs(X).min() < np.abs(X[-1]) - 0.05:
         return "returning"
     return "approaching"
@@ -151,15 +158,15 @@ def pair_curve(path):
     dxr = np.unwrap(dxr * (2 * np.pi / L)) * (L / (2 * np.pi))  # continuous in time across the x period
     dzr = pos[:, 0, 2] - pos[:, 1, 2]
     X, Z = dxr / (2 * a), dzr / (2 * a)
-    outcome = classify_pair(X, Z)
-    sep = np.hypot(dxr, dzr) - 2 * a
+    sep = np.hypot(dxr - L * np.round(dxr / L), dzr) - 2 * a  # the gap at the minimum image
+    outcome = classify_pair(X, Z, sep[-1] / a)
     fl = scene["fluid"]
     rep = scene.get("repulsion", {})
     crossed = np.nonzero(np.sign(X) != np.sign(X[0]))[0]
     after = np.nonzero((np.sign(X) != np.sign(X[0])) & (np.abs(X) >= abs(X[0])))[0]
     return {"run": os.path.basename(run_dir(path)), "zt_start": float(Z[0]), "zt_end": float(Z[-1]),
             "zt_mirror": float(Z[after[0]]) if len(after) else math.nan,
-            "outcome": outcome, "min_gap_over_a": float(sep.min() / a),
+            "outcome": outcome, "min_gap_over_a": float(sep.min() / a), "gap_end_over_a": float(sep[-1] / a),
             "strain_cross": float(shear_rate(scene) * obs["time"][crossed[0]]) if len(crossed) else math.nan,
             "strain_end": float(shear_rate(scene) * obs["time"][-1]),
             "De": fl.get("relaxation_time", 0.0) * shear_rate(scene) if fl.get("beta", 0.0) > 0 else 0.0,

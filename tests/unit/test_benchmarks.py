@@ -142,6 +142,7 @@ def test_launchers_parse_and_restart_args():
 def test_classify_pair_outcomes():
     x = np.linspace(-2, 2, 50)
     assert classify_pair(x, np.full(50, 0.8)) == "passing"
+    assert classify_pair(x, np.full(50, 0.8), gap_end=0.01) == "doublet"  # crossed, still touching
     theta = np.linspace(0.6 * np.pi, -0.3 * np.pi, 50)  # a doublet turning clockwise past the vertical
     assert classify_pair(-np.cos(theta), np.sin(theta)) == "tumbling"
     back = np.concatenate([np.linspace(-2, -0.5, 25), np.linspace(-0.5, -1.5, 25)])
