@@ -4,6 +4,8 @@ measured quantity of each `small` run, with the figures drawn by `sphve post --b
     .venv/bin/python scripts/benchmarks_page.py [--runs runs] [--out docs/benchmarks] \
         > docs/benchmarks/results.md
 
+A case enters the figures once it is done or a quarter of the way to its end time.
+
 Cost: for each case of jobs/sweeps/BENCH-SIZE.txt, `sphve plan`'s particles, steps (automatic dt) and
 predicted core-hours (paper size on 42 ranks, the paper's count for benchmark D; small on 2). Measured (small
 runs under --runs): the wall time summed over the pieces the launcher logged (pieces.log), the steps and the
@@ -110,11 +112,18 @@ def main(argv=None):
     print("\n## Measured quantities of the small runs\n")
     for bench in BENCHMARKS:
         root = os.path.join(args.runs, f"{bench}-small")
-        names = [n for n, _ in cases(f"{bench}-small")]
-        dirs = [os.path.join(root, n) for n in names
-                if os.path.exists(os.path.join(root, n, "bodies.h5"))
-                and os.path.exists(os.path.join(root, n, "checkpoint.h5"))]
+        dirs, short = [], []
+        for name, ov in cases(f"{bench}-small"):
+            m = measured(os.path.join(root, name))
+            if not m or m["t"] is None or not os.path.exists(os.path.join(root, name, "bodies.h5")):
+                continue
+            t_end = load_scene(f"{bench}-small", ov).time.t_end
+            # a case that has not reached a quarter of its end yet is left out of the figure
+            (dirs if m["done"] or m["t"] >= 0.25 * t_end else short).append(os.path.join(root, name))
         print(f"### {bench}\n")
+        if short:
+            print("Left out (under a quarter of the way, see the cost table): "
+                  + ", ".join(os.path.basename(d) for d in short) + ".\n")
         if not dirs:
             print("(no run yet)\n")
             continue
