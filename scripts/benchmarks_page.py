@@ -14,30 +14,16 @@ time reached (from the case's checkpoint), and core-hours = 2 ranks x wall time.
 
 import argparse
 import os
-import shlex
 import sys
 
 import h5py
 
 from sphve.paper_figures import BENCHMARKS, benchmark_figure
+from sphve.paper_figures import case_table as cases
 from sphve.resources import plan
 from sphve.scene import load_scene
 
 RANKS = {"small": 2, "paper": 42}
-
-
-def cases(table):
-    """(NAME, overrides) of each line of jobs/sweeps/TABLE.txt."""
-    out = []
-    for line in open(os.path.join("jobs", "sweeps", f"{table}.txt")):
-        if not line.strip() or line.lstrip().startswith("#"):
-            continue
-        words = shlex.split(line)
-        ov, it = [], iter(words[1:])
-        for w in it:
-            ov.append(next(it) if w == "--set" else f"time.t_end={next(it)}")
-        out.append((words[0], ov))
-    return out
 
 
 def measured(case_dir):

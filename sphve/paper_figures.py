@@ -13,12 +13,14 @@ import glob
 import json
 import math
 import os
+import shlex
 from importlib import resources
 
 import h5py
 import numpy as np
 
 from .io.h5md import read_observables
+from .post import _pyplot, scene_of
 
 BENCHMARKS = ("rotation", "migration", "pair", "sedimentation")
 #: the paper's Fig. 9 snapshot times and the fall height of its top spheres (64a box, 3.2a grid: 64 - 1.6 - 1)
@@ -31,21 +33,45 @@ def run_dir(path):
     return path if os.path.isdir(path) else os.path.dirname(os.path.abspath(path))
 
 
-def run_scene(path):
-    """The resolved scene (dict) of the run in ``path``: from its particle file, else its checkpoint."""
+def scene_of_run(path):
+    """The resolved scene (dict) of the run in ``path``: from its particle file (post.scene_of), else from
+    its checkpoint."""
     d = run_dir(path)
     for name in sorted(glob.glob(os.path.join(d, "*.h5"))):
         with h5py.File(name, "r") as f:
-            if "parameters" in f and "scene_json" in f["parameters"].attrs:
-                return json.loads(f["parameters"].attrs["scene_json"])
-            if "scene_json" in f.attrs:
+            in_particles = "parameters" in f and "scene_json" in f["parameters"].attrs
+            in_checkpoint = "scene_json" in f.attrs
+        if in_particles:
+            return scene_of(name)
+        if in_checkpoint:
+            with h5py.File(name, "r") as f:
                 return json.loads(f.attrs["scene_json"])
     raise ValueError(f"{path}: no sphve particle file or checkpoint with the scene in {d}")
 
 
+def case_table(table, root="."):
+    """(NAME, scene overrides) of each case line of ROOT/jobs/sweeps/TABLE.txt (ROOT: the checkout):
+    the line's `--set KEY=VALUE` and `--t-end T` arguments as overrides; anything else is refused."""
+    out = []
+    for line in open(os.path.join(root, "jobs", "sweeps", f"{table}.txt")):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        words = shlex.split(line)
+        ov, it = [], iter(words[1:])
+        for w in it:
+            if w == "--set":
+                ov.append(next(it))
+            elif w == "--t-end":
+                ov.append(f"time.t_end={next(it)}")
+            else:
+                raise ValueError(f"jobs/sweeps/{table}.txt, case {words[0]}: unexpected argument {w!r}")
+        out.append((words[0], ov))
+    return out
+
+
 def run_bodies(path):
     """The per-body rows of the run in ``path`` (read_observables of its bodies file)."""
-    scene = run_scene(path)
+    scene = scene_of_run(path)
     name = os.path.join(run_dir(path), scene.get("output", {}).get("bodies_file", "bodies.h5"))
     obs = read_observables(name)
     if "spheres/position" not in obs:
@@ -195,15 +221,6 @@ def sedimentation_summary(path):
             "settled_end": int(settled[-1]), "snapshot_times": times}, t, z, settled
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _save(plt, fig, ax, png, xlabel, ylabel, title):
     """Label a one-panel figure, add its legend, and write it."""
     ax.set_xlabel(xlabel)
@@ -251,7 +268,7 @@ def migration_figure(paths, png):
         row, strain, z = migration_curve(p)
         rows.append(row)
         ax.plot(strain, z, "-", color=f"C{k}", label=f"start {row['start']:.2g} a ({row['run']})")
-    scene = run_scene(paths[0])
+    scene = scene_of_run(paths[0])
     contact = 0.5 * scene["domain"]["size"][2] / scene["spheres"][0]["radius"] - 1
     ax.axhline(contact, color="k", lw=0.8, ls="--", label="contact with the wall")
     ax.axhline(0, color="k", lw=0.6, ls=":")

@@ -4,7 +4,6 @@ says, the launchers' shell is sound, and `sphve post --benchmark` measures what 
 
 import math
 import re
-import shlex
 import subprocess
 from pathlib import Path
 
@@ -12,7 +11,7 @@ import numpy as np
 import pytest
 
 from sphve.cli import main
-from sphve.paper_figures import classify_pair, literature, window_means
+from sphve.paper_figures import case_table, classify_pair, literature, window_means
 from sphve.scene import builtin_scenes, load_scene
 from sphve.scene.numbers import dimensionless
 
@@ -32,26 +31,8 @@ def header(name):
 
 
 def cases(name):
-    """(NAME, argv) of each line of jobs/sweeps/NAME.txt."""
-    out = []
-    for line in (ROOT / "jobs" / "sweeps" / f"{name}.txt").read_text().splitlines():
-        if line.strip() and not line.lstrip().startswith("#"):
-            words = shlex.split(line)
-            out.append((words[0], words[1:]))
-    return out
-
-
-def overrides(argv):
-    """The scene overrides of a case's `sphve run` arguments (--set and --t-end)."""
-    out, it = [], iter(argv)
-    for word in it:
-        if word == "--set":
-            out.append(next(it))
-        elif word == "--t-end":
-            out.append(f"time.t_end={next(it)}")
-        else:
-            raise AssertionError(f"unexpected argument {word!r} in a case line")
-    return out
+    """(NAME, scene overrides) of each case line of jobs/sweeps/NAME.txt in this checkout."""
+    return case_table(name, ROOT)
 
 
 def test_every_benchmark_has_both_sizes_and_tables():
@@ -104,7 +85,7 @@ def test_every_case_loads_and_names_are_unique(table):
     names = [n for n, _ in cases(table)]
     assert len(names) == len(set(names))
     for name, argv in cases(table):
-        scene = load_scene(table, overrides(argv))
+        scene = load_scene(table, argv)
         nums = dimensionless(scene)
         m = re.search(r"De([0-9.]+)", name)
         if m and bench == "rotation":
