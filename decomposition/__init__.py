@@ -5,10 +5,11 @@ nothing about SPH, in the spirit of PPM/OpenFPM: everything works on plain numpy
 communicator, so the physics reads like serial code and never calls MPI itself.
 """
 
+from .balance import imbalance
 from .domain import Decomposition, DecompositionError
 from .halo import Halo
 from .migrate import exchange_rows, migrate
 from .reduce import first_message, ranks_on_node
 
-__all__ = ["Decomposition", "DecompositionError", "Halo", "exchange_rows", "first_message", "migrate",
-           "ranks_on_node"]
+__all__ = ["Decomposition", "DecompositionError", "Halo", "exchange_rows", "first_message", "imbalance",
+           "migrate", "ranks_on_node"]

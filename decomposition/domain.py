@@ -4,6 +4,7 @@ import numpy as np
 from mpi4py import MPI
 
 from . import reduce
+from .balance import balanced_edges, rank_loads
 from .layout import AXES, DecompositionError, check_dims, choose_dims
 
 __all__ = ["Decomposition", "DecompositionError"]
@@ -43,16 +44,46 @@ class Decomposition:
         self.size = self.comm.Get_size()
         self.coords = tuple(int(c) for c in self.comm.Get_coords(self.rank))
         # Subdomain edges per direction; the outer edges are lo and hi exactly so ownership never leaks.
-        self.edges = []
-        for i in range(3):
-            e = self.lo[i] + self.length[i] * (np.arange(self.dims[i] + 1) / self.dims[i])
-            e[0], e[-1] = self.lo[i], self.hi[i]
-            self.edges.append(e)
-        self.sub_lo = np.array([self.edges[i][self.coords[i]] for i in range(3)])
-        self.sub_hi = np.array([self.edges[i][self.coords[i] + 1] for i in range(3)])
+        self.set_edges([self.lo[i] + self.length[i] * (np.arange(self.dims[i] + 1) / self.dims[i])
+                        for i in range(3)])
         self._rank_of = np.empty(self.dims, dtype=np.int64)
         for c in np.ndindex(*self.dims):
             self._rank_of[c] = self.comm.Get_cart_rank(list(c))
+
+    def set_edges(self, edges):
+        """Use these subdomain edges (one increasing array of dims[i] + 1 entries per direction; the outer
+        ones are set to lo and hi exactly so ownership never leaks). Every rank must pass the same edges;
+        rows then belong to new owners: migrate them. Raises DecompositionError for edges closer than
+        ghost_width (a halo reaches only the neighbouring subdomain)."""
+        new = []
+        for i in range(3):
+            e = np.array(edges[i], dtype=np.float64).reshape(-1)
+            if e.shape[0] != self.dims[i] + 1:
+                raise DecompositionError(f"direction {AXES[i]}: {e.shape[0]} edges for {self.dims[i]} ranks "
+                                         f"(need {self.dims[i] + 1})")
+            e[0], e[-1] = self.lo[i], self.hi[i]
+            width = np.diff(e)
+            if self.dims[i] > 1 and not np.all(width >= self.ghost_width * (1.0 - 1e-12)):
+                raise DecompositionError(
+                    f"direction {AXES[i]}: edges {e.tolist()} give a subdomain {width.min():g} wide, "
+                    f"thinner than ghost_width {self.ghost_width:g}")
+            new.append(e)
+        self.edges = new
+        self.sub_lo = np.array([self.edges[i][self.coords[i]] for i in range(3)])
+        self.sub_hi = np.array([self.edges[i][self.coords[i] + 1] for i in range(3)])
+
+    def loads(self, weight):
+        """Every rank's summed per-row ``weight``, in rank order on every rank (one Allgather)."""
+        return rank_loads(self, weight)
+
+    def balance(self, x, weight=None, relax=1.0):
+        """Move the edges towards equal load of the rows at ``x`` with per-row ``weight`` (default 1 per
+        row; `balance.balanced_edges`); returns the rank loads (rank order) before the move. Collective;
+        migrate the rows afterwards."""
+        w = np.ones(len(x)) if weight is None else weight
+        loads = self.loads(w)
+        self.set_edges(balanced_edges(self, x, w, relax))
+        return loads
 
     def __repr__(self):
         return (f"Decomposition(dims={self.dims}, coords={self.coords}, sub_lo={self.sub_lo.tolist()}, "

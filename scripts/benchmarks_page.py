@@ -123,6 +123,15 @@ def main(argv=None):
             cells = (f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k]) for k in keys)
             print("| " + " | ".join(cells) + " |")
         print()
+        snaps = [(r["run"], x) for r in rows for x in r.get("snapshots", [])]
+        if snaps:  # benchmark D at the paper's (scaled) snapshot times
+            print("| run | t | mean height | height spread (std/a) | highway index (inner fall / mean fall) "
+                  "| settled |")
+            print("|---|---|---|---|---|---|")
+            for run, x in snaps:
+                print(f"| {run} | {x['t']:.3g} | {x['mean_height']:.3g} | {x['height_std']:.3g} | "
+                      f"{x['highway']:.3g} | {x['settled']} |")
+            print()
     return 0
 
 

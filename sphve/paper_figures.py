@@ -215,10 +215,35 @@ def sedimentation_summary(path):
     fall = max(s["centre"][2] for s in sph) - a
     times = [tp * fall / PAPER_FALL for tp in PAPER_SEDIMENTATION_TIMES]
     rep = scene.get("repulsion", {})
+    centre = np.asarray(scene["domain"]["size"][:2], dtype=float) / 2
+    inner = inner_column(obs["spheres/position"][0, :, :2], centre, a)
+    snaps = []
+    for ts in times:
+        if ts > t[-1] + 0.5:
+            break
+        k = int(np.argmin(np.abs(t - ts)))
+        snaps.append({"t": float(t[k]), "mean_height": float(z[k].mean()),
+                      "height_std": float(z[k].std() / a),
+                      "highway": highway_index(z[0] - z[k], inner), "settled": int(settled[k])})
     return {"run": os.path.basename(run_dir(path)), "n_spheres": len(sph), "V_s": vs,
             "F_rep": rep.get("force", 0.0), "tau": rep.get("tau", 0.0), "t_end": float(t[-1]),
             "mean_height_start": float(z[0].mean()), "mean_height_end": float(z[-1].mean()),
-            "settled_end": int(settled[-1]), "snapshot_times": times}, t, z, settled
+            "settled_end": int(settled[-1]), "snapshot_times": times, "snapshots": snaps}, t, z, settled
+
+
+def inner_column(xy, centre, a):
+    """Mask of the spheres that start nearest the box's vertical axis (within a/4 of the nearest one): the
+    central column of an odd grid, the inner ring of an even one; where the paper sees its 'highway'."""
+    r = np.linalg.norm(np.asarray(xy) - centre, axis=1)
+    return r <= r.min() + 0.25 * a
+
+
+def highway_index(drop, inner):
+    """Mean fall of the inner column over the mean fall of all spheres: 1 for uniform settling, above 1
+    where the middle of the channel falls faster (the paper's tau = 20 'highway'); nan before any fall."""
+    drop = np.asarray(drop, dtype=float)
+    total = drop.mean()
+    return float(drop[inner].mean() / total) if total > 1e-12 else float("nan")
 
 
 def _save(plt, fig, ax, png, xlabel, ylabel, title):

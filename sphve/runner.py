@@ -200,6 +200,44 @@ class BodyRows:
         pass
 
 
+class LoadBalance:
+    """Every ``balance.every`` steps, `Simulation.rebalance` by the scene's rule; the log says when the edges
+    move. Runs before the checkpoint of the same step, so a checkpoint holds the edges its rows were
+    written with (a restart does not balance that step again)."""
+
+    #: Phases that are mostly waiting on other ranks: left out of a rank's busy time (``by = "time"``).
+    WAITING = ("migration", "ghost exchange", "reductions", "load balance")
+
+    def __init__(self, sim, balance, log=True):
+        self.balance, self.log = balance, log
+        self.trigger = Every(steps=balance.every, at_start=False)
+        self.busy0 = self.busy(sim)
+        self.moves = 0
+
+    def busy(self, sim):
+        return sum(v for k, v in sim.timers.total.items() if k not in self.WAITING)
+
+    def __call__(self, sim):
+        b = self.balance
+        busy = self.busy(sim)
+        before, moved = sim.rebalance(b.by, b.relax, b.threshold, busy - self.busy0)
+        self.busy0 = self.busy(sim)
+        if moved:
+            self.moves += 1
+            if self.log:
+                d = sim.decomp
+                edges = "; ".join(f"{'xyz'[i]} " + ", ".join(f"{e:.4g}" for e in d.edges[i][1:-1])
+                                  for i in range(3) if d.dims[i] > 1)
+                logs.configure(d.comm).info(f"load balance at step {sim.step_count}: max/mean {b.by} "
+                                            f"{before:.3f} > {b.threshold:g}; inner edges {edges}")
+
+    def finish(self, sim):
+        pass
+
+    def close(self):
+        pass
+
+
 class Checkpoints:
     """``checkpoint.h5``: every ``every`` of simulated time, every ``wall`` seconds, on SIGTERM or SIGUSR1
     (then the run stops), and at the end. Decided on every rank alike: the signal flags and rank 0's wall
@@ -307,6 +345,8 @@ def default_actions(sim, out_dir, nsteps, signals, log=True, resume_step=None, c
                                 resume_step))
     if log:
         actions.append(Progress(nsteps, Every(steps=out.log_every, at_start=False), sim.step_count))
+    if scene.balance.every and sim.decomp.size > 1:
+        actions.append(LoadBalance(sim, scene.balance, log))
     wall = out.checkpoint_wall if checkpoint_wall is None else checkpoint_wall
     actions.append(Checkpoints(os.path.join(out_dir, CHECKPOINT_FILE), sim, out.checkpoint_every, wall,
                                signals, [a.file for a in actions if hasattr(a, "file")],

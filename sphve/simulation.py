@@ -10,7 +10,7 @@ migrate, ghost halo and reductions.
 import numba
 import numpy as np
 
-from decomposition import Decomposition, Halo, migrate
+from decomposition import Decomposition, Halo, imbalance, migrate
 
 from . import lattice, state
 from .bodies.spheres import SphereGroup, SphereSet
@@ -112,7 +112,8 @@ class Simulation:
 
         head = read_header(path)
         sim = cls(scene, comm, particles={"x": np.zeros((0, 3))})  # no lattice: the rows come from the file
-        rows, spheres, same = read_state(path, sim.decomp)
+        rows, spheres, same = read_state(path, sim.decomp)  # same layout: the edges it was written with
+        sim.grid = CellGrid.around(sim.decomp.sub_lo, sim.decomp.sub_hi, sim.coef.r_cut)
         sim.p = rows
         sim.t, sim.step_count, sim.dt = float(head["time"]), int(head["step"]), float(head["dt"])
         sim.max_accel = float(head["max_accel"])
@@ -127,6 +128,37 @@ class Simulation:
         # rows: recomputing them at the saved, fully kicked state would give different ones
         sim._have_rates = bool(head.get("have_rates", True))
         return sim
+
+    # --- the layout ------------------------------------------------------------------------------------
+    def set_edges(self, edges):
+        """Move the subdomain edges (`Decomposition.set_edges`) and every row, with its rates, to its new
+        owner; the cell grid follows the new subdomain. Collective."""
+        self.decomp.set_edges(edges)
+        self._relayout()
+
+    def rebalance(self, by="count", relax=1.0, threshold=1.0, busy_seconds=None):
+        """Even out the rank loads (`Decomposition.balance`) if their max/mean exceeds ``threshold``:
+        ``by = "count"`` weighs every row 1, ``"time"`` shares ``busy_seconds`` (this rank's compute time
+        since the last balance) over its rows. Returns (max/mean load before, moved). Collective."""
+        n = self.n_owned
+        if by == "time":
+            weight = np.full(n, (busy_seconds or 0.0) / max(n, 1))
+        else:
+            weight = np.ones(n)
+        before = imbalance(self.decomp.loads(weight))
+        if before <= threshold:
+            return before, False
+        with self.timers("load balance"):
+            self.decomp.balance(self.p["x"], weight, relax)
+            self._relayout()
+        return before, True
+
+    def _relayout(self):
+        """After the edges moved: the rows (rates included) to their owners, the cell grid, the groups."""
+        self.p = migrate(self.decomp, self.p)
+        self.grid = CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, self.coef.r_cut)
+        for g in self.integrator.groups:
+            g.refresh(self)
 
     # --- the step -------------------------------------------------------------------------------------
     def initialise(self):

@@ -37,7 +37,8 @@ def write_checkpoint(sim, path, reason, scene_dict, extra=None):
     tmp = path + ".tmp"
     attrs = {"format": FORMAT, "sphve_version": __version__, "time": sim.t, "step": sim.step_count,
              "dt": sim.dt, "max_accel": sim.max_accel, "ranks": decomp.size, "threads": sim.threads,
-             "dims": np.asarray(decomp.dims, dtype=np.int64), "reason": reason,
+             "dims": np.asarray(decomp.dims, dtype=np.int64), "edges": np.concatenate(decomp.edges),
+             "reason": reason,
              "scene_json": json.dumps(json_safe(scene_dict), allow_nan=False),
              "have_rates": bool(sim._have_rates)}
     attrs.update(extra or {})
@@ -96,12 +97,16 @@ def read_state(path, decomp):
     """This rank's particle rows and the sphere state: (rows dict, spheres dict, same_layout).
 
     ``same_layout``: the checkpoint was written by as many ranks with the same process grid, so each rank
-    got back exactly its own rows in their order; otherwise the rows are an even share to be migrated.
+    got back exactly its own rows in their order, and ``decomp`` takes the subdomain edges they were
+    written with (a load balance may have moved them); otherwise the rows are an even share to be migrated.
     """
     with h5py.File(path, "r") as f:
         counts = f["rank_counts"][()]
         same = len(counts) == decomp.size and np.array_equal(f.attrs["dims"], np.asarray(decomp.dims))
         if same:
+            if "edges" in f.attrs:
+                flat = np.asarray(f.attrs["edges"], dtype=np.float64)
+                decomp.set_edges(np.split(flat, np.cumsum([d + 1 for d in decomp.dims])[:-1]))
             lo = int(counts[:decomp.rank].sum())
             hi = lo + int(counts[decomp.rank])
         else:

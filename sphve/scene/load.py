@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from .schema import (
     DEFAULT_MODEL,
     MODELS,
+    Balance,
     Domain,
     Fluid,
     Guards,
@@ -53,6 +54,7 @@ _TABLES: dict[str, tuple[type, bool]] = {
     "time": (Time, True),
     "output": (Output, False),
     "guards": (Guards, False),
+    "balance": (Balance, False),
 }
 _TOP_SCALARS = ("name", "description", "model")
 # The array of tables [[spheres]]: one Sphere per entry, read as tables spheres[0], spheres[1], ...
@@ -262,6 +264,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         time=time,
         output=output,
         guards=Guards(**tables.get("guards", {})),
+        balance=Balance(**tables.get("balance", {})),
         writers=tuple(writers),
     )
 

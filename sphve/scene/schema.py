@@ -13,6 +13,7 @@ from typing import Any
 
 AXES = ("x", "y", "z")
 LAYOUTS = ("auto", "slab", "box")
+BALANCE_BY = ("count", "time")
 MOTIONS = ("free", "fixed", "prescribed")
 NOSLIP_FORMS = ("rigid-frame", "surface-point")
 #: Viscous term of Eq. 1: the paper's Hu-Adams central form (default) or Morris et al. (1997)'s full-vector
@@ -378,6 +379,29 @@ class Repulsion:
 
 
 @dataclass(frozen=True, kw_only=True)
+class Balance:
+    """Dynamic load balance: every ``every`` steps (0 = off, the default), if the busiest rank carries more
+    than ``threshold`` times the mean load, move the subdomain edges ``relax`` of the way to equal loads
+    (`decomposition.balance`). ``by = "count"`` weighs every particle alike; ``"time"`` shares each rank's
+    measured step time since the last balance over its particles (sphere and wall particles cost more)."""
+
+    every: int = 0
+    by: str = "count"
+    relax: float = 0.5
+    threshold: float = 1.05
+
+    def __post_init__(self) -> None:
+        if not self.every >= 0:
+            raise out_of_range("balance.every", self.every, ">= 0 steps (0 = off)")
+        if self.by not in BALANCE_BY:
+            raise out_of_range("balance.by", self.by, " or ".join(map(repr, BALANCE_BY)))
+        if not 0 < self.relax <= 1:
+            raise out_of_range("balance.relax", self.relax, "in (0, 1] (1 = straight to equal loads)")
+        if not self.threshold >= 1:
+            raise out_of_range("balance.threshold", self.threshold, ">= 1 (max/mean rank load)")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Time:
     """Run length and step control; ``dt = 0`` means choose it from the stability limits."""
 
@@ -529,6 +553,7 @@ class Scene:
     time: Time
     output: Output
     guards: Guards = field(default_factory=Guards)
+    balance: Balance = field(default_factory=Balance)
     writers: tuple[Writer, ...] = ()
 
     def __post_init__(self) -> None:

@@ -217,3 +217,21 @@ def test_post_benchmark_migration_and_sedimentation_on_short_runs(tmp_path, caps
     assert sed["n_spheres"] == 27 and sed["V_s"] == pytest.approx(161 / (6 * math.pi * 8.46))
     fall = 20 - 10 / 6 - 1  # the scene file gives the centre to 4 decimals: rel 1e-4
     assert sed["snapshot_times"] == pytest.approx([t * fall / 61.4 for t in (31, 52, 73, 94)], rel=1e-4)
+
+
+def test_highway_index_marks_the_central_column_and_its_faster_fall():
+    """A 3 x 3 layer in a 10 x 10 box: only the sphere on the axis is 'inner'; if it falls 3 and the other
+    eight fall 1, the index is 3/(11/9); uniform falls give exactly 1; no fall gives nan."""
+    from sphve.paper_figures import highway_index, inner_column
+
+    g = np.array([10 / 6, 5.0, 50 / 6])
+    xy = np.array([(x, y) for x in g for y in g])
+    inner = inner_column(xy, np.array([5.0, 5.0]), 1.0)
+    assert inner.sum() == 1 and inner[4]
+    drop = np.ones(9)
+    assert highway_index(drop, inner) == pytest.approx(1.0)
+    drop[4] = 3.0
+    assert highway_index(drop, inner) == pytest.approx(3 / (11 / 9))
+    assert math.isnan(highway_index(np.zeros(9), inner))
+    ring = inner_column(np.array([(4, 4), (6, 6), (4, 6), (6, 4), (1, 1)]), np.array([5.0, 5.0]), 1.0)
+    assert ring.tolist() == [True, True, True, True, False]
