@@ -22,6 +22,7 @@ def rank_loads(decomp, weight):
     """The total load of every rank (rank order), from this rank's per-row weights (one Allgather)."""
     total = np.array([float(np.sum(weight))])
     out = np.empty(decomp.size)
+    decomp.stats.collective(8)
     decomp.comm.Allgather(total, out)
     return out
 
@@ -77,6 +78,7 @@ def balanced_edges(decomp, x, weight=None, relax=1.0):
         hists.append(np.bincount((col * nb).astype(np.int64), weights=w, minlength=nb))
     local = np.concatenate(hists) if hists else np.zeros(0)
     total = np.empty_like(local)
+    decomp.stats.collective(local.nbytes)
     decomp.comm.Reduce(local, total, op=MPI.SUM, root=0)
     edges = [e.copy() for e in decomp.edges]
     if decomp.rank == 0:
@@ -88,6 +90,7 @@ def balanced_edges(decomp, x, weight=None, relax=1.0):
             moved = decomp.edges[d] + relax * (target - decomp.edges[d])
             edges[d] = _spaced(moved, lo, hi, decomp.ghost_width)
     flat = np.concatenate(edges)
+    decomp.stats.collective(flat.nbytes)
     decomp.comm.Bcast(flat, root=0)
     out, start = [], 0
     for d in range(3):

@@ -6,6 +6,7 @@ from mpi4py import MPI
 from . import reduce
 from .balance import balanced_edges, rank_loads
 from .layout import AXES, DecompositionError, check_dims, choose_dims
+from .stats import CommStats
 
 __all__ = ["Decomposition", "DecompositionError"]
 
@@ -39,6 +40,7 @@ class Decomposition:
         check_dims(grid, self.length, self.periodic, self.ghost_width)
 
         self.comm = comm.Create_cart(grid, periods=list(self.periodic), reorder=False)
+        self.stats = CommStats()  # what this rank sends, for the communication model
         self.dims = tuple(int(d) for d in grid)
         self.rank = self.comm.Get_rank()
         self.size = self.comm.Get_size()
@@ -139,26 +141,32 @@ class Decomposition:
 
     def sum(self, buf):
         """Element-wise Allreduce SUM of a numpy array of any shape; returns a new array."""
+        self.stats.collective(np.asarray(buf).nbytes)
         return reduce.allreduce_sum(self.comm, buf)
 
     def min(self, value):
         """Global minimum of a float."""
+        self.stats.collective(8)
         return float(reduce.allreduce_scalar(self.comm, value, MPI.MIN))
 
     def max(self, value):
         """Global maximum of a float."""
+        self.stats.collective(8)
         return float(reduce.allreduce_scalar(self.comm, value, MPI.MAX))
 
     def max_int(self, value):
         """Global maximum of an integer, in int64."""
+        self.stats.collective(8)
         return int(reduce.allreduce_scalar(self.comm, value, MPI.MAX, dtype=np.int64))
 
     def max_each(self, buf):
         """Element-wise global maximum of a float array (several maxima in one Allreduce)."""
+        self.stats.collective(np.asarray(buf).nbytes)
         return reduce.allreduce_max(self.comm, buf)
 
     def allgather_rows(self, row):
         """Every rank's float row stacked in rank order (size, len) on every rank (one Allgather)."""
+        self.stats.collective(np.asarray(row).nbytes)
         return reduce.allgather_rows(self.comm, row)
 
     def first_message(self, message):
@@ -171,12 +179,15 @@ class Decomposition:
 
     def sum_int(self, value):
         """Global sum of an integer, in int64."""
+        self.stats.collective(8)
         return int(reduce.allreduce_scalar(self.comm, value, MPI.SUM, dtype=np.int64))
 
     def offsets(self, n_local):
         """(offset of this rank's first row, global row count) for rank-ordered output."""
+        self.stats.collective(16)
         return reduce.offsets(self.comm, n_local)
 
     def gather_rows(self, arr, root=0):
         """Every rank's (n_local, ...) rows concatenated in rank order on ``root``; None elsewhere."""
+        self.stats.collective(np.asarray(arr).nbytes)
         return reduce.gather_rows(self.comm, arr, root)

@@ -84,6 +84,8 @@ class Halo:
         if stage.local:
             return rows
         count = np.zeros(1, dtype=np.int64)
+        self.decomp.stats.halo(8)
+        self.decomp.stats.halo(rows.nbytes)
         self.comm.Sendrecv(np.array([rows.shape[0]], dtype=np.int64), stage.dest, stage.tag,
                            count, stage.source, stage.tag)
         recv = np.empty((int(count[0]), 3), dtype=np.float64)
@@ -121,9 +123,8 @@ class Halo:
             else:
                 shifted = [self._shifted(o[st.send], k, st) for o, k in zip(outs, kinds, strict=True)]
                 packed = pack_rows(shifted, None, rb)
-            if st.local:
-                unpack_rows(packed, outs, st.start)
-            elif len(outs) == 1:
+            self.decomp.stats.halo(packed.nbytes)
+            if len(outs) == 1:
                 self.comm.Sendrecv([packed, MPI.BYTE], st.dest, st.tag + 1,
                                    [byte_rows(outs[0])[st.start:stop], MPI.BYTE], st.source, st.tag + 1)
             else:
@@ -168,6 +169,7 @@ class Halo:
                 back = ghosts
             else:
                 back = np.empty((st.send.shape[0],) + acc.shape[1:], dtype=acc.dtype)
+                self.decomp.stats.halo(ghosts.nbytes)
                 self.comm.Sendrecv([byte_rows(ghosts), MPI.BYTE], st.source, st.tag + 1,
                                    [byte_rows(back), MPI.BYTE], st.dest, st.tag + 1)
             acc[st.send] += back  # send lists of one stage hold distinct rows, so += equals np.add.at

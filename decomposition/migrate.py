@@ -40,7 +40,7 @@ def migrate(decomp, fields, position_key="x"):
     if decomp.size == 1:
         moved = [a.copy() if a is not x else x for a in values]
     else:
-        moved = _exchange(decomp.comm, decomp.rank, decomp.size, decomp.owner(x), values)
+        moved = _exchange(decomp, decomp.owner(x), values)
 
     out = dict(zip(keys, moved, strict=True))
     return {k: (None if v is None else out[k]) for k, v in fields.items()}
@@ -64,12 +64,13 @@ def exchange_rows(decomp, fields, dest):
     if decomp.size == 1:
         moved = [a.copy() for a in values]
     else:
-        moved = _exchange(decomp.comm, decomp.rank, decomp.size, dest, values)
+        moved = _exchange(decomp, dest, values)
     return dict(zip(keys, moved, strict=True))
 
 
-def _exchange(comm, rank, size, dest, values):
+def _exchange(decomp, dest, values):
     """Alltoall the per-destination row counts, then Alltoallv all leaving rows packed in one byte matrix."""
+    comm, rank, size = decomp.comm, decomp.rank, decomp.size
     keep = np.flatnonzero(dest == rank)
     leave = np.flatnonzero(dest != rank)
     leave = leave[np.argsort(dest[leave], kind="stable")]
@@ -85,6 +86,13 @@ def _exchange(comm, rank, size, dest, values):
     s_displ = np.concatenate(([0], np.cumsum(s_bytes)[:-1]))
     r_displ = np.concatenate(([0], np.cumsum(r_bytes)[:-1]))
     comm.Alltoallv([send, s_bytes, s_displ, MPI.BYTE], [recv, r_bytes, r_displ, MPI.BYTE])
+    st = decomp.stats
+    st.collective(send_counts.nbytes)
+    st.collective(send.nbytes)
+    st.migrations += 1
+    st.migration_rows += int(leave.shape[0])
+    st.migration_bytes += int(send.nbytes)
+    st.migration_peers += int(np.count_nonzero(send_counts))
 
     n_keep = keep.shape[0]
     moved = []

@@ -67,3 +67,26 @@ def test_balance_evens_out_a_skewed_slab():
     assert all(e == every[0] for e in every)
     half.balance(x, relax=0.5)  # from the even split, half way to the same target
     np.testing.assert_allclose(half.edges[0], old + 0.5 * (dec.edges[0] - old), atol=1e-12)
+
+
+@pytest.mark.mpi(min_size=2)
+def test_comm_stats_count_what_was_sent():
+    """A refresh of one float64 column sends 8 bytes per row of every non-local stage, one message each;
+    a migration counts the rows that left (those outside this rank's subdomain) and their bytes."""
+    from decomposition import Halo
+
+    comm = MPI.COMM_WORLD
+    dec = Decomposition(comm, [0, 0, 0], [8, 1, 1], [True] * 3, ghost_width=0.5, dims=[comm.Get_size(), 1, 1])
+    rng = np.random.default_rng(11 + comm.Get_rank())
+    x = rng.random((500, 3)) * [8, 1, 1]
+    leaving = int(np.count_nonzero(dec.owner(x) != dec.rank))
+    dec.stats.reset()
+    x = migrate(dec, {"x": x})["x"]
+    assert dec.stats.migrations == 1 and dec.stats.migration_rows == leaving
+    assert dec.stats.migration_bytes == 24 * leaving
+    halo = Halo(dec, x)
+    dec.stats.reset()
+    halo.get(np.ones(len(x)))
+    remote = [st for st in halo.stages if not st.local]
+    assert dec.stats.halo_messages == len(remote)
+    assert dec.stats.halo_bytes == 8 * sum(len(st.send) for st in remote)

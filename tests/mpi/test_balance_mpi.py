@@ -41,10 +41,10 @@ def _counts(sim):
 
 @pytest.mark.mpi(min_size=2)
 def test_balance_evens_out_twice_the_particles_and_matches_one_rank(gather):
-    """Reference: the same 60 steps on one rank (no edges to move). Started with rank 0 holding ~2x the others,
-    count balancing every 10 steps (relax 0.5: half way each time) brings max/mean below 1.05, and positions,
-    velocities and conformations agree with the 1-rank run to 1e-10 relative (the 1-vs-N-ranks bound of
-    test_equivalence: only the order of floating-point sums differs)."""
+    """Reference: the same 60 steps on one rank (no edges to move). Started with rank 0 holding ~2x the
+    others, count balancing every 10 steps (relax 0.5: half way each time) brings max/mean below 1.05,
+    and positions, velocities and conformations agree with the 1-rank run to 1e-10 relative (the
+    1-vs-N-ranks bound of test_equivalence: only the order of floating-point sums differs)."""
     world = MPI.COMM_WORLD
     sc = load_scene(SCENE)
     par = Simulation(sc, world)
