@@ -8,6 +8,7 @@ from cache) every kernel. Compare figures only within one run: the machines are 
 import json
 import os
 import resource
+import shlex
 import shutil
 import statistics
 import subprocess
@@ -153,13 +154,17 @@ def worker(workload, n, steps):
 DEFAULT_LAYOUTS = {"oldroyd-b-box": [(1, 1), (2, 1), (1, 2)]}
 
 
-def _run_worker(workload, ranks, threads, n, steps):
-    """One measurement in its own `mpiexec -n ranks` with ``threads`` numba threads per rank."""
-    mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
+def _run_worker(workload, ranks, threads, n, steps, launcher=None):
+    """One measurement in its own `mpiexec -n ranks` (or ``launcher``, a command template with {ranks}
+    and {threads}, e.g. srun on a cluster) with ``threads`` numba threads per rank."""
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), OMPI_ALLOW_RUN_AS_ROOT="1",
                OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
-    cmd = [mpiexec, "-n", str(ranks)] + (["--bind-to", "none"] if threads > 1 else []) + [
-        sys.executable, "-m", "sphve.bench", workload, str(n), str(steps)]
+    if launcher:
+        start = shlex.split(launcher.format(ranks=ranks, threads=threads))
+    else:
+        mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
+        start = [mpiexec, "-n", str(ranks)] + (["--bind-to", "none"] if threads > 1 else [])
+    cmd = start + [sys.executable, "-m", "sphve.bench", workload, str(n), str(steps)]
     out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
     if out.returncode != 0 or not lines:
@@ -167,7 +172,7 @@ def _run_worker(workload, ranks, threads, n, steps):
     return json.loads(lines[-1])
 
 
-def launch(layouts, workloads, n, steps, as_json, repeat=1):
+def launch(layouts, workloads, n, steps, as_json, repeat=1, launcher=None):
     """Run each (workload, ranks, threads) in its own mpiexec and print the results.
 
     ``layouts`` None means each workload's default (DEFAULT_LAYOUTS, else 1 rank x 1 thread). With
@@ -181,7 +186,7 @@ def launch(layouts, workloads, n, steps, as_json, repeat=1):
         runs = {lay: [] for lay in lays}
         for _ in range(repeat):
             for ranks, threads in lays:
-                runs[(ranks, threads)].append(_run_worker(workload, ranks, threads, n, steps))
+                runs[(ranks, threads)].append(_run_worker(workload, ranks, threads, n, steps, launcher))
         for lay in lays:
             rs = sorted(runs[lay], key=lambda r: r["s_per_step"])
             res = dict(rs[(len(rs) - 1) // 2])  # the median run (lower median for an even count)

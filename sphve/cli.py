@@ -335,7 +335,13 @@ def cmd_bench(args, comm):
             _fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... e.g. 1x1,2x1")
         if any(len(lay) != 2 or min(lay) < 1 for lay in layouts):
             _fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... with both >= 1")
-    launch(layouts, workloads, args.n, args.steps, args.json, args.repeat)
+    if args.launcher is not None:
+        try:
+            args.launcher.format(ranks=1, threads=1)
+        except (KeyError, IndexError, ValueError) as exc:
+            _fail(comm, f"--launcher {args.launcher!r}: only {{ranks}} and {{threads}} may be filled in "
+                  f"({exc!r})")
+    launch(layouts, workloads, args.n, args.steps, args.json, args.repeat, args.launcher)
     if not args.no_start_up:
         from .bench import start_up
 
@@ -389,6 +395,9 @@ def build_parser():
     b.add_argument("--json", action="store_true", help="one JSON object per workload and layout")
     b.add_argument("--no-start-up", action="store_true",
                    help="skip the cold/warm start-up measurement of a 1,000-particle run")
+    b.add_argument("--launcher", default=None,
+                   help="how to start a worker of R ranks and T threads, {ranks} and {threads} filled in "
+                   "(default: mpiexec -n {ranks}; on a cluster e.g. 'srun -n {ranks} -c {threads}')")
     b.set_defaults(func=cmd_bench)
     sy = sub.add_parser("study", help="a validation case at a ladder of resolutions: error against run time")
     sy.add_argument("case", help="couette-startup, poiseuille-startup, sphere-rotation-newtonian, "
