@@ -56,8 +56,13 @@ else
   "$PY" -m pip install -q "h5py==$H5PY_VERSION"
 fi
 
-# 4. sphve itself.
+# 4. sphve itself, and its kernel cache warmed for every built-in scene (`sphve warm`: ~90 s on a cold
+#    cache, a few seconds when it is already warm), so a first run starts stepping in seconds.
 "$PY" -m pip install -q --no-deps --no-build-isolation -e ".[test,plot]"
+if [ "${SPHVE_NO_WARM:-0}" != 1 ]; then
+  NUMBA_NUM_THREADS=1 "$VENV/bin/sphve" warm | tail -1
+  echo "[setup] kernel cache warm (${SECONDS}s)"
+fi
 "$PY" - <<'PY'
 import h5py, mpi4py, numba, numpy
 from mpi4py import MPI

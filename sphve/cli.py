@@ -5,6 +5,7 @@ import argparse
 import json
 import os
 import sys
+import time
 
 from . import logs
 
@@ -81,6 +82,25 @@ def cmd_scenes(args, comm):
     width = max(len(n) for n in scenes)
     for name, desc in sorted(scenes.items()):
         logs.get().info(f"{name:<{width}}  {desc}")
+    return 0
+
+
+def cmd_warm(args, comm):
+    """Compile the kernels of the built-in scenes into the kernel cache (`sphve.warm`), on rank 0 only."""
+    from .scene import builtin_scenes
+    from .warm import warm
+
+    names = args.scenes or None
+    unknown = [n for n in names or [] if n not in builtin_scenes()]
+    if unknown:
+        _fail(comm, f"unknown built-in scene {unknown[0]!r}; scenes: {', '.join(builtin_scenes())}")
+    if args.limit < 1:
+        _fail(comm, f"--limit {args.limit}: must be >= 1 particle")
+    if comm.Get_rank() == 0:
+        t0 = time.perf_counter()
+        done = warm(names, args.limit, print)
+        ran = sum(1 for v in done.values() if v is not None)
+        print(f"warmed {ran} scene(s) in {time.perf_counter() - t0:.1f} s", flush=True)
     return 0
 
 
@@ -373,6 +393,12 @@ def build_parser():
     r.set_defaults(func=cmd_run)
     s = sub.add_parser("scenes", help="list built-in scenes")
     s.set_defaults(func=cmd_scenes)
+    wm = sub.add_parser("warm", help="compile the built-in scenes' kernels into the cache (set-up runs it)")
+    wm.add_argument("scenes", nargs="*", help="built-in scenes (default: all)")
+    wm.add_argument("--limit", type=int, default=120_000,
+                    help="skip scenes with more particles (default 120,000: the -paper scenes, whose kernels "
+                    "are their -small siblings')")
+    wm.set_defaults(func=cmd_warm)
     i = sub.add_parser("info", help="versions, MPI, parallel HDF5, numba threads")
     i.set_defaults(func=cmd_info)
     v = sub.add_parser("validate", help="run analytic validation cases")

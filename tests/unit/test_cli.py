@@ -148,3 +148,19 @@ def test_morris_form_with_free_spheres_warns():
     fixed = load_scene("sphere-in-shear", ["model=morris", "spheres.0.motion=fixed"])
     assert model_warning(fixed) is None
     assert model_warning(load_scene("couette-startup", ["model=morris"])) is None
+
+
+def test_warm_runs_one_step_per_scene_and_reports_the_cache(capsys):
+    """`sphve warm couette-steady` steps the scene once and says whether the kernel cache changed (it
+    cannot have on the second call: the first compiled or loaded everything); an unknown scene exits 2
+    naming it; a paper scene above --limit is skipped, not built."""
+    assert main(["warm", "couette-steady"]) == 0
+    assert main(["warm", "couette-steady"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-2].startswith("warm couette-steady:") and "nothing new to compile" in out[-2]
+    assert out[-1].startswith("warmed 1 scene(s) in ")
+    assert main(["warm", "sedimentation-paper"]) == 0
+    assert "skipped (2,672,800 particles > 120,000" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as exc:
+        main(["warm", "no-such-scene"])
+    assert exc.value.code == 2
