@@ -22,8 +22,8 @@ def rank_loads(decomp, weight):
     """The total load of every rank (rank order), from this rank's per-row weights (one Allgather)."""
     total = np.array([float(np.sum(weight))])
     out = np.empty(decomp.size)
-    decomp.stats.collective(8)
-    decomp.comm.Allgather(total, out)
+    with decomp.stats.collective(8, decomp.comm):
+        decomp.comm.Allgather(total, out)
     return out
 
 
@@ -78,8 +78,8 @@ def balanced_edges(decomp, x, weight=None, relax=1.0):
         hists.append(np.bincount((col * nb).astype(np.int64), weights=w, minlength=nb))
     local = np.concatenate(hists) if hists else np.zeros(0)
     total = np.empty_like(local)
-    decomp.stats.collective(local.nbytes)
-    decomp.comm.Reduce(local, total, op=MPI.SUM, root=0)
+    with decomp.stats.collective(local.nbytes, decomp.comm):
+        decomp.comm.Reduce(local, total, op=MPI.SUM, root=0)
     edges = [e.copy() for e in decomp.edges]
     if decomp.rank == 0:
         start = 0
@@ -90,8 +90,8 @@ def balanced_edges(decomp, x, weight=None, relax=1.0):
             moved = decomp.edges[d] + relax * (target - decomp.edges[d])
             edges[d] = _spaced(moved, lo, hi, decomp.ghost_width)
     flat = np.concatenate(edges)
-    decomp.stats.collective(flat.nbytes)
-    decomp.comm.Bcast(flat, root=0)
+    with decomp.stats.collective(flat.nbytes, decomp.comm):
+        decomp.comm.Bcast(flat, root=0)
     out, start = [], 0
     for d in range(3):
         out.append(flat[start:start + decomp.dims[d] + 1].copy())

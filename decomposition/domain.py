@@ -141,33 +141,33 @@ class Decomposition:
 
     def sum(self, buf):
         """Element-wise Allreduce SUM of a numpy array of any shape; returns a new array."""
-        self.stats.collective(np.asarray(buf).nbytes)
-        return reduce.allreduce_sum(self.comm, buf)
+        with self.stats.collective(np.asarray(buf).nbytes, self.comm):
+            return reduce.allreduce_sum(self.comm, buf)
 
     def min(self, value):
         """Global minimum of a float."""
-        self.stats.collective(8)
-        return float(reduce.allreduce_scalar(self.comm, value, MPI.MIN))
+        with self.stats.collective(8, self.comm):
+            return float(reduce.allreduce_scalar(self.comm, value, MPI.MIN))
 
     def max(self, value):
         """Global maximum of a float."""
-        self.stats.collective(8)
-        return float(reduce.allreduce_scalar(self.comm, value, MPI.MAX))
+        with self.stats.collective(8, self.comm):
+            return float(reduce.allreduce_scalar(self.comm, value, MPI.MAX))
 
     def max_int(self, value):
         """Global maximum of an integer, in int64."""
-        self.stats.collective(8)
-        return int(reduce.allreduce_scalar(self.comm, value, MPI.MAX, dtype=np.int64))
+        with self.stats.collective(8, self.comm):
+            return int(reduce.allreduce_scalar(self.comm, value, MPI.MAX, dtype=np.int64))
 
     def max_each(self, buf):
         """Element-wise global maximum of a float array (several maxima in one Allreduce)."""
-        self.stats.collective(np.asarray(buf).nbytes)
-        return reduce.allreduce_max(self.comm, buf)
+        with self.stats.collective(np.asarray(buf).nbytes, self.comm):
+            return reduce.allreduce_max(self.comm, buf)
 
     def allgather_rows(self, row):
         """Every rank's float row stacked in rank order (size, len) on every rank (one Allgather)."""
-        self.stats.collective(np.asarray(row).nbytes)
-        return reduce.allgather_rows(self.comm, row)
+        with self.stats.collective(np.asarray(row).nbytes, self.comm):
+            return reduce.allgather_rows(self.comm, row)
 
     def first_message(self, message):
         """The message (a str, or None) of the lowest rank that has one, on every rank (collective)."""
@@ -179,15 +179,15 @@ class Decomposition:
 
     def sum_int(self, value):
         """Global sum of an integer, in int64."""
-        self.stats.collective(8)
-        return int(reduce.allreduce_scalar(self.comm, value, MPI.SUM, dtype=np.int64))
+        with self.stats.collective(8, self.comm):
+            return int(reduce.allreduce_scalar(self.comm, value, MPI.SUM, dtype=np.int64))
 
     def offsets(self, n_local):
         """(offset of this rank's first row, global row count) for rank-ordered output."""
-        self.stats.collective(16)
-        return reduce.offsets(self.comm, n_local)
+        with self.stats.collective(16, self.comm):
+            return reduce.offsets(self.comm, n_local)
 
     def gather_rows(self, arr, root=0):
         """Every rank's (n_local, ...) rows concatenated in rank order on ``root``; None elsewhere."""
-        self.stats.collective(np.asarray(arr).nbytes)
-        return reduce.gather_rows(self.comm, arr, root)
+        with self.stats.collective(np.asarray(arr).nbytes, self.comm):
+            return reduce.gather_rows(self.comm, arr, root)

@@ -84,12 +84,13 @@ class Halo:
         if stage.local:
             return rows
         count = np.zeros(1, dtype=np.int64)
-        self.decomp.stats.halo(8)
-        self.decomp.stats.halo(rows.nbytes)
-        self.comm.Sendrecv(np.array([rows.shape[0]], dtype=np.int64), stage.dest, stage.tag,
-                           count, stage.source, stage.tag)
+        stats = self.decomp.stats
+        with stats.halo(8, self.comm):
+            self.comm.Sendrecv(np.array([rows.shape[0]], dtype=np.int64), stage.dest, stage.tag,
+                               count, stage.source, stage.tag)
         recv = np.empty((int(count[0]), 3), dtype=np.float64)
-        self.comm.Sendrecv(rows, stage.dest, stage.tag + 1, recv, stage.source, stage.tag + 1)
+        with stats.halo(rows.nbytes, self.comm):
+            self.comm.Sendrecv(rows, stage.dest, stage.tag + 1, recv, stage.source, stage.tag + 1)
         return recv
 
     # --- owner -> ghost refresh -----------------------------------------------------------------------------
@@ -123,14 +124,15 @@ class Halo:
             else:
                 shifted = [self._shifted(o[st.send], k, st) for o, k in zip(outs, kinds, strict=True)]
                 packed = pack_rows(shifted, None, rb)
-            self.decomp.stats.halo(packed.nbytes)
             if len(outs) == 1:
-                self.comm.Sendrecv([packed, MPI.BYTE], st.dest, st.tag + 1,
-                                   [byte_rows(outs[0])[st.start:stop], MPI.BYTE], st.source, st.tag + 1)
+                with self.decomp.stats.halo(packed.nbytes, self.comm):
+                    self.comm.Sendrecv([packed, MPI.BYTE], st.dest, st.tag + 1,
+                                       [byte_rows(outs[0])[st.start:stop], MPI.BYTE], st.source, st.tag + 1)
             else:
                 recv = np.empty((st.count, rb), dtype=np.uint8)
-                self.comm.Sendrecv([packed, MPI.BYTE], st.dest, st.tag + 1,
-                                   [recv, MPI.BYTE], st.source, st.tag + 1)
+                with self.decomp.stats.halo(packed.nbytes, self.comm):
+                    self.comm.Sendrecv([packed, MPI.BYTE], st.dest, st.tag + 1,
+                                       [recv, MPI.BYTE], st.source, st.tag + 1)
                 unpack_rows(recv, outs, st.start)
         return outs
 
@@ -169,8 +171,8 @@ class Halo:
                 back = ghosts
             else:
                 back = np.empty((st.send.shape[0],) + acc.shape[1:], dtype=acc.dtype)
-                self.decomp.stats.halo(ghosts.nbytes)
-                self.comm.Sendrecv([byte_rows(ghosts), MPI.BYTE], st.source, st.tag + 1,
-                                   [byte_rows(back), MPI.BYTE], st.dest, st.tag + 1)
+                with self.decomp.stats.halo(ghosts.nbytes, self.comm):
+                    self.comm.Sendrecv([byte_rows(ghosts), MPI.BYTE], st.source, st.tag + 1,
+                                       [byte_rows(back), MPI.BYTE], st.dest, st.tag + 1)
             acc[st.send] += back  # send lists of one stage hold distinct rows, so += equals np.add.at
         return acc[:self.n_owned].copy()

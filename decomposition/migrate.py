@@ -76,7 +76,9 @@ def _exchange(decomp, dest, values):
     leave = leave[np.argsort(dest[leave], kind="stable")]
     send_counts = np.bincount(dest[leave], minlength=size).astype(np.int64)
     recv_counts = np.empty(size, dtype=np.int64)
-    comm.Alltoall(send_counts, recv_counts)
+    st = decomp.stats
+    with st.collective(send_counts.nbytes, comm):
+        comm.Alltoall(send_counts, recv_counts)
     # Every rank calls the Alltoallv, also one that neither sends nor receives: skipping it there (a local
     # "nothing moves" shortcut) deadlocks as soon as two other ranks do exchange rows (3+ ranks).
     rb = sum(row_bytes(a) for a in values)
@@ -85,10 +87,8 @@ def _exchange(decomp, dest, values):
     s_bytes, r_bytes = send_counts * rb, recv_counts * rb
     s_displ = np.concatenate(([0], np.cumsum(s_bytes)[:-1]))
     r_displ = np.concatenate(([0], np.cumsum(r_bytes)[:-1]))
-    comm.Alltoallv([send, s_bytes, s_displ, MPI.BYTE], [recv, r_bytes, r_displ, MPI.BYTE])
-    st = decomp.stats
-    st.collective(send_counts.nbytes)
-    st.collective(send.nbytes)
+    with st.collective(send.nbytes, comm):
+        comm.Alltoallv([send, s_bytes, s_displ, MPI.BYTE], [recv, r_bytes, r_displ, MPI.BYTE])
     st.migrations += 1
     st.migration_rows += int(leave.shape[0])
     st.migration_bytes += int(send.nbytes)

@@ -90,3 +90,10 @@ def test_comm_stats_count_what_was_sent():
     remote = [st for st in halo.stages if not st.local]
     assert dec.stats.halo_messages == len(remote)
     assert dec.stats.halo_bytes == 8 * sum(len(st.send) for st in remote)
+    assert dec.stats.halo_seconds > 0 and dec.stats.halo_wait_seconds == 0  # no probe: no barrier
+    dec.stats.probe = True
+    dec.stats.reset()
+    assert dec.stats.probe  # reset keeps the mode
+    dec.sum(np.ones(3))
+    assert dec.stats.collectives == 1 and dec.stats.collective_wait_seconds > 0
+    assert "probe" not in dec.stats.as_dict()
