@@ -33,11 +33,17 @@ def measured(case_dir):
         return None
     wall = sum(float(line.split()[1]) for line in open(log) if line.strip())
     ck = os.path.join(case_dir, "checkpoint.h5")
-    steps = t = None
+    guard = os.path.join(case_dir, "checkpoint-guard.h5")
+    steps = t = reason = None
+    if os.path.exists(guard) and os.path.exists(os.path.join(case_dir, ".guard")):
+        ck = guard  # stopped by a guard: the state it stopped at (no later checkpoint)
     if os.path.exists(ck):
         with h5py.File(ck, "r") as f:
             steps, t = int(f.attrs["step"]), float(f.attrs["time"])
-    return {"wall_s": wall, "steps": steps, "t": t, "done": os.path.exists(os.path.join(case_dir, ".done"))}
+            reason = f.attrs.get("reason")
+    stopped = reason if ck == guard else None
+    return {"wall_s": wall, "steps": steps, "t": t, "done": os.path.exists(os.path.join(case_dir, ".done")),
+            "stopped": stopped}
 
 
 def fmt_h(hours):
@@ -85,7 +91,8 @@ def main(argv=None):
                     tot[2] += 2 * m["wall_s"] / 3600
                     tot[3] += m["done"]
                     reached = (f"t = {m['t']:.4g} of {r['t_end']:g}" if m["t"] is not None else "") + \
-                        (" (done)" if m["done"] else "")
+                        (" (done)" if m["done"] else "") + \
+                        (f" (stopped by {m['stopped']})" if m["stopped"] else "")
                 cost_row(bench, size, name, r, wall, core, reached)
             for r, names in groups.values():
                 cost_row(bench, size, ", ".join(names), r, "", "", "")

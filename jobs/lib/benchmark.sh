@@ -3,7 +3,8 @@
 # `sphve run` arguments of its first start (--set KEY=VALUE ..., --t-end T). Each case runs into
 # OUT_ROOT/<benchmark>-<size>/NAME and is restartable: a folder with checkpoint.h5 and no .done marker
 # is continued (only --t-end is passed again: a restart keeps the checkpointed physics); one with .done
-# is skipped. A run stopped by SIGUSR1/SIGTERM (exit 138/143) leaves a checkpoint for the next piece.
+# is skipped. A run stopped by SIGUSR1/SIGTERM (exit 138/143) leaves a checkpoint for the next piece; one
+# stopped by a guard (exit 3) is marked .guard (its state is in checkpoint-guard.h5) and skipped from then on.
 
 # sweep_file BENCH SIZE -> the path of the case table (fails when missing)
 sweep_file() {
@@ -50,6 +51,9 @@ run_case() {
   # shellcheck disable=SC2086
   set -- "$@" ${SPHVE_EXTRA:-}
   if [ -f "$out/.done" ]; then echo "== $out: done, skipped"; return 0; fi
+  if [ -f "$out/.guard" ]; then
+    echo "== $out: stopped by a guard ($(cat "$out/.guard")); skipped: remove $out to run it again"; return 3
+  fi
   mkdir -p "$out"
   start=$(date +%s)
   if [ -f "$out/checkpoint.h5" ]; then
@@ -64,6 +68,7 @@ run_case() {
   rc=$?
   echo "$(date -u -d "@$start" +%FT%TZ) $(( $(date +%s) - start )) $rc" >> "$out/pieces.log"
   if [ $rc -eq 0 ]; then date -u +%FT%TZ > "$out/.done"; fi
+  if [ $rc -eq 3 ]; then echo "exit 3 at $(date -u +%FT%TZ), state in $out/checkpoint-guard.h5" > "$out/.guard"; fi
   if [ $rc -eq 138 ] || [ $rc -eq 143 ]; then echo "== $out: checkpointed (exit $rc); run the launcher again to continue"; fi
   return $rc
 }

@@ -5,7 +5,9 @@
 # BENCH: rotation, migration, pair or sedimentation (jobs/local/<BENCH>.sh is this with BENCH given).
 # --piece S stops the running case with SIGUSR1 after S seconds (it checkpoints and exits 138) and ends
 # the launcher: run the same command again to continue. Finished cases are skipped, so a long table runs
-# in restartable pieces. Cases named on the command line run alone (default: all, in table order).
+# in restartable pieces. Cases named on the command line run alone (default: all, in table order). A case
+# that a guard stopped (exit 3) is marked .guard and skipped from then on; the others still run, the figure
+# is drawn, and the launcher exits 3.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bench="${1:?usage: jobs/local/benchmark.sh BENCH [--size small|paper] [-n RANKS] [--piece S] [--out ROOT] [CASE ...]}"
@@ -32,15 +34,19 @@ seed_numba_cache "$dir/numba-cache"
 launch="mpiexec.openmpi -n $np"
 if [ "$piece" != 0 ]; then launch="timeout --preserve-status -s USR1 $piece $launch"; fi
 rc=0
+guarded=0
 while read -r name args <&3; do   # fd 3: mpiexec would swallow stdin
   if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $name "* ]]; then continue; fi
   start=$(date +%s)
   # shellcheck disable=SC2086
   run_case "$launch" "$bench-$size" "$dir/$name" $args < /dev/null; rc=$?
   echo "== $dir/$name: exit $rc after $(( $(date +%s) - start )) s"
+  # a case stopped by a guard (exit 3) is a result to look at, not a reason to stop the sweep
+  if [ $rc -eq 3 ]; then guarded=1; rc=0; continue; fi
   [ $rc -eq 0 ] || break
 done 3< <(sweep_cases "$table")
 if [ $rc -eq 0 ]; then
   .venv/bin/sphve post --benchmark "$bench" "$dir"/*/bodies.h5 --png "$dir/$bench.png" || rc=$?
 fi
+if [ $rc -eq 0 ] && [ $guarded -eq 1 ]; then rc=3; fi
 exit $rc

@@ -235,3 +235,21 @@ def test_highway_index_marks_the_central_column_and_its_faster_fall():
     assert math.isnan(highway_index(np.zeros(9), inner))
     ring = inner_column(np.array([(4, 4), (6, 6), (4, 6), (6, 4), (1, 1)]), np.array([5.0, 5.0]), 1.0)
     assert ring.tolist() == [True, True, True, True, False]
+
+
+def test_run_case_marks_a_guard_stop_and_skips_it_after(tmp_path):
+    """jobs/lib/benchmark.sh run_case with a stand-in sphve that exits 3 (a guard stopped the run): the
+    case gets .guard (not .done) and a pieces.log line with exit 3; the next call skips it, returning 3."""
+    fake = tmp_path / "sphve"
+    fake.write_text("#!/bin/sh\necho ran >> \"$(dirname \"$0\")/calls\"\nexit 3\n")
+    fake.chmod(0o755)
+    out = tmp_path / "case"
+    script = (f"source jobs/lib/benchmark.sh; SPHVE_BIN={fake}; "
+              f"run_case '' pair-small {out} --t-end 1; echo rc=$?; "
+              f"run_case '' pair-small {out} --t-end 1; echo rc=$?")
+    res = subprocess.run(["bash", "-c", script], cwd=ROOT, capture_output=True, text=True)
+    assert res.stdout.count("rc=3") == 2, res.stdout + res.stderr
+    assert (out / ".guard").exists() and not (out / ".done").exists()
+    assert (tmp_path / "calls").read_text().count("ran") == 1  # the second call did not run it
+    assert (out / "pieces.log").read_text().split()[-1] == "3"
+    assert "stopped by a guard" in res.stdout
