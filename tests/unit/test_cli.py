@@ -128,7 +128,7 @@ def test_bench_repeat_reports_the_median_run(monkeypatch):
 
     times = iter([0.3, 0.1, 0.2])
 
-    def fake(workload, ranks, threads, n, steps):
+    def fake(workload, ranks, threads, n, steps, launcher=None):
         t = next(times)
         return {"workload": workload, "ranks": ranks, "threads": threads, "s_per_step": t,
                 "s_per_step_median": t, "particle_steps_per_s": 1.0 / t}
