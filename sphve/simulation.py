@@ -40,7 +40,7 @@ class Simulation:
                                     layout=scene.domain.layout, dims=scene.domain.dims)
         self.timestep = choose_dt(scene, max_speed=coef.surface_speed)
         self.dt = self.timestep.dt
-        self.grid = CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, coef.r_cut)
+        self.grid = self._cell_grid()
         self.timers = PhaseTimers()
         self.scratch = Scratch()  # pair-pass work arrays kept between steps
         self.threads = numba.get_num_threads()  # private accumulators per thread in the pair kernels
@@ -113,7 +113,7 @@ class Simulation:
         head = read_header(path)
         sim = cls(scene, comm, particles={"x": np.zeros((0, 3))})  # no lattice: the rows come from the file
         rows, spheres, same = read_state(path, sim.decomp)  # same layout: the edges it was written with
-        sim.grid = CellGrid.around(sim.decomp.sub_lo, sim.decomp.sub_hi, sim.coef.r_cut)
+        sim.grid = sim._cell_grid()
         sim.p = rows
         sim.t, sim.step_count, sim.dt = float(head["time"]), int(head["step"]), float(head["dt"])
         sim.max_accel = float(head["max_accel"])
@@ -153,10 +153,14 @@ class Simulation:
             self._relayout()
         return before, True
 
+    def _cell_grid(self):
+        """The cell grid around this rank's subdomain (rebuilt whenever the edges move)."""
+        return CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, self.coef.r_cut)
+
     def _relayout(self):
         """After the edges moved: the rows (rates included) to their owners, the cell grid, the groups."""
         self.p = migrate(self.decomp, self.p)
-        self.grid = CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, self.coef.r_cut)
+        self.grid = self._cell_grid()
         for g in self.integrator.groups:
             g.refresh(self)
 
