@@ -24,23 +24,28 @@ def _check_fields(fields, position_key):
     return n, arrays
 
 
-def migrate(decomp, fields, position_key="x"):
+def migrate(decomp, fields, position_key="x", copy=True):
     """Wrap positions and move each row of every field to its owner rank; returns a new dict of arrays.
 
     Rows kept on this rank come first in their original order, then received rows ordered by source rank.
-    One Alltoall of counts and one Alltoallv of a packed byte buffer; the input arrays are not modified.
+    One Alltoall of counts and one Alltoallv of a packed byte buffer. With ``copy`` (the default) the input
+    arrays are not modified and none is returned; with copy=False a caller that drops its inputs lets the
+    positions wrap in place and gets its own arrays back wherever no row left or arrived (most steps).
     Every rank must pass the same keys with the same dtypes and trailing shapes (packed in sorted key order).
     """
     n, arrays = _check_fields(fields, position_key)
-    x = decomp.wrap(np.array(arrays[position_key], dtype=np.float64, copy=True))
+    x = arrays[position_key]
+    if copy or x.dtype != np.float64:
+        x = np.array(x, dtype=np.float64, copy=True)
+    x = decomp.wrap(x)
     arrays[position_key] = x
     keys = sorted(arrays)
     values = [arrays[k] for k in keys]
 
     if decomp.size == 1:
-        moved = [a.copy() if a is not x else x for a in values]
+        moved = [a.copy() if copy and a is not x else a for a in values]
     else:
-        moved = _exchange(decomp, decomp.owner(x), values)
+        moved = _exchange(decomp, decomp.owner(x), values, copy)
 
     out = dict(zip(keys, moved, strict=True))
     return {k: (None if v is None else out[k]) for k, v in fields.items()}
@@ -64,12 +69,13 @@ def exchange_rows(decomp, fields, dest):
     if decomp.size == 1:
         moved = [a.copy() for a in values]
     else:
-        moved = _exchange(decomp, dest, values)
+        moved = _exchange(decomp, dest, values, True)
     return dict(zip(keys, moved, strict=True))
 
 
-def _exchange(decomp, dest, values):
-    """Alltoall the per-destination row counts, then Alltoallv all leaving rows packed in one byte matrix."""
+def _exchange(decomp, dest, values, copy):
+    """Alltoall the per-destination row counts, then Alltoallv all leaving rows packed in one byte matrix;
+    without ``copy``, the arrays themselves come back where no row left or arrived."""
     comm, rank, size = decomp.comm, decomp.rank, decomp.size
     keep = np.flatnonzero(dest == rank)
     leave = np.flatnonzero(dest != rank)
@@ -95,6 +101,8 @@ def _exchange(decomp, dest, values):
     st.migration_peers += int(np.count_nonzero(send_counts))
 
     n_keep = keep.shape[0]
+    if not copy and n_keep == dest.shape[0] and recv.shape[0] == 0:
+        return list(values)
     moved = []
     for a in values:
         b = np.empty((n_keep + recv.shape[0],) + a.shape[1:], dtype=a.dtype)

@@ -208,9 +208,9 @@ class Simulation:
     def _migrate(self):
         """Move particles to their owners (rates are recomputed: dropped, not moved); re-sort periodically."""
         p = state.without_rates(self.p, self.polymer)
-        self.p = None  # the migration copies the state: let the old arrays go meanwhile
+        self.p = None  # the migration may copy the state: let the old arrays go meanwhile
         with self.timers("migration"):
-            p = migrate(self.decomp, p)
+            p = migrate(self.decomp, p, copy=False)  # nothing else holds these arrays
         if self.step_count % RESORT_EVERY == 0:
             with self.timers("cell sort"):
                 # cell-ordered storage: neighbours are then close in memory in every pair pass

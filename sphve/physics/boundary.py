@@ -14,7 +14,7 @@ from numba import njit, prange
 from ..kernel import dw_quintic
 from ..state import SPHERE
 from . import terms
-from .noslip import sphere_relative_velocity, wall_relative_velocity
+from .noslip import image_of_centre, sphere_pair_velocity, wall_relative_velocity
 
 #: The cell lists of the boundary pass: fluid and boundary particles sorted by cell (starts and sorted ->
 #: row maps), the grid shape, the stencil half-width k and the number of owned rows.
@@ -23,26 +23,59 @@ BoundaryCells = namedtuple("BoundaryCells", "fstart fperm bstart bperm ncell k n
 Rows = namedtuple("Rows", "x v kind body")
 #: With a polymer: tau/d^2 (rows, 6) and the conformation tensor c (rows, 6); None without one.
 PolymerRows = namedtuple("PolymerRows", "taud2 c")
+#: Per sorted boundary particle (`sorted_boundary`): position, nearest sphere-centre image, rigid-body
+#: velocity there, body index, flags (1: owned, 2: on a sphere).
+SortedBoundary = namedtuple("SortedBoundary", "xb rb ub body flags")
 
 
 @njit(cache=True, parallel=True)
-def boundary_pairs(sums, sf, wf, cells, rows, fac, poly, coef, walls, sph):
+def sorted_boundary(bperm, rows, n_owned, sph, xb, rb, ub, body, flags):
+    """Gather what every pair of a boundary particle needs, once per particle in sorted order: its position
+    xb, for a sphere particle the centre image nearest to it rb and the rigid-body velocity there ub (Morris
+    no-slip, `noslip.sphere_relative_velocity`), its body index and flags (1: owned, 2: on a sphere).
+    Plain output arrays (see `rates.sorted_inputs`)."""
+    for kb in prange(bperm.shape[0]):
+        w = bperm[kb]
+        for m in range(3):
+            xb[kb, m] = rows.x[w, m]
+        b = rows.body[w]
+        body[kb] = b
+        f = 1 if w < n_owned else 0
+        if rows.kind[w] == SPHERE:
+            f += 2
+            if sph is not None:
+                rx, ry, rz = image_of_centre(rows.x[w], sph.centre[b], sph.box_length, sph.periodic)
+                rb[kb, 0], rb[kb, 1], rb[kb, 2] = rx, ry, rz
+                om, vel = sph.omega[b], sph.vel[b]
+                bx, by, bz = rows.x[w, 0] - rx, rows.x[w, 1] - ry, rows.x[w, 2] - rz
+                ub[kb, 0] = vel[0] + om[1] * bz - om[2] * by
+                ub[kb, 1] = vel[1] + om[2] * bx - om[0] * bz
+                ub[kb, 2] = vel[2] + om[0] * by - om[1] * bx
+        flags[kb] = f
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
     """Add the fluid-boundary pairs to the per-thread sums of `fluid_pairs` (rows: sorted fluid).
 
     Each fluid particle (sorted by ``cells.fstart``/``fperm``) visits the boundary particles of its full
-    stencil (``bstart``/``bperm``), so every fluid-boundary pair is seen once. ``fac`` holds the
-    `rates.Factors`, ``poly`` the `PolymerRows` (or None), ``coef`` the `model.PairCoef`, ``walls`` the
-    `model.WallTable` and ``sph`` the `model.SphereTable` (either may be None). Fills the per-thread sf
-    (nt, nb, 3; no rows without spheres) with the reaction forces on the sorted boundary particles, and the
-    per-thread wf (nt, wall planes, 3) with the force the owned fluid exerts on each wall plane (Eq. 7 for
-    a wall: the sum of the reactions, the rheometer's wall force).
+    stencil (``bstart``/``bperm``), so every fluid-boundary pair is seen once. ``bs`` is the
+    `SortedBoundary` of `sorted_boundary`; what depends on the fluid particle and one sphere only (its
+    offset from the centre image, distance to the surface, velocity relative to the rigid body) is computed
+    once per run of partners on that sphere. ``fac`` holds the `rates.Factors`, ``poly`` the
+    `PolymerRows` (or None), ``coef`` the `model.PairCoef`, ``walls`` the `model.WallTable` and ``sph``
+    the `model.SphereTable` (either may be None). Fills the per-thread sf (nt, nb, 3; no rows without
+    spheres) with the reaction forces on the sorted boundary particles, and the per-thread wf (nt, wall
+    planes, 3) with the force the owned fluid exerts on each wall plane (Eq. 7 for a wall: the sum of the
+    reactions, the rheometer's wall force).
     """
     rc2 = coef.r_cut * coef.r_cut
-    fstart, fperm, bstart, bperm = cells.fstart, cells.fperm, cells.bstart, cells.bperm
+    fstart, fperm, bstart = cells.fstart, cells.fperm, cells.bstart
     k, n_owned = cells.k, cells.n_owned
     nx, ny, nz = cells.ncell[0], cells.ncell[1], cells.ncell[2]
     nc = nx * ny * nz
-    x = rows.x
+    x, v = rows.x, rows.v
+    xb, rb, ub, bbody, flags = bs.xb, bs.rb, bs.ub, bs.body, bs.flags
     nt = sums.shape[0]
     for t in prange(nt):
         A = sums[t]
@@ -60,75 +93,125 @@ def boundary_pairs(sums, sf, wf, cells, rows, fac, poly, coef, walls, sph):
             z1 = min(cz + k, nz - 1)
             for kf in range(fstart[cell], fstart[cell + 1]):
                 f = fperm[kf]
-                if sph is None and f >= n_owned:
+                ghost = f >= n_owned
+                if sph is None and ghost:
                     continue  # a ghost fluid particle matters only for an owned sphere's reaction
+                xf0, xf1, xf2 = x[f, 0], x[f, 1], x[f, 2]
+                vf0, vf1, vf2 = v[f, 0], v[f, 1], v[f, 2]
+                pd2 = fac.pd2[f]
+                idf = fac.inv_d[f]
+                t2 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                if poly is not None:
+                    tf = poly.taud2
+                    t2 = (2.0 * tf[f, 0], 2.0 * tf[f, 1], 2.0 * tf[f, 2], 2.0 * tf[f, 3], 2.0 * tf[f, 4],
+                          2.0 * tf[f, 5])  # tau_w := tau_f
+                s0 = s1 = s2 = 0.0
+                k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
+                # the fluid particle against the last sphere (centre image) it met
+                cb = -1
+                c0 = c1 = c2 = 0.0
+                da = inv_dist = inv_den = radius = cap = 0.0
+                nx_ = ny_ = nz_ = wx = wy = wz = sx = sy = sz = 0.0
                 for px in range(max(cx - k, 0), min(cx + k, nx - 1) + 1):
                     for py in range(max(cy - k, 0), min(cy + k, ny - 1) + 1):
                         base = (px * ny + py) * nz
                         for kb in range(bstart[base + z0], bstart[base + z1 + 1]):
-                            w = bperm[kb]
-                            rx = x[f, 0] - x[w, 0]
-                            ry = x[f, 1] - x[w, 1]
-                            rz = x[f, 2] - x[w, 2]
+                            rx = xf0 - xb[kb, 0]
+                            ry = xf1 - xb[kb, 1]
+                            rz = xf2 - xb[kb, 2]
                             if rx * rx + ry * ry + rz * rz >= rc2:
                                 continue
-                            on_sphere = rows.kind[w] == SPHERE
-                            if f >= n_owned and not (on_sphere and w < n_owned):
+                            fl = flags[kb]
+                            on_sphere = fl >= 2
+                            owned_sphere = fl == 3
+                            if ghost and not owned_sphere:
                                 continue
-                            ux, uy, uz, qx, qy, qz = _noslip(f, w, rows, walls, sph)
-                            fx, fy, fz, gx, gy, gz = _pair_force(f, (rx, ry, rz), (ux, uy, uz), (qx, qy, qz),
-                                                                 fac, poly, coef)
-                            if on_sphere and w < n_owned:
+                            b = bbody[kb]
+                            ux = uy = uz = qx = qy = qz = 0.0
+                            if on_sphere:
+                                if sph is not None:
+                                    if b != cb or rb[kb, 0] != c0 or rb[kb, 1] != c1 or rb[kb, 2] != c2:
+                                        cb = b
+                                        c0, c1, c2 = rb[kb, 0], rb[kb, 1], rb[kb, 2]
+                                        nx_, ny_, nz_ = xf0 - c0, xf1 - c1, xf2 - c2
+                                        dist = np.sqrt(nx_ * nx_ + ny_ * ny_ + nz_ * nz_)
+                                        radius = sph.radius[b]
+                                        cap = sph.cap[b]
+                                        da = dist - radius
+                                        # (only used outside the sphere, where dist > a > 0)
+                                        inv_dist = 1.0 / dist if dist > 0.0 else 0.0
+                                        inv_den = 1.0 / max(da, sph.floor[b]) if da > 0.0 else 0.0
+                                        vel, om = sph.vel[b], sph.omega[b]
+                                        # w_A = v_A - u(r_A), the velocity relative to the rigid body
+                                        wx = vf0 - (vel[0] + om[1] * nz_ - om[2] * ny_)
+                                        wy = vf1 - (vel[1] + om[2] * nx_ - om[0] * nz_)
+                                        wz = vf2 - (vel[2] + om[0] * ny_ - om[1] * nx_)
+                                        if sph.surface_point[b]:
+                                            sr = radius * inv_dist  # v_s at a n
+                                            sx = vf0 - (vel[0] + sr * (om[1] * nz_ - om[2] * ny_))
+                                            sy = vf1 - (vel[1] + sr * (om[2] * nx_ - om[0] * nz_))
+                                            sz = vf2 - (vel[2] + sr * (om[0] * ny_ - om[1] * nx_))
+                                    ux, uy, uz, qx, qy, qz = sphere_pair_velocity(
+                                        (xb[kb, 0] - c0, xb[kb, 1] - c1, xb[kb, 2] - c2), (nx_, ny_, nz_),
+                                        (vf0 - ub[kb, 0], vf1 - ub[kb, 1], vf2 - ub[kb, 2]), (wx, wy, wz),
+                                        (sx, sy, sz), da, inv_dist, inv_den, radius, cap,
+                                        sph.surface_point[b])
+                            elif walls is not None:
+                                ux, uy, uz = wall_relative_velocity(x[f], xb[kb], v[f], walls, b)
+                                qx, qy, qz = ux, uy, uz
+                            fx, fy, fz, gx, gy, gz = _pair_force((rx, ry, rz), (ux, uy, uz), (qx, qy, qz),
+                                                                 pd2, idf, t2, poly is not None, coef)
+                            if owned_sphere:
                                 # Eq. (7): the sphere particle feels the opposite of the force on the fluid
                                 SF[kb, 0] -= fx
                                 SF[kb, 1] -= fy
                                 SF[kb, 2] -= fz
-                            if f < n_owned:
+                            if not ghost:
                                 if not on_sphere and WF.shape[0] > 0:
-                                    b = rows.body[w]  # the wall plane: the reaction on it, once per pair
+                                    # the wall plane: the reaction on it, once per pair
                                     WF[b, 0] -= fx
                                     WF[b, 1] -= fy
                                     WF[b, 2] -= fz
-                                A[0, kf] += fx
-                                A[1, kf] += fy
-                                A[2, kf] += fz
+                                s0 += fx
+                                s1 += fy
+                                s2 += fz
                                 if poly is not None:
                                     # Eq. (5) with the artificial velocity and d_w := d_f
                                     if not coef.grad_full:
                                         ux, uy, uz = qx, qy, qz
                                     o0, o1, o2, o3, o4, o5, o6, o7, o8 = terms.gradient(ux, uy, uz,
                                                                                         gx, gy, gz)
-                                    gs = -fac.inv_d[f]
-                                    A[3, kf] += gs * o0
-                                    A[4, kf] += gs * o1
-                                    A[5, kf] += gs * o2
-                                    A[6, kf] += gs * o3
-                                    A[7, kf] += gs * o4
-                                    A[8, kf] += gs * o5
-                                    A[9, kf] += gs * o6
-                                    A[10, kf] += gs * o7
-                                    A[11, kf] += gs * o8
+                                    k0 += o0
+                                    k1 += o1
+                                    k2 += o2
+                                    k3 += o3
+                                    k4 += o4
+                                    k5 += o5
+                                    k6 += o6
+                                    k7 += o7
+                                    k8 += o8
+                if not ghost:
+                    A[0, kf] += s0
+                    A[1, kf] += s1
+                    A[2, kf] += s2
+                    if poly is not None:
+                        gs = -idf
+                        A[3, kf] += gs * k0
+                        A[4, kf] += gs * k1
+                        A[5, kf] += gs * k2
+                        A[6, kf] += gs * k3
+                        A[7, kf] += gs * k4
+                        A[8, kf] += gs * k5
+                        A[9, kf] += gs * k6
+                        A[10, kf] += gs * k7
+                        A[11, kf] += gs * k8
 
 
 @njit(inline="always", cache=True)
-def _noslip(f, w, rows, walls, sph):
-    """Morris no-slip: u = v_f - v_w (artificial velocity of boundary particle w), and q, the same without
-    the rigid rotation across the pair (they differ for a rotating sphere only)."""
-    b = rows.body[w]
-    ux = uy = uz = qx = qy = qz = 0.0
-    if rows.kind[w] == SPHERE:
-        if sph is not None:
-            ux, uy, uz, qx, qy, qz = sphere_relative_velocity(rows.x[f], rows.x[w], rows.v[f], sph, b)
-    elif walls is not None:
-        ux, uy, uz = wall_relative_velocity(rows.x[f], rows.x[w], rows.v[f], walls, b)
-        qx, qy, qz = ux, uy, uz
-    return ux, uy, uz, qx, qy, qz
-
-
-@njit(inline="always", cache=True)
-def _pair_force(f, rv, u, q, fac, poly, coef):
+def _pair_force(rv, u, q, pd2, idf, t2, polymer, coef):
     """Force on fluid particle f from a boundary particle at rv = x_f - x_w seen with the no-slip velocities
-    u and q (`_noslip`), and g = W' e; the boundary particle takes f's d, P and tau (physics.md 3.3)."""
+    u and q, and g = W' e; the boundary particle takes f's d, P and tau (physics.md 3.3): pd2 = P_f/d_f^2,
+    idf = 1/d_f, t2 = 2 tau_f/d_f^2 (six rows, used with a polymer)."""
     rx, ry, rz = rv
     ux, uy, uz = u
     qx, qy, qz = q
@@ -137,8 +220,6 @@ def _pair_force(f, rv, u, q, fac, poly, coef):
     gx = fw * rx
     gy = fw * ry
     gz = fw * rz
-    pd2 = fac.pd2[f]
-    idf = fac.inv_d[f]
     id2 = idf * idf
     sc = terms.pressure(pd2, pd2)  # Eq. (1), pressure, with P_w := P_f, d_w := d_f
     if coef.boundary_morris:
@@ -154,10 +235,8 @@ def _pair_force(f, rv, u, q, fac, poly, coef):
         fx = sc * gx
         fy = sc * gy
         fz = sc * gz
-    if poly is not None:
-        t = poly.taud2
-        px, py, pz = terms.polymer(2.0 * t[f, 0], 2.0 * t[f, 1], 2.0 * t[f, 2], 2.0 * t[f, 3], 2.0 * t[f, 4],
-                                   2.0 * t[f, 5], gx, gy, gz)  # Eq. (1), polymer, with tau_w := tau_f
+    if polymer:
+        px, py, pz = terms.polymer(t2[0], t2[1], t2[2], t2[3], t2[4], t2[5], gx, gy, gz)  # Eq. (1), polymer
         fx += px
         fy += py
         fz += pz

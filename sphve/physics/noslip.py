@@ -28,7 +28,7 @@ def wall_relative_velocity(xi, xj, vi, walls, k):
 
 
 @njit(inline="always", cache=True)
-def _image_of_centre(xj, centre, box_length, periodic):
+def image_of_centre(xj, centre, box_length, periodic):
     """The periodic image of a sphere centre nearest to its boundary particle at xj (|xj - R| < a < L/2)."""
     rx = centre[0]
     ry = centre[1]
@@ -61,43 +61,50 @@ def sphere_relative_velocity(xi, xj, vi, sph, k):
     `model.SphereTable`, k the sphere's row.
     """
     centre, radius, vel, omega = sph.centre[k], sph.radius[k], sph.vel[k], sph.omega[k]
-    cap, floor, surface_point = sph.cap[k], sph.floor[k], sph.surface_point[k]
-    rx, ry, rz = _image_of_centre(xj, centre, sph.box_length, sph.periodic)
+    rx, ry, rz = image_of_centre(xj, centre, sph.box_length, sph.periodic)
     bx = xj[0] - rx
     by = xj[1] - ry
     bz = xj[2] - rz
-    # rigid-body velocity at B
-    ubx = vel[0] + omega[1] * bz - omega[2] * by
-    uby = vel[1] + omega[2] * bx - omega[0] * bz
-    ubz = vel[2] + omega[0] * by - omega[1] * bx
+    # v_A minus the rigid-body velocity at B
+    ubx = vi[0] - (vel[0] + omega[1] * bz - omega[2] * by)
+    uby = vi[1] - (vel[1] + omega[2] * bx - omega[0] * bz)
+    ubz = vi[2] - (vel[2] + omega[0] * by - omega[1] * bx)
     nx = xi[0] - rx
     ny = xi[1] - ry
     nz = xi[2] - rz
     dist = np.sqrt(nx * nx + ny * ny + nz * nz)
     da = dist - radius
+    # w_A = v_A - u(r_A), the velocity relative to the rigid body at A
+    wx = vi[0] - (vel[0] + omega[1] * nz - omega[2] * ny)
+    wy = vi[1] - (vel[1] + omega[2] * nx - omega[0] * nz)
+    wz = vi[2] - (vel[2] + omega[0] * ny - omega[1] * nx)
+    inv_dist = 1.0 / dist if dist > 0.0 else 0.0  # dist > a > 0 wherever it is used
+    s = radius * inv_dist
+    sx = vi[0] - (vel[0] + s * (omega[1] * nz - omega[2] * ny))
+    sy = vi[1] - (vel[1] + s * (omega[2] * nx - omega[0] * nz))
+    sz = vi[2] - (vel[2] + s * (omega[0] * ny - omega[1] * nx))
+    inv_den = 1.0 / max(da, sph.floor[k]) if da > 0.0 else 0.0
+    return sphere_pair_velocity((bx, by, bz), (nx, ny, nz), (ubx, uby, ubz), (wx, wy, wz), (sx, sy, sz), da,
+                                inv_dist, inv_den, radius, sph.cap[k], sph.surface_point[k])
+
+
+@njit(inline="always", cache=True)
+def sphere_pair_velocity(b, n, vub, w, vs, da, inv_dist, inv_den, radius, cap, surface_point):
+    """The two velocities of `sphere_relative_velocity` from its parts: b = r_B - R and n = r_A - R (R the
+    centre image), vub = v_A - u(r_B), w = v_A - u(r_A), vs = v_A - v_s (the surface point), d_A = da,
+    1/|n|, 1/max(d_A, floor). The boundary pass computes the parts that depend on A and the sphere only
+    once per fluid particle and sphere."""
     if da <= 0.0:
-        ux, uy, uz = vi[0] - ubx, vi[1] - uby, vi[2] - ubz
-        # rigid-body velocity at A (inside): the rotation-free pair velocity is v_A - u(r_A)
-        wx = vi[0] - (vel[0] + omega[1] * nz - omega[2] * ny)
-        wy = vi[1] - (vel[1] + omega[2] * nx - omega[0] * nz)
-        wz = vi[2] - (vel[2] + omega[0] * ny - omega[1] * nx)
-        return ux, uy, uz, wx, wy, wz
-    ratio = (radius - (bx * nx + by * ny + bz * nz) / dist) / max(da, floor)
+        return vub[0], vub[1], vub[2], w[0], w[1], w[2]
+    ratio = (radius - (b[0] * n[0] + b[1] * n[1] + b[2] * n[2]) * inv_dist) * inv_den
     if ratio > cap:
         ratio = cap
     elif ratio < -cap:
         ratio = -cap
     beta = 1.0 + ratio
     if surface_point:
-        s = radius / dist
-        sx = vel[0] + s * (omega[1] * nz - omega[2] * ny)
-        sy = vel[1] + s * (omega[2] * nx - omega[0] * nz)
-        sz = vel[2] + s * (omega[0] * ny - omega[1] * nx)
-        ux, uy, uz = beta * (vi[0] - sx), beta * (vi[1] - sy), beta * (vi[2] - sz)
+        ux, uy, uz = beta * vs[0], beta * vs[1], beta * vs[2]
         return ux, uy, uz, ux, uy, uz
-    # relative velocity w_A = v_A - u(r_A); v_A - v_B = w_A + u(r_A) - u(r_B) + ratio w_A
-    wx = vi[0] - (vel[0] + omega[1] * nz - omega[2] * ny)
-    wy = vi[1] - (vel[1] + omega[2] * nx - omega[0] * nz)
-    wz = vi[2] - (vel[2] + omega[0] * ny - omega[1] * nx)
-    return (vi[0] - ubx + ratio * wx, vi[1] - uby + ratio * wy, vi[2] - ubz + ratio * wz,
-            beta * wx, beta * wy, beta * wz)
+    # v_A - v_B = w_A + u(r_A) - u(r_B) + ratio w_A
+    return (vub[0] + ratio * w[0], vub[1] + ratio * w[1], vub[2] + ratio * w[2],
+            beta * w[0], beta * w[1], beta * w[2])

@@ -1,6 +1,15 @@
 """The fluid-boundary pair term: walls and spheres through the Morris no-slip velocity (Eq. 1, 5, 7)."""
 
-from ..physics.boundary import BoundaryCells, PolymerRows, Rows, boundary_pairs
+import numpy as np
+
+from ..physics.boundary import (
+    BoundaryCells,
+    PolymerRows,
+    Rows,
+    SortedBoundary,
+    boundary_pairs,
+    sorted_boundary,
+)
 
 
 class BoundaryPairs:
@@ -13,13 +22,16 @@ class BoundaryPairs:
     def pairs(self, sim, work):
         coef, rows, f, b = sim.coef, work.rows, work.fcols, work.bcols
         spheres = sim.spheres
-        nb = len(b.perm) if spheres is not None else 0
-        work.sf = sim.scratch.array("sf", (sim.threads, nb, 3))
+        nb = len(b.perm)
+        work.sf = sim.scratch.array("sf", (sim.threads, nb if spheres is not None else 0, 3))
         cells = BoundaryCells(f.start, f.perm, b.start, b.perm, sim.grid.ncell, sim.grid.k, work.n)
         ext = Rows(work.halo.x, rows["v"], rows["kind"], rows["body"])
         poly = PolymerRows(work.taud2, rows["c"]) if coef.polymer else None
         sph = spheres.table() if spheres is not None else None
+        bs = SortedBoundary(np.empty((nb, 3)), np.zeros((nb, 3)), np.zeros((nb, 3)), np.empty(nb, np.int64),
+                            np.empty(nb, np.int8))
+        sorted_boundary(b.perm, ext, work.n, sph, bs.xb, bs.rb, bs.ub, bs.body, bs.flags)
         work.wf = sim.scratch.array("wf", (sim.threads, 2 * len(sim.scene.walls), 3))
-        boundary_pairs(work.pair_sums(), work.sf, work.wf, cells, ext, work.fac, poly, coef.pair, coef.walls,
-                       sph)
+        boundary_pairs(work.pair_sums(), work.sf, work.wf, cells, ext, bs, work.fac, poly, coef.pair,
+                       coef.walls, sph)
         work.release()
