@@ -6,7 +6,7 @@ strong/weak-scaling and benchmark predictions for a cluster.
 
 Model of one step of a rank (nothing overlapped: today's halo is blocking Sendrecv):
 
-    T(P) = t_pair * pairs(P)                                  compute, incl. the owned-ghost pairs
+    T(P) = t_pair * pairs(P) + t_row * rows(P)                compute, incl. the owned-ghost pairs
          + m(P) * (alpha + sigma) + B(P) / beta               halo: messages and bytes
          + c * (2 alpha log2 P + sigma)                        reductions (recursive doubling)
          + alpha log2 P + 8 P / beta + sigma                   the migration's Alltoall of counts
@@ -15,11 +15,14 @@ with the subdomain of the process grid that decomposition.layout.auto_dims picks
 remote ghosts g = rho [prod(s_i + 2w [split_i]) - V_sub], periodic self-images l likewise, pairs = a n + b
 (g + l), m = (messages per remote stage) x (2 per split direction), B = (bytes per ghost per step) x g.
 Calibrated from the counts (scripts/comm_counts.py, exact on any machine): a, b (least squares over every
-rank of every P), messages per stage, bytes per ghost, collectives c per step. t_pair: the measured 1-rank
-time per particle-step (sphve/data/throughput.json) over the pairs per particle of the 1-rank count.
-alpha, beta: a typical InfiniBand (HDR, MPI small-message latency ~1.5 us, ~10 GB/s per rank pair
-effective); sigma: the software cost of one MPI call from Python (mpi4py, packing), measured on this
-machine as the 2-rank exchange time per message (an upper bound: it includes waiting on the partner).
+rank of every P), messages per stage, bytes per ghost, collectives c per step. t_row: the per-row work
+outside the pair kernels and MPI calls (halo set-up and packing, cell sort, gathers, integration; the
+1-rank rows' step time less their kernel phases, per owned + ghost row). t_pair: the measured 1-rank time
+per particle-step (sphve/data/throughput.json), less t_row's share, over the pairs per particle of the
+1-rank count. alpha, beta: a typical InfiniBand (HDR, MPI small-message latency ~1.5 us, ~10 GB/s per
+rank pair effective); sigma: the software cost of one MPI call from Python (mpi4py and the library's own
+path), measured between two ranks of this machine by scripts/mpi_overhead.py (docs/mpi-overhead.json:
+the median of an 8-byte Sendrecv, Allreduce and Alltoall).
 """
 
 import argparse
@@ -66,9 +69,25 @@ def calibrate(rows, workload):
         comm_s = [sum(r["phase_s_per_step"].get(k, 0.0) for k in waiting) for r in two]
         msgs = [r["per_step"]["halo_messages"] + r["per_step"]["collectives"] for r in two]
         sigma = float(np.median(np.array(comm_s) / np.array(msgs)))
+    kernels = ("density", "forces", "boundary pairs")
+    rest = [(r["wall_s_per_step"] - sum(r["phase_s_per_step"].get(k, 0.0) for k in kernels))
+            / (r["owned"] + r["ghosts_remote"] + r["ghosts_local"]) for r in one]
+    t_row = float(np.median(rest)) if one else 0.0
+    rows_per_owned = ((one[0]["owned"] + one[0]["ghosts_local"]) / one[0]["owned"]) if one else 1.0
     return {"a": float(a), "b": float(b), "fit_max_rel_err": fit_err, "messages_per_stage": per_stage,
             "bytes_per_ghost": per_ghost, "collectives": colls, "pairs_per_particle_1": pairs_per_particle,
-            "sigma_measured": sigma, "n_rows": len(rs)}
+            "sigma_exchange_upper": sigma, "t_row": t_row, "rows_per_owned_1": rows_per_owned,
+            "n_rows": len(rs)}
+
+
+def measured_sigma(path):
+    """sigma from scripts/mpi_overhead.py's JSON: the median of its three small-call costs."""
+    try:
+        o = json.loads(open(path).read())
+    except FileNotFoundError as err:
+        msg = f"{path}: missing (run scripts/mpi_overhead.py --json on 2 ranks, or give --sigma)"
+        raise SystemExit(msg) from err
+    return float(np.median([o["sendrecv_8B_s"], o["allreduce_8B_s"], o["alltoall_8B_s"]]))
 
 
 def geometry(length, periodic, dx, w, P):
@@ -88,7 +107,7 @@ def step_time(cal, t_pair, length, periodic, dx, w, P, alpha, beta, sigma):
     """Model seconds of one step on P ranks and its parts."""
     dims, n, g, loc, stages = geometry(length, periodic, dx, w, P)
     pairs = cal["a"] * n + cal["b"] * (g + loc)
-    comp = t_pair * pairs
+    comp = t_pair * pairs + cal["t_row"] * (n + g + loc)
     m = cal["messages_per_stage"] * stages
     halo = m * (alpha + sigma) + cal["bytes_per_ghost"] * g / beta
     logp = math.log2(P) if P > 1 else 0.0
@@ -109,6 +128,8 @@ def main(argv=None):
     ap.add_argument("--counts", default="docs/scaling-counts.jsonl")
     ap.add_argument("--alpha", type=float, default=1.5e-6, help="network latency per message (s)")
     ap.add_argument("--beta", type=float, default=1.0e10, help="network bandwidth per rank (bytes/s)")
+    ap.add_argument("--overhead", default="docs/mpi-overhead.json",
+                    help="scripts/mpi_overhead.py --json output: sigma (when --sigma is not given)")
     ap.add_argument("--sigma", type=float, default=None,
                     help="software cost per MPI call (s; default: measured from the 2-rank counts)")
     ap.add_argument("--weak-n", type=int, default=50, help="particles per side per rank, weak scaling")
@@ -121,9 +142,9 @@ def main(argv=None):
     curves = {}
     for wl in ("oldroyd-b-box", "sphere-suspension"):
         cal = calibrate(rows, wl)
-        sigma = args.sigma if args.sigma is not None else (cal["sigma_measured"] or 0.0)
+        sigma = args.sigma if args.sigma is not None else measured_sigma(args.overhead)
         t_pp = 1.0 / thr["particle_steps_per_s_per_core"][wl]
-        t_pair = t_pp / cal["pairs_per_particle_1"]
+        t_pair = (t_pp - cal["t_row"] * cal["rows_per_owned_1"]) / cal["pairs_per_particle_1"]
         n1 = 125  # the bench box: 125^3 = 1.95M particles, the paper's D size, in the unit box
         dx = 1.0 / n1
         strong = [step_time(cal, t_pair, [1, 1, 1], (True,) * 3, dx, 4 * dx, P, args.alpha, args.beta, sigma)
@@ -177,7 +198,8 @@ def report(out):
         print(f"### {wl}: pairs = {c['a']:.4g} owned + {c['b']:.4g} ghosts (max rel. misfit "
               f"{c['fit_max_rel_err']:.1e}, {c['n_rows']} rank rows); {c['messages_per_stage']:.3g} messages "
               f"per remote stage and step, {c['bytes_per_ghost']:.4g} B per ghost per step, "
-              f"{c['collectives']:.3g} reductions per step; sigma = {o['sigma'] * 1e6:.3g} us\n")
+              f"{c['collectives']:.3g} reductions per step; t_row = {c['t_row'] * 1e9:.3g} ns, "
+              f"t_pair = {o['t_pair'] * 1e9:.3g} ns, sigma = {o['sigma'] * 1e6:.3g} us\n")
         for kind in ("strong", "weak"):
             what = ("1.95M particles (125^3)" if kind == "strong" else "125,000 particles per rank")
             print(f"{kind} scaling, {what}:\n")
