@@ -128,6 +128,25 @@ def test_migrate_from_root_and_idempotent(comm):
         np.testing.assert_array_equal(again[key], out[key])
 
 
+@pytest.mark.mpi(min_size=1)
+def test_migrate_without_copy(comm):
+    """copy=False gives the same rows as the default; where no row leaves or arrives on any rank it hands
+    back the caller's own arrays (the simulation's step: no copy of the state), else new ones."""
+    dec = Decomposition(comm, LO, HI, (T, F, T), 0.05, layout="box")
+    xg = LO + np.random.default_rng(5).random((N, 3)) * (HI - LO)
+    gid = np.arange(comm.rank, N, comm.size)
+    moved = migrate(dec, fields_for(gid, xg[gid]), copy=False)
+    ref = migrate(dec, fields_for(gid, xg[gid]))
+    for key in ref:
+        np.testing.assert_array_equal(moved[key], ref[key])
+    check_fields(moved, moved["gid"])
+    settled = {k: v.copy() for k, v in ref.items() if v is not None}
+    again = migrate(dec, settled, copy=False)  # every row is home: nothing moves anywhere
+    assert all(again[k] is settled[k] for k in settled)
+    default = migrate(dec, settled)
+    assert all(not np.shares_memory(default[k], settled[k]) for k in settled)
+
+
 @pytest.mark.mpi(min_size=2)
 def test_exchange_rows_to_chosen_ranks():
     """`exchange_rows` sends each row to the rank the caller names (here: blocks of gid, as the output
