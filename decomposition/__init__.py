@@ -10,6 +10,7 @@ from .domain import Decomposition, DecompositionError
 from .halo import Halo
 from .migrate import exchange_rows, migrate
 from .reduce import first_message, ranks_on_node
+from .shear import LeesEdwards
 
-__all__ = ["Decomposition", "DecompositionError", "Halo", "exchange_rows", "first_message", "imbalance",
-           "migrate", "ranks_on_node"]
+__all__ = ["Decomposition", "DecompositionError", "Halo", "LeesEdwards", "exchange_rows", "first_message",
+           "imbalance", "migrate", "ranks_on_node"]

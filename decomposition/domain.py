@@ -6,6 +6,7 @@ from mpi4py import MPI
 from . import reduce
 from .balance import balanced_edges, rank_loads
 from .layout import AXES, DecompositionError, check_dims, choose_dims
+from .shear import LeesEdwards
 from .stats import CommStats
 
 __all__ = ["Decomposition", "DecompositionError"]
@@ -20,9 +21,10 @@ def _vec3(name, value):
 
 
 class Decomposition:
-    """Cartesian decomposition of a global box [lo, hi) over an explicit communicator."""
+    """Cartesian decomposition of a global box [lo, hi) over an explicit communicator; with ``shear`` (a
+    `LeesEdwards`), the images across its gradient boundary slide along its flow direction."""
 
-    def __init__(self, comm, lo, hi, periodic, ghost_width, layout="auto", dims=None):
+    def __init__(self, comm, lo, hi, periodic, ghost_width, layout="auto", dims=None, shear=None):
         self.lo = _vec3("lo", lo)
         self.hi = _vec3("hi", hi)
         if len(periodic) != 3:
@@ -36,7 +38,17 @@ class Decomposition:
         self.ghost_width = float(ghost_width)
         if not self.ghost_width > 0:
             raise DecompositionError(f"ghost_width must be positive, got {ghost_width}")
-        grid = choose_dims(comm.Get_size(), self.length, self.ghost_width, layout, dims)
+        if shear is not None and not isinstance(shear, LeesEdwards):
+            raise DecompositionError(f"shear must be a LeesEdwards or None, got {shear!r}")
+        self.shear = shear
+        self.time = 0.0  # the clock of the Lees-Edwards offset (set_time)
+        if shear is not None:
+            for d in (shear.flow, shear.gradient):
+                if not self.periodic[d]:
+                    raise DecompositionError(f"Lees-Edwards needs direction {AXES[d]} periodic")
+            grid = self._sheared_dims(comm.Get_size(), layout, dims)
+        else:
+            grid = choose_dims(comm.Get_size(), self.length, self.ghost_width, layout, dims)
         check_dims(grid, self.length, self.periodic, self.ghost_width)
 
         self.comm = comm.Create_cart(grid, periods=list(self.periodic), reorder=False)
@@ -74,6 +86,34 @@ class Decomposition:
         self.sub_lo = np.array([self.edges[i][self.coords[i]] for i in range(3)])
         self.sub_hi = np.array([self.edges[i][self.coords[i] + 1] for i in range(3)])
 
+    def _sheared_dims(self, size, layout, dims):
+        """A process grid that leaves the flow direction whole (see `shear`); explicit dims that split it
+        are refused."""
+        f = self.shear.flow
+        if dims is not None:
+            grid = choose_dims(size, self.length, self.ghost_width, layout, dims)
+            if grid[f] != 1:
+                raise DecompositionError(f"Lees-Edwards: dims {list(grid)} split the flow direction "
+                                         f"{AXES[f]}; it must stay whole (dims[{f}] = 1)")
+            return grid
+        if layout == "box":
+            return list(MPI.Compute_dims(size, [1 if i == f else 0 for i in range(3)]))
+        pinned = self.length.copy()
+        pinned[f] = 0.0  # too thin to split: auto and slab choose among the other two directions
+        grid = choose_dims(size, pinned, self.ghost_width, layout, None)
+        if grid[f] != 1:
+            raise DecompositionError(f"Lees-Edwards: {size} ranks cannot be laid out without splitting the "
+                                     f"flow direction {AXES[f]}")
+        return grid
+
+    def set_time(self, t):
+        """The time of the Lees-Edwards offset (rate L_g t along the flow); the same t on every rank."""
+        self.time = float(t)
+
+    def shear_offset(self):
+        """The current Lees-Edwards image offset along the flow (0 without shear)."""
+        return self.shear.offset(self.length, self.time) if self.shear is not None else 0.0
+
     def loads(self, weight):
         """Every rank's summed per-row ``weight``, in rank order on every rank (one Allgather)."""
         return rank_loads(self, weight)
@@ -102,18 +142,44 @@ class Decomposition:
             y[y >= hi] = lo  # round-off: mod can return exactly L, or lo + (L - tiny) can round up to hi
             col[out] = y
 
-    def wrap(self, x):
-        """Wrap the periodic coordinates of an (N, 3) float64 array into [lo, hi), in place; returns x."""
+    def wrap(self, x, v=None):
+        """Wrap the periodic coordinates of an (N, 3) float64 array into [lo, hi), in place; returns x.
+
+        With a shear, a row that crosses the gradient boundary k times also moves by -k offset along the
+        flow and its velocity row in ``v`` (N, 3; in place) by -k jump; rows crossing without a ``v`` given
+        raise DecompositionError (their velocity would be wrong)."""
         if x.ndim != 2 or x.shape[1] != 3:
             raise DecompositionError(f"positions must be (N, 3), got {x.shape}")
+        if self.shear is not None:
+            self._shear_wrap(x, v)
         for i in range(3):
             if self.periodic[i]:
                 self._wrap_column(x[:, i], i)
         return x
 
+    def _shear_wrap(self, x, v):
+        """The gradient coordinate's crossings, with their flow shift and velocity jump (see `wrap`)."""
+        sh = self.shear
+        g, f = sh.gradient, sh.flow
+        col = x[:, g]
+        out = np.flatnonzero((col < self.lo[g]) | (col >= self.hi[g]))
+        if not out.size:
+            return
+        if v is None:
+            raise DecompositionError(f"{out.size} row(s) crossed the Lees-Edwards boundary of direction "
+                                     f"{AXES[g]}, but no velocity was given to take the jump")
+        k = np.floor((col[out] - self.lo[g]) / self.length[g])
+        x[out, g] -= k * self.length[g]
+        x[out, f] -= k * self.shear_offset()
+        v[out, f] -= k * sh.jump(self.length)
+
     def owner(self, x):
         """Cart rank owning each position; periodic coordinates are wrapped, others clamped to edge ranks."""
         x = np.asarray(x, dtype=np.float64)
+        if self.shear is not None:
+            g = self.shear.gradient
+            if ((x[:, g] < self.lo[g]) | (x[:, g] >= self.hi[g])).any():
+                x = self.wrap(x.copy(), np.zeros_like(x))  # the owner of the sheared image
         cell = []
         for i in range(3):
             col = x[:, i]
@@ -128,14 +194,34 @@ class Decomposition:
     def image_shift(self, direction, sign):
         """(position_shift, velocity_shift) of an image crossing the periodic boundary of ``direction``.
 
-        sign=+1 places the copy at x + L e_d, sign=-1 at x - L e_d. This is the single hook for Lees-Edwards.
+        sign=+1 places the copy at x + L e_d, sign=-1 at x - L e_d; across the shear's gradient boundary the
+        copy also slides by sign * offset along the flow (wrap its flow coordinate afterwards: `wrap_flow`)
+        and moves with sign * jump along it.
         """
         if sign not in (1, -1):
             raise DecompositionError(f"sign must be +1 or -1, got {sign}")
         position_shift = np.zeros(3)
         position_shift[direction] = sign * self.length[direction]
         velocity_shift = np.zeros(3)
+        sh = self.shear
+        if sh is not None and direction == sh.gradient:
+            position_shift[sh.flow] = sign * self.shear_offset()
+            velocity_shift[sh.flow] = sign * sh.jump(self.length)
         return position_shift, velocity_shift
+
+    def wrap_flow(self, x):
+        """Wrap the flow coordinate of sheared image rows (N, 3) into [lo, hi) in place (if sheared)."""
+        if self.shear is not None and len(x):
+            self._wrap_column(x[:, self.shear.flow], self.shear.flow)
+        return x
+
+    def stage_order(self):
+        """The directions in the order a halo exchanges them: the shear's gradient direction first (its images
+        slide along the flow, whose own images must then include them), else x, y, z."""
+        if self.shear is None:
+            return (0, 1, 2)
+        g = self.shear.gradient
+        return (g,) + tuple(d for d in range(3) if d != g)
 
     # --- reductions and gathers ---------------------------------------------------------------------------
 

@@ -28,6 +28,7 @@ class _Stage:
     velocity_shift: np.ndarray
     local: bool
     tag: int
+    sheared: bool = False
 
 
 class Halo:
@@ -49,7 +50,7 @@ class Halo:
         self.stages = []
         parts = [x]
         n = self.n_owned
-        for d in range(3):
+        for d in decomp.stage_order():
             low, high = self.comm.Shift(d, 1)
             if low == MPI.PROC_NULL and high == MPI.PROC_NULL:
                 continue  # one rank along a wall-bounded direction: nothing to exchange
@@ -66,7 +67,9 @@ class Halo:
                                                       (to_high, high, low, -1, at_high_edge)):
                 pos_shift, vel_shift = decomp.image_shift(d, sign)
                 stage = _Stage(d, send, dest, source, n, 0, bool(crosses), pos_shift, vel_shift,
-                               local=decomp.dims[d] == 1, tag=_TAG + 2 * len(self.stages))
+                               local=decomp.dims[d] == 1, tag=_TAG + 2 * len(self.stages),
+                               sheared=bool(crosses) and decomp.shear is not None
+                               and d == decomp.shear.gradient)
                 ghosts = self._first_exchange(stage, ext)
                 stage.count = ghosts.shape[0]
                 self.stages.append(stage)
@@ -80,7 +83,7 @@ class Halo:
         """Send the selected positions (shifted across the periodic boundary) and receive the peer's."""
         rows = ext[stage.send]
         if stage.shifted:
-            rows += stage.position_shift
+            self._shifted(rows, "position", stage)
         if stage.local:
             return rows
         count = np.zeros(1, dtype=np.int64)
@@ -149,11 +152,13 @@ class Halo:
         out[:self.n_owned] = a
         return out
 
-    @staticmethod
-    def _shifted(rows, kind, stage):
-        """Rows with the stage's image shift added for vector kinds (rows is already a fresh copy)."""
+    def _shifted(self, rows, kind, stage):
+        """Rows with the stage's image shift added for vector kinds (rows is already a fresh copy); sheared
+        image positions get their flow coordinate wrapped (`Decomposition.wrap_flow`)."""
         if kind == "position":
             rows += stage.position_shift
+            if stage.sheared:
+                self.decomp.wrap_flow(rows)
         elif kind == "velocity":
             rows += stage.velocity_shift
         return rows

@@ -24,26 +24,34 @@ def _check_fields(fields, position_key):
     return n, arrays
 
 
-def migrate(decomp, fields, position_key="x", copy=True):
+def migrate(decomp, fields, position_key="x", copy=True, velocity_key=None):
     """Wrap positions and move each row of every field to its owner rank; returns a new dict of arrays.
 
     Rows kept on this rank come first in their original order, then received rows ordered by source rank.
     One Alltoall of counts and one Alltoallv of a packed byte buffer. With ``copy`` (the default) the input
     arrays are not modified and none is returned; with copy=False a caller that drops its inputs lets the
     positions wrap in place and gets its own arrays back wherever no row left or arrived (most steps).
+    With a Lees-Edwards shear, ``velocity_key`` names the velocity field that takes the jump of a row
+    crossing the shear boundary (`Decomposition.wrap`; wrapped in place when copy=False).
     Every rank must pass the same keys with the same dtypes and trailing shapes (packed in sorted key order).
     """
     n, arrays = _check_fields(fields, position_key)
     x = arrays[position_key]
     if copy or x.dtype != np.float64:
         x = np.array(x, dtype=np.float64, copy=True)
-    x = decomp.wrap(x)
+    v = None
+    if decomp.shear is not None and velocity_key is not None:
+        v = arrays[velocity_key]
+        if copy or v.dtype != np.float64:
+            v = np.array(v, dtype=np.float64, copy=True)
+        arrays[velocity_key] = v
+    x = decomp.wrap(x, v)
     arrays[position_key] = x
     keys = sorted(arrays)
     values = [arrays[k] for k in keys]
 
     if decomp.size == 1:
-        moved = [a.copy() if copy and a is not x else a for a in values]
+        moved = [a.copy() if copy and a is not x and a is not v else a for a in values]
     else:
         moved = _exchange(decomp, decomp.owner(x), values, copy)
 
