@@ -94,6 +94,9 @@ def build_particles(scene, sub_lo, sub_hi):
         fluid = kind == FLUID
         for d in range(3):
             x[fluid, d] += amp * splitmix_uniform(gid[fluid] * 3 + d, scene.domain.seed)
+    if scene.shear is not None and scene.shear.start == "linear":
+        # the steady Lees-Edwards profile: v_x = rate (z - L_z/2), continuous across the sliding images
+        v[:, 0] = scene.shear.rate * (x[:, 2] - 0.5 * scene.domain.size[2])
     out = {"x": x, "v": v, "kind": kind, "body": body, "gid": gid.astype(np.int64)}
     if scene.spheres:
         out = _with_spheres(scene, out, sub_lo, sub_hi, n_lattice_sites(scene))

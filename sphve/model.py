@@ -49,13 +49,15 @@ def wall_table(scene):
 
 
 def max_surface_speed(scene):
-    """The fastest solid surface of the scene at the start (walls, prescribed or initial sphere motion),
-    for the sound-speed limit of dt."""
+    """The fastest solid surface of the scene at the start (walls, prescribed or initial sphere motion, the
+    Lees-Edwards images), for the sound-speed limit of dt."""
     speed = 0.0
     for w in scene.walls:
         speed = max(speed, float(np.abs(np.array([w.velocity_low, w.velocity_high])).max()))
     for sp in scene.spheres:
         speed = max(speed, float(np.linalg.norm(sp.velocity) + np.linalg.norm(sp.omega) * sp.radius))
+    if scene.shear is not None:  # the sheared images move at +-rate L_z / 2 relative to the box centre
+        speed = max(speed, abs(scene.shear.rate) * scene.domain.size[2] / 2)
     return speed
 
 

@@ -122,12 +122,14 @@ def output_meta(sim):
     scene = sim.scene
     lo, hi = lattice.global_box(scene)
     return OutputMeta(lo, hi, scene.periodic, scene_to_dict(scene), resolved_model(scene), sim.n_total(),
-                      n_spheres=len(scene.spheres), n_wall_bodies=2 * len(scene.walls), polymer=sim.polymer)
+                      n_spheres=len(scene.spheres), n_wall_bodies=2 * len(scene.walls), polymer=sim.polymer,
+                      stress=scene.shear is not None)
 
 
 def body_observables(sim, meta):
     """One row of the per-body writer: sphere state, wall forces, global diagnostics (collective: two
-    fused reductions over the ranks)."""
+    fused reductions over the ranks) and, under Lees-Edwards shear, the stress tensor by parts (one more pair
+    pass and reduction)."""
     p, coef = sim.p, sim.coef
     fluid = p["kind"] == state.FLUID
     ke = diagnostics.kinetic_energy(p["v"], coef.mass, fluid)
@@ -147,6 +149,9 @@ def body_observables(sim, meta):
             row[f"spheres/{name}"] = value
     if sim.polymer:
         row["min_conformation_eigenvalue"] = -neg_eig
+    if sim.scene.shear is not None:  # the bulk rheometer: sigma and its parts (Simulation.stress)
+        for name, value in sim.stress().items():
+            row[f"stress/{name}"] = value
     return row
 
 

@@ -10,7 +10,7 @@ migrate, ghost halo and reductions.
 import numba
 import numpy as np
 
-from decomposition import Decomposition, Halo, imbalance, migrate
+from decomposition import Decomposition, Halo, LeesEdwards, imbalance, migrate
 
 from . import lattice, state
 from .bodies.spheres import SphereGroup, SphereSet
@@ -36,8 +36,9 @@ class Simulation:
         self.scene = scene
         self.coef = coef = Coefficients.from_scene(scene)
         lo, hi = lattice.global_box(scene)
+        shear = LeesEdwards(scene.shear.rate, flow=0, gradient=2) if scene.shear is not None else None
         self.decomp = Decomposition(comm, lo, hi, scene.periodic, ghost_width=coef.r_cut,
-                                    layout=scene.domain.layout, dims=scene.domain.dims)
+                                    layout=scene.domain.layout, dims=scene.domain.dims, shear=shear)
         self.timestep = choose_dt(scene, max_speed=coef.surface_speed)
         self.dt = self.timestep.dt
         self.grid = self._cell_grid()
@@ -116,6 +117,7 @@ class Simulation:
         sim.grid = sim._cell_grid()
         sim.p = rows
         sim.t, sim.step_count, sim.dt = float(head["time"]), int(head["step"]), float(head["dt"])
+        sim.decomp.set_time(sim.t)
         sim.max_accel = float(head["max_accel"])
         if sim.spheres is not None:
             for name, value in spheres.items():
@@ -200,6 +202,46 @@ class Simulation:
             self.max_accel = self.decomp.max(local)
         self._have_rates = True
 
+    def stress(self):
+        """The fluid's stress tensor sigma = -P at the current state (collective): {"kinetic", "pressure",
+        "viscous", "polymer", "total"}, each 3x3, summed over the ranks and divided by the box volume
+        (`physics.stress`; fluid-fluid pairs only: walls and spheres add their own forces, not counted
+        here). Uses the densities of the last rate evaluation."""
+        from .physics.rates import FluidInputs, sorted_inputs
+        from .physics.stress import PARTS, kinetic, pair_virial
+
+        self.decomp.set_time(self.t)
+        p, coef, n = self.p, self.coef, self.n_owned
+        fluid = p["kind"] == state.FLUID
+        halo = Halo(self.decomp, p["x"])
+        v_ext, d_ext = halo.get_many([p["v"], p["d"]], ["velocity", "scalar"])
+        cols = self.grid.columns(halo.x, n)
+        fac = Factors(*pressure_factors(d_ext, coef.mass, coef.c_s2, coef.rho0))
+        taud2 = None
+        if coef.polymer:
+            taud2 = polymer_stress_factors(halo.get(p["c"]), fac.inv_d, coef.modulus)
+        keep = np.ones(len(cols.perm), bool)
+        if self.boundaries:
+            kinds = halo.get(p["kind"])
+            keep = kinds[cols.perm] == state.FLUID
+        fcols = cols.select(keep)
+        nf = len(fcols.perm)
+        S = np.empty((6, nf)) if coef.polymer else None
+        gathered = np.empty((6, nf))
+        sorted_inputs(fcols.perm, v_ext, fac, taud2, gathered, S)
+        out = np.zeros((self.threads, 3, 9))
+        mvisc = coef.pair.eta_s if coef.fluid_morris else None
+        pair_virial(fcols.table, fcols.pos, fcols.perm, n, FluidInputs(*gathered), S, coef.pair, mvisc, out)
+        rate = self.scene.shear.rate if self.scene.shear is not None else 0.0
+        kin = kinetic(p["x"][:n], p["v"][:n], fluid[:n], coef.mass, rate, 0.5 * self.scene.domain.size[2])
+        local = np.concatenate([kin.ravel(), out.sum(axis=0).ravel()])
+        total = self.decomp.sum(local) / float(np.prod(self.decomp.length))
+        parts = {"kinetic": -total[:9].reshape(3, 3)}
+        for k, name in enumerate(PARTS):
+            parts[name] = -total[9 * (k + 1):9 * (k + 2)].reshape(3, 3)
+        parts["total"] = sum(parts[k] for k in ("kinetic",) + PARTS)
+        return parts
+
     def acceleration_limit(self):
         """0.25 sqrt(h / max|a|) for the accelerations of the last rate evaluation (physics.md 7.2)."""
         return 0.25 * np.sqrt(self.coef.h / self.max_accel) if self.max_accel > 0 else np.inf
@@ -209,8 +251,9 @@ class Simulation:
         """Move particles to their owners (rates are recomputed: dropped, not moved); re-sort periodically."""
         p = state.without_rates(self.p, self.polymer)
         self.p = None  # the migration may copy the state: let the old arrays go meanwhile
+        self.decomp.set_time(self.t)  # the Lees-Edwards offset of this state (no-op without shear)
         with self.timers("migration"):
-            p = migrate(self.decomp, p, copy=False)  # nothing else holds these arrays
+            p = migrate(self.decomp, p, copy=False, velocity_key="v")  # nothing else holds these arrays
         if self.step_count % RESORT_EVERY == 0:
             with self.timers("cell sort"):
                 # cell-ordered storage: neighbours are then close in memory in every pair pass

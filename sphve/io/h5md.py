@@ -49,6 +49,9 @@ PRECISIONS = {"float64": np.float64, "float32": np.float32}
 #: Per-sphere observables (replicated rigid-body state): name -> trailing shape.
 SPHERE_OBSERVABLES = {"position": (3,), "velocity": (3,), "angular_velocity": (3,), "orientation": (4,),
                       "force": (3,), "torque": (3,)}
+#: The stress tensor's parts in the per-body rows of a Lees-Edwards scene (`Simulation.stress`), each 3x3:
+#: sigma_ab with a the plane's normal and b the force's direction (sigma_zx is the shear stress).
+STRESS_PARTS = ("kinetic", "pressure", "viscous", "polymer", "total")
 
 
 def parallel_hdf5_available():
@@ -97,7 +100,7 @@ class OutputMeta:
     """What the index of an output file states besides its frames: box, periodicity, scene, model keys."""
 
     def __init__(self, box_lo, box_hi, periodic, scene_dict, model, n_total, n_spheres=0, n_wall_bodies=0,
-                 polymer=False):
+                 polymer=False, stress=False):
         self.box_lo = np.asarray(box_lo, dtype=np.float64)
         self.box_hi = np.asarray(box_hi, dtype=np.float64)
         self.periodic = tuple(bool(p) for p in periodic)
@@ -107,6 +110,7 @@ class OutputMeta:
         self.n_spheres = int(n_spheres)
         self.n_wall_bodies = int(n_wall_bodies)
         self.polymer = bool(polymer)
+        self.stress = bool(stress)  # Lees-Edwards scenes: the stress tensor by parts
 
     def observables(self):
         """The observables of the light per-body writer: path -> trailing shape."""
@@ -118,6 +122,8 @@ class OutputMeta:
         obs.update({"kinetic_energy": (), "max_density_error": (), "dt": ()})
         if self.polymer:
             obs["min_conformation_eigenvalue"] = ()
+        if self.stress:
+            obs.update({f"stress/{k}": (3, 3) for k in STRESS_PARTS})
         return obs
 
 

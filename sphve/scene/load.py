@@ -28,6 +28,7 @@ from .schema import (
     Repulsion,
     Scene,
     SceneError,
+    Shear,
     Sphere,
     Time,
     Walls,
@@ -55,6 +56,7 @@ _TABLES: dict[str, tuple[type, bool]] = {
     "output": (Output, False),
     "guards": (Guards, False),
     "balance": (Balance, False),
+    "shear": (Shear, False),
 }
 _TOP_SCALARS = ("name", "description", "model")
 # The array of tables [[spheres]]: one Sphere per entry, read as tables spheres[0], spheres[1], ...
@@ -265,6 +267,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         output=output,
         guards=Guards(**tables.get("guards", {})),
         balance=Balance(**tables.get("balance", {})),
+        shear=Shear(**tables["shear"]) if "shear" in tables else None,
         writers=tuple(writers),
     )
 

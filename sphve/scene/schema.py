@@ -14,6 +14,7 @@ from typing import Any
 AXES = ("x", "y", "z")
 LAYOUTS = ("auto", "slab", "box")
 BALANCE_BY = ("count", "time")
+SHEAR_STARTS = ("linear", "rest")
 MOTIONS = ("free", "fixed", "prescribed")
 NOSLIP_FORMS = ("rigid-frame", "surface-point")
 #: Viscous term of Eq. 1: the paper's Hu-Adams central form (default) or Morris et al. (1997)'s full-vector
@@ -402,6 +403,23 @@ class Balance:
 
 
 @dataclass(frozen=True, kw_only=True)
+class Shear:
+    """Lees-Edwards shear of the periodic box (instead of walls): flow along x, gradient along z, vorticity
+    along y; the images across the z boundary slide along x at ``rate`` L_z (`decomposition.LeesEdwards`).
+    ``start = "linear"`` starts the fluid on the steady profile v_x = rate (z - L_z/2), ``"rest"`` at rest
+    (a start-up from the sliding images)."""
+
+    rate: float
+    start: str = "linear"
+
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.rate) or self.rate == 0:
+            raise out_of_range("shear.rate", self.rate, "a finite, non-zero shear rate")
+        if self.start not in SHEAR_STARTS:
+            raise out_of_range("shear.start", self.start, " or ".join(map(repr, SHEAR_STARTS)))
+
+
+@dataclass(frozen=True, kw_only=True)
 class Time:
     """Run length and step control; ``dt = 0`` means choose it from the stability limits."""
 
@@ -554,6 +572,7 @@ class Scene:
     output: Output
     guards: Guards = field(default_factory=Guards)
     balance: Balance = field(default_factory=Balance)
+    shear: Shear | None = None
     writers: tuple[Writer, ...] = ()
 
     def __post_init__(self) -> None:
@@ -576,6 +595,7 @@ class Scene:
         for index, sphere in enumerate(self.spheres):
             self._check_sphere(f"spheres[{index}]", sphere)
         self._check_sphere_overlaps()
+        self._check_shear()
         object.__setattr__(self, "writers", tuple(self.writers))
         stems = {os.path.splitext(self.output.file)[0]: "output.file",
                  os.path.splitext(self.output.bodies_file)[0]: "output.bodies_file"}
@@ -588,6 +608,21 @@ class Scene:
                                  f"{stems[stem]}: its segments and sidecar would be the same files",
                                  f"{key}.file")
             stems[stem] = f"{key}.file"
+
+    def _check_shear(self) -> None:
+        """Lees-Edwards shear replaces walls, keeps the flow direction x whole and has no spheres (yet)."""
+        if self.shear is None:
+            return
+        if self.walls:
+            raise SceneError(f"shear.rate = {self.shear.rate!r} with [walls]: Lees-Edwards shear replaces "
+                             "the walls (the box is periodic in every direction): remove one", "shear")
+        if self.spheres:
+            raise SceneError(f"shear.rate = {self.shear.rate!r} with {len(self.spheres)} sphere(s): spheres "
+                             "across the Lees-Edwards boundary are not supported yet", "shear")
+        dims = self.domain.dims
+        if dims is not None and dims[0] > 1:
+            raise SceneError(f"domain.dims = {format_value(dims)} splits x, the flow direction of the "
+                             "Lees-Edwards shear, which must stay whole (dims[0] = 1 or 0)", "domain.dims")
 
     def wall_key(self, index: int) -> str:
         """How errors name wall pair ``index``: ``walls`` when there is one, else ``walls[index]``."""

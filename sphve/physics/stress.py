@@ -1,0 +1,83 @@
+"""The stress tensor of the fluid: kinetic part plus the pair virial of Eq. 1, split by its terms.
+
+Irving-Kirkwood for pair forces: P = (1/V) [sum_i m (v_i - u(r_i)) (v_i - u(r_i)) + sum_pairs r_ij F_ij],
+with F_ij the force on i from j and r_ij = r_i - r_j (across a periodic or Lees-Edwards image, the image's
+position and velocity); the stress is sigma = -P. Eq. 1's pair force holds the pressure, viscous and polymer
+terms, so their virials are kept apart (the polymer stress is not added again on top). A pair with a ghost
+is counted with weight 1/2: the rank (or image) that owns the ghost counts the same pair too.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from ..kernel import dw_spline
+from ..neighbours import home_segments, new_segments, segment_range
+from . import terms
+
+#: Rows of the virial: pressure, viscous, polymer; each a row-major 3x3 sum of r_a F_b.
+PARTS = ("pressure", "viscous", "polymer")
+
+
+@njit(cache=True, parallel=True)
+def pair_virial(table, pos, perm, n_owned, inp, S, coef, mvisc, out):
+    """Fill ``out`` (nt, 3, 9) with each thread's sums of r_ij (x) F_ij over the fluid-fluid pairs, by term
+    (`PARTS`), in the same loops as `rates.fluid_pairs` (``inp`` its `FluidInputs`, S its stress rows)."""
+    xs, ys, zs = pos.xs, pos.ys, pos.zs
+    us, vs, ws, pd2, id2 = inp.us, inp.vs, inp.ws, inp.pd2, inp.id2
+    hinv, dw_norm, visc = coef.hinv, coef.dw_norm, coef.visc
+    rc2 = coef.r_cut * coef.r_cut
+    nt = out.shape[0]
+    start, home = table.start, table.home
+    nh = home.shape[0]
+    for t in prange(nt):
+        V = out[t]
+        V[:, :] = 0.0
+        seg = new_segments(table.k)
+        for h in range(t * nh // nt, (t + 1) * nh // nt):
+            cell = home[h]
+            ns = home_segments(cell, table, seg)
+            for i in range(start[cell], start[cell + 1]):
+                if perm[i] >= n_owned:
+                    continue
+                xi, yi, zi = xs[i], ys[i], zs[i]
+                for s in range(ns):
+                    b, e = segment_range(i, s, seg, xi, yi, zi, zs, rc2)
+                    for j in range(b, e):
+                        rx = xi - xs[j]
+                        ry = yi - ys[j]
+                        rz = zi - zs[j]
+                        r2 = rx * rx + ry * ry + rz * rz
+                        if r2 >= rc2:
+                            continue
+                        w = 1.0 if perm[j] < n_owned else 0.5
+                        r = np.sqrt(r2)
+                        fw = dw_norm * dw_spline(r * hinv) / r  # W'/r
+                        gx, gy, gz = fw * rx, fw * ry, fw * rz  # W' e_ij
+                        vx, vy, vz = us[i] - us[j], vs[i] - vs[j], ws[i] - ws[j]
+                        sp = terms.pressure(pd2[i], pd2[j])  # Eq. (1), pressure
+                        f0 = (sp * gx, sp * gy, sp * gz)
+                        if mvisc is None:  # Eq. (1), viscous: Hu-Adams
+                            sv = terms.hu_adams(visc, id2[i], id2[j], rx, ry, rz, vx, vy, vz, 1.0 / r2)
+                            f1 = (sv * gx, sv * gy, sv * gz)
+                        else:  # Morris's form
+                            mv = terms.morris(mvisc, id2[i], id2[j], fw)
+                            f1 = (mv * vx, mv * vy, mv * vz)
+                        f2 = (0.0, 0.0, 0.0)
+                        if S is not None:  # Eq. (1), polymer
+                            f2 = terms.polymer(S[0, i] + S[0, j], S[1, i] + S[1, j], S[2, i] + S[2, j],
+                                               S[3, i] + S[3, j], S[4, i] + S[4, j], S[5, i] + S[5, j],
+                                               gx, gy, gz)
+                        rr = (rx, ry, rz)
+                        for part, ff in ((0, f0), (1, f1), (2, f2)):
+                            for a in range(3):
+                                for c in range(3):
+                                    V[part, 3 * a + c] += w * rr[a] * ff[c]
+
+
+def kinetic(x, v, kind_is_fluid, mass, rate, z_mid):
+    """sum_i m (v_i - u)(v_i - u) over the owned fluid, u = (rate (z - z_mid), 0, 0) the imposed shear
+    (rate 0: none), as a 3x3 array."""
+    u = v[kind_is_fluid].copy()
+    if rate:
+        u[:, 0] -= rate * (x[kind_is_fluid, 2] - z_mid)
+    return mass * u.T @ u
