@@ -13,6 +13,7 @@ from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
 from .report import advance_to, case_result
+from .shear_cases import SHEAR_CASES
 from .shortrange_cases import SHORTRANGE_CASES
 from .sphere_cases import SPHERE_CASES
 
@@ -222,6 +223,7 @@ CASES = {
     "poiseuille-newtonian-resolution": _case("poiseuille-newtonian-resolution", _resolution_study),
     **SPHERE_CASES,
     **SHORTRANGE_CASES,
+    **SHEAR_CASES,
 }
 
 

@@ -1,7 +1,8 @@
 """Quick forms of the `sphve validate` cases that run in the default suite (full forms are `slow`).
 
 References: Waters & King start-up Couette series (physics.md 8.2) and homogeneous-shear start-up of
-Oldroyd-B (8.3). Tolerances are the cases' own (2% of V; 1% relative on c), checked at the same
+Oldroyd-B (8.3; under Lees-Edwards shear, the polymer stress of the virial against it; the Newtonian
+shear stress against eta rate). Tolerances are the cases' own (2% of V; 1% relative on c), checked at the same
 resolution as the full cases over the early sample times only (couette-startup includes the overshoot
 at t ~ 0.28).
 """
@@ -12,7 +13,8 @@ from mpi4py import MPI
 from sphve.validation.cases import run_case
 
 
-@pytest.mark.parametrize("case", ["couette-startup", "couette-steady"])
+@pytest.mark.parametrize("case", ["couette-startup", "couette-steady", "lees-edwards-newtonian",
+                                  "lees-edwards-oldroyd-b"])
 def test_quick_case_passes(case):
     res = run_case(case, MPI.COMM_SELF, quick=True)
     print(res)
@@ -24,7 +26,8 @@ def test_quick_case_passes(case):
 @pytest.mark.slow
 @pytest.mark.parametrize("case", ["couette-startup", "couette-steady", "poiseuille-startup",
                                   "poiseuille-newtonian", "sphere-rotation-newtonian",
-                                  "periodic-array-drag", "sphere-settling"])
+                                  "periodic-array-drag", "sphere-settling", "lees-edwards-newtonian",
+                                  "lees-edwards-oldroyd-b"])
 def test_full_case_passes(case):
     res = run_case(case, MPI.COMM_WORLD, quick=False)
     assert res["passed"], res

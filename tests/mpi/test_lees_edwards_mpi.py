@@ -1,0 +1,50 @@
+"""Lees-Edwards shear on 1 rank and on all ranks of COMM_WORLD agrees particle by particle after 200 steps.
+
+Reference: the same run on one rank (issue 18: 1e-10). The grids split the gradient direction z (the shear
+boundary lies between ranks) or the vorticity direction y; the flow direction x stays whole.
+"""
+
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+from sphve.scene import load_scene
+from sphve.simulation import Simulation
+
+STEPS = 200
+
+
+def _run(scene, comm):
+    sim = Simulation(scene, comm)
+    for _ in range(STEPS):
+        sim.step()
+    return sim
+
+
+def _periodic_rel(a, b, length):
+    """Largest difference of positions, each component taken modulo the box length, over the box size."""
+    d = np.abs(a - b)
+    d = np.minimum(d, length - d)
+    return float(np.max(d) / np.max(length))
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.parametrize("dims", [[1, 1, 0], [1, 0, 1]])
+def test_one_vs_n_ranks_with_lees_edwards(dims, gather):
+    over = ["domain.size=[0.4, 0.4, 0.4]", "shear.rate=2.0", f"domain.dims={dims}"]
+    par_sim = _run(load_scene("bulk-shear-oldroyd-b", over), MPI.COMM_WORLD)
+    assert par_sim.decomp.dims[0] == 1 and max(par_sim.decomp.dims) == MPI.COMM_WORLD.size
+    par = gather(par_sim, ["x", "v", "c"])
+    ser = gather(_run(load_scene("bulk-shear-oldroyd-b", over[:2]), MPI.COMM_SELF), ["x", "v", "c"])
+    assert np.array_equal(par["gid"], ser["gid"])
+    length = par_sim.decomp.length
+    errs = {"x": _periodic_rel(par["x"], ser["x"], length)}
+    for k in ("v", "c"):
+        errs[k] = float(np.max(np.abs(par[k] - ser[k])) / np.max(np.abs(ser[k])))
+    if MPI.COMM_WORLD.rank == 0:
+        print(f"\nLees-Edwards dims {par_sim.decomp.dims}: 1 vs {MPI.COMM_WORLD.size} ranks after {STEPS} "
+              f"steps, max relative differences {errs}")
+    assert max(errs.values()) <= 1e-10, errs
+    # the shear has acted: the conformation left c = I and the flow kept its profile's extremes
+    assert np.abs(par["c"] - [1, 0, 0, 1, 0, 1]).max() > 1e-3
+    assert np.abs(par["v"][:, 0]).max() > 0.3
