@@ -280,7 +280,7 @@ def cmd_post(args, comm):
     except OSError as exc:
         _fail(comm, f"{path}: cannot open it as HDF5 ({exc})")
     stem = os.path.splitext(path)[0]
-    chosen = args.csv or args.trajectory or args.slice
+    chosen = args.csv or args.trajectory or args.slice or args.rheology
     try:
         bodies = post.bodies_file_of(path)
         have_bodies = os.path.exists(bodies)
@@ -293,6 +293,12 @@ def cmd_post(args, comm):
             out = args.trajectory or stem + "-trajectories.png"
             n = post.trajectory_plot(path, out, args.trajectory_plane)
             logs.get().info(f"wrote {out} ({n} spheres)")
+        stress = have_bodies and "stress/total" in post.read_observables(bodies)
+        if args.rheology or (not chosen and stress):
+            out = args.rheology or stem + "-rheology.png"
+            r = post.rheology_plot(path, out)
+            logs.get().info(f"wrote {out}; from t = {r['from_time']:.4g}, block averages: " + ", ".join(
+                f"{k} = {r[k]['mean']:.5g} +- {r[k]['error']:.2g}" for k in ("eta_r", "N1", "N2")))
         if args.slice or (not chosen and particles):
             out = args.slice or f"{stem}-slice.png"
             field, t, lo, hi = post.slice_plot(path, out, args.field, args.plane, args.frame)
@@ -459,6 +465,8 @@ def build_parser():
     po.add_argument("--json", action="store_true", help="with --benchmark: one JSON object per run")
     po.add_argument("--csv", metavar="FILE", help="write the per-body rows as CSV")
     po.add_argument("--trajectory", metavar="PNG", help="plot the sphere trajectories")
+    po.add_argument("--rheology", metavar="PNG", help="plot eta_r(t), N1(t), N2(t) of a Lees-Edwards run "
+                    "(running and block averages)")
     po.add_argument("--trajectory-plane", default="xz", choices=["xz", "xy", "yz", "zx"],
                     help="plane of the trajectory plot (default xz: flow, gradient)")
     po.add_argument("--slice", metavar="PNG", help="plot a 2D slice of --field on --plane at --frame")

@@ -236,3 +236,58 @@ def slice_plot(path, png, field="auto", plane="y", frame=-1):
     plt.close(fig)
     ok = vals[fluid]
     return field, d["time"], float(ok.min()), float(ok.max())
+
+
+def rheology(path, blocks=5, skip=0.5):
+    """The bulk rheometer of a Lees-Edwards run (its per-body rows' stress/total): time, eta_r = sigma_zx /
+    (rate eta), N1 = sigma_xx - sigma_zz and N2 = sigma_zz - sigma_yy per row, with running averages, and
+    for each the mean and standard error of ``blocks`` block averages over the rows after the first
+    ``skip`` fraction of the run. Raises ValueError for a run without stress rows."""
+    obs = read_observables(bodies_file_of(path))
+    if "stress/total" not in obs:
+        raise ValueError(f"{path}: no stress rows (only Lees-Edwards scenes with output.bodies_every > 0 "
+                         "write them)")
+    scene = scene_of(path)
+    rate = float(scene["shear"]["rate"])
+    eta = float(scene["fluid"]["eta"])
+    s = obs["stress/total"]
+    t = obs["time"]
+    series = {"eta_r": s[:, 2, 0] / (rate * eta), "N1": s[:, 0, 0] - s[:, 2, 2],
+              "N2": s[:, 2, 2] - s[:, 1, 1]}
+    first = int(np.ceil(skip * len(t)))
+    out = {"time": t, "rate": rate, "eta": eta, "from_time": float(t[first]) if first < len(t) else None}
+    for name, y in series.items():
+        run = np.cumsum(y) / np.arange(1, len(y) + 1)
+        tail = y[first:]
+        nb = min(blocks, len(tail))
+        means = np.array([b.mean() for b in np.array_split(tail, nb)]) if nb else np.array([])
+        err = float(means.std(ddof=1) / np.sqrt(nb)) if nb > 1 else float("nan")
+        out[name] = {"values": y, "running": run, "mean": float(means.mean()) if nb else float("nan"),
+                     "error": err, "blocks": nb}
+    return out
+
+
+def rheology_plot(path, png, blocks=5, skip=0.5):
+    """eta_r(t), N1(t), N2(t) of a Lees-Edwards run with running averages and the block-averaged mean +-
+    its standard error (`rheology`); returns the `rheology` summary."""
+    r = rheology(path, blocks, skip)
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    t = r["time"]
+    labels = {"eta_r": "eta_r = sigma_zx / (rate eta)", "N1": "N1 = sigma_xx - sigma_zz",
+              "N2": "N2 = sigma_zz - sigma_yy"}
+    for ax, name in zip(axes, ("eta_r", "N1", "N2"), strict=True):
+        q = r[name]
+        ax.plot(t, q["values"], lw=0.8, alpha=0.6, label="per row")
+        ax.plot(t, q["running"], lw=1.5, label="running average")
+        if r["from_time"] is not None:
+            ax.errorbar([0.5 * (r["from_time"] + t[-1])], [q["mean"]], yerr=[q["error"]], fmt="o", color="k",
+                        capsize=4, label=f"{q['blocks']} block averages: {q['mean']:.4g} +- {q['error']:.2g}")
+        ax.set_xlabel("t")
+        ax.set_title(labels[name], fontsize=10)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return r

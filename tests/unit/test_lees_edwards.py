@@ -1,0 +1,74 @@
+"""Lees-Edwards shear in sphve: scene checks, the start profile, the stress rows and `sphve post`'s rheometer.
+
+References: the imposed linear profile v_x = rate (z - L/2) (shear.start = "linear"); the Newtonian shear
+stress eta rate (Morris's viscous form measures it within 1%: lees-edwards-newtonian); an unsheared fluid at
+rest has no shear stress.
+"""
+
+import os
+
+import numpy as np
+import pytest
+from mpi4py import MPI
+
+from sphve import post
+from sphve.runner import run_scene
+from sphve.scene import SceneError, load_scene
+from sphve.simulation import Simulation
+
+SMALL = ["domain.size=[0.3, 0.3, 0.3]"]
+
+
+def test_shear_scene_checks():
+    with pytest.raises(SceneError, match="shear.rate = 1.0 with \\[walls\\]"):
+        load_scene("couette-startup", ["shear.rate=1.0"])
+    with pytest.raises(SceneError, match="spheres across the Lees-Edwards boundary"):
+        load_scene("rotation-small", ["shear.rate=1.0", "walls=[]"])
+    with pytest.raises(SceneError, match="domain.dims = \\[2, 1, 1\\] splits x"):
+        load_scene("bulk-shear-newtonian", ["domain.dims=[2, 1, 1]"])
+    with pytest.raises(SceneError, match="shear.rate"):
+        load_scene("bulk-shear-newtonian", ["shear.rate=0.0"])
+    with pytest.raises(SceneError, match="shear.start"):
+        load_scene("bulk-shear-newtonian", ["shear.start='moving'"])
+
+
+def test_linear_start_and_rest_start():
+    sim = Simulation(load_scene("bulk-shear-newtonian", SMALL), MPI.COMM_SELF)
+    x, v = sim.p["x"], sim.p["v"]
+    np.testing.assert_allclose(v[:, 0], 1.0 * (x[:, 2] - 0.15), atol=1e-14)
+    assert np.all(v[:, 1:] == 0)
+    rest = Simulation(load_scene("bulk-shear-newtonian", SMALL + ["shear.start='rest'"]), MPI.COMM_SELF)
+    assert np.all(rest.p["v"] == 0)
+    assert sim.decomp.shear is not None and sim.decomp.shear.rate == 1.0
+
+
+def test_stress_rows_and_rheology_post(tmp_path):
+    """A short run writes stress/* rows; their sigma_zx is eta rate on the linear profile (2%: a few steps,
+    before the lattice's pressure anisotropy averages out), the other parts vanish for a Newtonian fluid
+    (no polymer part) and `post.rheology` reads eta_r from them."""
+    scene = load_scene("bulk-shear-newtonian", SMALL + ["output.bodies_every=10"])
+    run_scene(scene, MPI.COMM_SELF, out_dir=str(tmp_path), max_steps=40, log=False)
+    main = os.path.join(tmp_path, scene.output.file)
+    obs = post.read_observables(post.bodies_file_of(main))
+    parts = [obs[f"stress/{k}"] for k in ("kinetic", "pressure", "viscous", "polymer")]
+    np.testing.assert_allclose(sum(parts), obs["stress/total"], atol=1e-15)
+    assert np.all(obs["stress/polymer"] == 0)
+    eta = scene.fluid.eta
+    np.testing.assert_allclose(obs["stress/total"][:, 2, 0], eta * scene.shear.rate, rtol=0.02)
+    r = post.rheology(main)
+    assert len(r["time"]) == 5 and r["eta_r"]["blocks"] >= 2
+    assert r["eta_r"]["mean"] == pytest.approx(1.0, abs=0.02)
+    png = os.path.join(tmp_path, "rh.png")
+    post.rheology_plot(main, png)
+    assert os.path.getsize(png) > 1000
+
+
+def test_unsheared_box_has_no_shear_stress():
+    """A box without shear, at rest on the unjittered cubic lattice: by its symmetry sigma_zx is round-off
+    (a jittered lattice has a small structural anisotropy of its own, ~1e-6 of the pressure)."""
+    scene = load_scene("periodic-box-oldroyd-b", ["fluid.beta=0.0", "fluid.viscous_form='morris'",
+                                                  "domain.jitter=0.0"])
+    sim = Simulation(scene, MPI.COMM_SELF)
+    sim.initialise()
+    s = sim.stress()
+    assert abs(s["total"][2, 0]) < 1e-10 * max(1.0, abs(s["total"][0, 0]))
