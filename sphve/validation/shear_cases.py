@@ -5,8 +5,9 @@ lees-edwards-newtonian: the time-averaged shear stress sigma_zx over the strain 
 and the velocity stays on the linear profile across the sliding boundary (no kink: the z-binned mean
 deviation from rate (z - L/2) within 1% of rate L). lees-edwards-oldroyd-b: the polymer part of the
 stress follows the exact homogeneous start-up (tau_zx = G c_xy, N1 = G (c_xx - c_yy), G = eta_p/lambda)
-within 1% of its steady value at every sample time, and the steady total viscosity and N1 are within 1%
-of eta and 2 eta_p lambda rate^2 (full form, Wi = 0.5 and 2).
+within 1% of its steady value at every sample time, and the total sigma_zx and N1 averaged over 4 to 6
+lambda are within 1% (of eta rate and of 2 eta_p lambda rate^2) of the exact Oldroyd-B values averaged over
+the same samples (full form, Wi = 0.5 and 2; N1 is still 9% below its steady value at 4 lambda).
 """
 
 import time
@@ -21,6 +22,7 @@ from .report import advance_to, case_result
 SIZE = dict(L=0.5, dx=0.025, eta=0.1, c_s=10.0, rate=1.0)
 RESOLUTION = f"L/dx = {round(SIZE['L'] / SIZE['dx'])}"
 TOL = 0.01
+WIS = (0.5, 2.0)  # the full form's Weissenberg numbers
 
 
 def _scene(case, beta, lam, t_end, overrides):
@@ -52,12 +54,18 @@ def _newtonian(case, comm, quick, overrides):
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
     sim.initialise()
-    samples = []
+    samples, normal = [], []
     every = 0.05 / rate
+
+    def sample():
+        T = sim.stress()["total"]
+        samples.append(T[2, 0])
+        normal.append((T[0, 0] - T[2, 2], T[2, 2] - T[1, 1]))
+
     while sim.t < scene.time.t_end - 1e-9 * sim.dt:
-        samples.append(sim.stress()["total"][2, 0])
+        sample()
         advance_to(sim, sim.t + every)
-    samples.append(sim.stress()["total"][2, 0])
+    sample()
     eta_meas = float(np.mean(samples)) / rate
     err = abs(eta_meas / eta - 1)
     kink = _profile_kink(sim)
@@ -66,6 +74,7 @@ def _newtonian(case, comm, quick, overrides):
               "reference": "Newtonian shear stress eta rate; linear profile rate (z - L/2)"}
     res = case_result(case, "|<sigma_zx>/(eta rate) - 1| over the strain window", err, TOL, sim, t0, params,
                       {"eta_measured": eta_meas, "profile_kink": kink, "profile_tolerance": TOL,
+                       "N1_N2_over_eta_rate": (np.mean(normal, axis=0) / (eta * rate)).tolist(),
                        "sigma_zx_min_max": [float(min(samples)), float(max(samples))]})
     res["passed"] = bool(res["passed"] and kink <= TOL)
     return res
@@ -74,7 +83,7 @@ def _newtonian(case, comm, quick, overrides):
 def _oldroyd_b(case, comm, quick, overrides):
     eta, rate, beta = SIZE["eta"], SIZE["rate"], 0.5
     eta_p = beta * eta
-    wis = (0.5,) if quick else (0.5, 2.0)
+    wis = (0.5,) if quick else WIS
     t0 = time.perf_counter()
     runs, worst, sim = {}, 0.0, None
     for wi in wis:
@@ -87,30 +96,42 @@ def _oldroyd_b(case, comm, quick, overrides):
         tau_ss, n1_ss = eta_p * rate, 2 * eta_p * lam * rate ** 2
         errs, late = {}, []
         for k in range(1, 11):
-            advance_to(sim, k * t_end / 10)
+            tk = k * t_end / 10
+            if not quick:
+                # steady state: the totals every 0.05 / rate from 4 lambda on (the sheared lattice's pressure
+                # part fluctuates by a few % of eta_s rate; lees-edwards-newtonian averages it the same way)
+                while sim.t + 0.05 / rate < tk:
+                    advance_to(sim, sim.t + 0.05 / rate)
+                    if sim.t >= 4 * lam:
+                        T = sim.stress()["total"]
+                        ex = analytic.homogeneous_shear_conformation(sim.t, lam, rate)
+                        zx_ex = (eta - eta_p) * rate + G * float(ex["c_xy"])  # solvent + polymer, exact
+                        n1_ex = G * float(ex["c_xx"] - ex["c_yy"])
+                        late.append((T[2, 0], zx_ex, T[0, 0] - T[2, 2], n1_ex, T[2, 2] - T[1, 1]))
+            advance_to(sim, tk)
             st = sim.stress()
             ref = analytic.homogeneous_shear_conformation(sim.t, lam, rate)
             P = st["polymer"]
             e_tau = abs(P[2, 0] - G * float(ref["c_xy"])) / tau_ss
             e_n1 = abs((P[0, 0] - P[2, 2]) - G * float(ref["c_xx"] - ref["c_yy"])) / n1_ss
             errs[f"{sim.t / lam:.2f} lambda"] = max(e_tau, e_n1)
-            if sim.t >= 5 * lam - 1e-9:
-                T = st["total"]
-                late.append((T[2, 0] / rate, T[0, 0] - T[2, 2], T[2, 2] - T[1, 1]))
         run = {"lambda": lam, "startup_errors": errs, "max_startup_error": max(errs.values())}
         worst = max(worst, run["max_startup_error"])
-        if late:  # steady state: 5 and 6 lambda
-            eta_m, n1_m, n2_m = np.mean(late, axis=0)
-            run.update(eta_measured=float(eta_m), N1_measured=float(n1_m), N2_measured=float(n2_m),
-                       eta_error=abs(eta_m / eta - 1), N1_error=abs(n1_m / n1_ss - 1))
+        if late:  # 4 to 6 lambda: the total stress against the exact one (N1 still grows: (1 + s) e^-s)
+            zx, zx_ex, n1, n1_ex, n2 = np.mean(late, axis=0)
+            run.update(sigma_zx_measured=float(zx), sigma_zx_exact=float(zx_ex), N1_measured=float(n1),
+                       N1_exact=float(n1_ex), N2_measured=float(n2), eta_error=abs(zx - zx_ex) / (eta * rate),
+                       N1_error=abs(n1 - n1_ex) / n1_ss, steady_samples=len(late),
+                       N1_minus_exact_min_max=[float(min(r[2] - r[3] for r in late)),
+                                               float(max(r[2] - r[3] for r in late))])
             worst = max(worst, run["eta_error"], run["N1_error"])
         runs[f"Wi={wi:g}"] = run
     params = {"eta": eta, "beta": beta, "rate": rate, "Wi": list(wis),
               "resolution": RESOLUTION, "viscous_form": sim.scene.fluid.viscous_form,
-              "reference": "exact homogeneous Oldroyd-B start-up (physics.md 8.3); steady eta, N1 = 2 eta_p "
-                           "lambda rate^2"}
+              "reference": "exact homogeneous Oldroyd-B start-up (physics.md 8.3), its steady eta and "
+                           "N1 = 2 eta_p lambda rate^2 as scales"}
     quantity = ("max rel. error of the polymer tau_zx and N1 in start-up (of their steady values)"
-                + ("" if quick else "; steady total eta and N1"))
+                + ("" if quick else "; total sigma_zx and N1 over 4-6 lambda against the exact"))
     return case_result(case, quantity, worst, TOL, sim, t0, params, {"runs": runs})
 
 
