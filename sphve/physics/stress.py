@@ -8,7 +8,7 @@ is counted with weight 1/2: the rank (or image) that owns the ghost counts the s
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..kernel import dw_spline
 from ..neighbours import home_segments, new_segments, segment_range
@@ -18,10 +18,12 @@ from . import terms
 PARTS = ("pressure", "viscous", "polymer")
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def pair_virial(table, pos, perm, n_owned, inp, S, coef, mvisc, out):
-    """Fill ``out`` (nt, 3, 9) with each thread's sums of r_ij (x) F_ij over the fluid-fluid pairs, by term
-    (`PARTS`), in the same loops as `rates.fluid_pairs` (``inp`` its `FluidInputs`, S its stress rows)."""
+    """Fill ``out`` (nt, 3, 9) with the sums of r_ij (x) F_ij over the fluid-fluid pairs, by term (`PARTS`),
+    in the same loops as `rates.fluid_pairs` (``inp`` its `FluidInputs`, S its stress rows). Serial (nt
+    ranges of home cells in turn): it runs at writer steps only, and a parallel loop would double its
+    compile time in `sphve warm`."""
     xs, ys, zs = pos.xs, pos.ys, pos.zs
     us, vs, ws, pd2, id2 = inp.us, inp.vs, inp.ws, inp.pd2, inp.id2
     hinv, dw_norm, visc = coef.hinv, coef.dw_norm, coef.visc
@@ -29,7 +31,7 @@ def pair_virial(table, pos, perm, n_owned, inp, S, coef, mvisc, out):
     nt = out.shape[0]
     start, home = table.start, table.home
     nh = home.shape[0]
-    for t in prange(nt):
+    for t in range(nt):
         V = out[t]
         V[:, :] = 0.0
         seg = new_segments(table.k)
