@@ -29,3 +29,8 @@ def case_result(case, quantity, error, tol, sim, t0, params, extra=None):
     res.update(extra or {})
     res["parameters"] = params
     return res
+
+
+def bind_case(name, func):
+    """The `CASES` entry (comm, quick, overrides -> result) of a case func(name, comm, quick, overrides)."""
+    return lambda comm, quick, overrides: func(name, comm, quick, overrides)

@@ -17,7 +17,7 @@ import numpy as np
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
-from .report import advance_to, case_result
+from .report import advance_to, bind_case, case_result
 
 SIZE = dict(L=0.5, dx=0.025, eta=0.1, c_s=10.0, rate=1.0)
 RESOLUTION = f"L/dx = {round(SIZE['L'] / SIZE['dx'])}"
@@ -135,11 +135,7 @@ def _oldroyd_b(case, comm, quick, overrides):
     return case_result(case, quantity, worst, TOL, sim, t0, params, {"runs": runs})
 
 
-def _case(name, func):
-    return lambda comm, quick, overrides: func(name, comm, quick, overrides)
-
-
 SHEAR_CASES = {
-    "lees-edwards-newtonian": _case("lees-edwards-newtonian", _newtonian),
-    "lees-edwards-oldroyd-b": _case("lees-edwards-oldroyd-b", _oldroyd_b),
+    "lees-edwards-newtonian": bind_case("lees-edwards-newtonian", _newtonian),
+    "lees-edwards-oldroyd-b": bind_case("lees-edwards-oldroyd-b", _oldroyd_b),
 }

@@ -12,7 +12,7 @@ import numpy as np
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
-from .report import advance_to, case_result
+from .report import advance_to, bind_case, case_result
 
 
 def _fluid_mean_velocity(sim):
@@ -236,12 +236,8 @@ def _settling(case, comm, quick, overrides):
     return case_result(case, "|V_rel / V_ref - 1|", err, p["tol"], sim, t0, params, extra)
 
 
-def _case(name, func):
-    return lambda comm, quick, overrides: func(name, comm, quick, overrides)
-
-
 SPHERE_CASES = {
-    "sphere-rotation-newtonian": _case("sphere-rotation-newtonian", _rotation),
-    "periodic-array-drag": _case("periodic-array-drag", _array_drag),
-    "sphere-settling": _case("sphere-settling", _settling),
+    "sphere-rotation-newtonian": bind_case("sphere-rotation-newtonian", _rotation),
+    "periodic-array-drag": bind_case("periodic-array-drag", _array_drag),
+    "sphere-settling": bind_case("sphere-settling", _settling),
 }
