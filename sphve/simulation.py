@@ -118,6 +118,8 @@ class Simulation:
         sim.p = rows
         sim.t, sim.step_count, sim.dt = float(head["time"]), int(head["step"]), float(head["dt"])
         sim.decomp.set_time(sim.t)
+        if sim.spheres is not None:
+            sim.spheres.set_time(sim.t)
         sim.max_accel = float(head["max_accel"])
         if sim.spheres is not None:
             for name, value in spheres.items():
@@ -203,12 +205,15 @@ class Simulation:
         self._have_rates = True
 
     def stress(self):
-        """The fluid's stress tensor sigma = -P at the current state (collective): {"kinetic", "pressure",
-        "viscous", "polymer", "total"}, each 3x3, summed over the ranks and divided by the box volume
-        (`physics.stress`; fluid-fluid pairs only: walls and spheres add their own forces, not counted
-        here). Uses the densities of the last rate evaluation."""
+        """The system's stress tensor sigma = -P at the current state (collective): {"kinetic", "pressure",
+        "viscous", "polymer", "lubrication", "repulsion", "total"}, each 3x3, summed over the ranks and
+        divided by the box volume (`physics.stress`): the fluid-fluid pairs, the fluid-sphere pairs with
+        their lever from the sphere's centre (in the pressure, viscous and polymer parts), the sphere pairs'
+        lubrication (averaged over the steps since the last call) and repulsion, and the kinetic parts of
+        fluid and spheres. Wall pairs are not counted. Uses the densities of the last rate evaluation."""
+        from .physics.boundary import BoundaryCells, Rows
         from .physics.rates import FluidInputs, sorted_inputs
-        from .physics.stress import PARTS, kinetic, pair_virial
+        from .physics.stress import PARTS, boundary_virial, kinetic, pair_virial, sphere_kinetic
 
         self.decomp.set_time(self.t)
         p, coef, n = self.p, self.coef, self.n_owned
@@ -232,14 +237,34 @@ class Simulation:
         out = np.zeros((self.threads, 3, 9))
         mvisc = coef.pair.eta_s if coef.fluid_morris else None
         pair_virial(fcols.table, fcols.pos, fcols.perm, n, FluidInputs(*gathered), S, coef.pair, mvisc, out)
+        virial = out.sum(axis=0)
         rate = self.scene.shear.rate if self.scene.shear is not None else 0.0
-        kin = kinetic(p["x"][:n], p["v"][:n], fluid[:n], coef.mass, rate, 0.5 * self.scene.domain.size[2])
-        local = np.concatenate([kin.ravel(), out.sum(axis=0).ravel()])
-        total = self.decomp.sum(local) / float(np.prod(self.decomp.length))
+        z_mid = 0.5 * self.scene.domain.size[2]
+        if self.spheres is not None:  # the fluid-sphere pairs, lever from the centre image
+            bcols = cols.select(~keep)
+            cells = BoundaryCells(fcols.start, fcols.perm, bcols.start, bcols.perm, self.grid.ncell,
+                                  self.grid.k, n)
+            rows = Rows(halo.x, v_ext, kinds, halo.get(p["body"]))
+            fb = np.zeros((3, 9))
+            boundary_virial(cells, rows, fac, taud2, coef.pair, self.spheres.table(), fb)
+            virial += fb
+        kin = kinetic(p["x"][:n], p["v"][:n], fluid[:n], coef.mass, rate, z_mid)
+        local = np.concatenate([kin.ravel(), virial.ravel()])
+        volume = float(np.prod(self.decomp.length))
+        total = self.decomp.sum(local) / volume
         parts = {"kinetic": -total[:9].reshape(3, 3)}
         for k, name in enumerate(PARTS):
             parts[name] = -total[9 * (k + 1):9 * (k + 2)].reshape(3, 3)
-        parts["total"] = sum(parts[k] for k in ("kinetic",) + PARTS)
+        # the sphere state is replicated on every rank: its shares are added after the sum, once
+        lub = rep = np.zeros((3, 3))
+        if self.spheres is not None:
+            parts["kinetic"] = parts["kinetic"] - sphere_kinetic(self.spheres, rate, z_mid) / volume
+            short = [t for t in self.terms if hasattr(t, "take_virial")]
+            if short:
+                lub, rep = short[0].take_virial(self)
+        parts["lubrication"] = -lub / volume
+        parts["repulsion"] = -rep / volume
+        parts["total"] = sum(parts[k] for k in ("kinetic",) + PARTS + ("lubrication", "repulsion"))
         return parts
 
     def acceleration_limit(self):
@@ -252,6 +277,8 @@ class Simulation:
         p = state.without_rates(self.p, self.polymer)
         self.p = None  # the migration may copy the state: let the old arrays go meanwhile
         self.decomp.set_time(self.t)  # the Lees-Edwards offset of this state (no-op without shear)
+        if self.spheres is not None:
+            self.spheres.set_time(self.t)
         with self.timers("migration"):
             p = migrate(self.decomp, p, copy=False, velocity_key="v")  # nothing else holds these arrays
         if self.step_count % RESORT_EVERY == 0:

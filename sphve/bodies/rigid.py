@@ -62,25 +62,39 @@ def advance_orientation(q, omega, dt):
     return quat_normalise(quat_mul(dq, q))
 
 
-def minimum_image(dr, box_length, periodic):
-    """Wrap separation vectors dr (N, 3) into [-L/2, L/2) along the periodic directions; others unchanged."""
+def minimum_image(dr, box_length, periodic, offset=0.0, counts=False):
+    """Wrap separation vectors dr (N, 3) into [-L/2, L/2) along the periodic directions; others unchanged.
+
+    Under Lees-Edwards shear (flow x, gradient z) the image k box lengths up z also slides by k ``offset``
+    along x, so z is wrapped first; with ``counts`` also returns k per row (the partner's image velocity is
+    its own plus k jump along x)."""
     dr = np.array(dr, dtype=np.float64)
+    k = np.zeros(dr.shape[:-1])
     if box_length is None or periodic is None:
-        return dr
+        return (dr, k) if counts else dr
     box = np.asarray(box_length, dtype=np.float64)
     per = np.asarray(periodic, dtype=bool)
-    wrapped = dr - box * np.floor(dr / np.where(per, box, 1.0) + 0.5)
-    return np.where(per, wrapped, dr)
+    if per[2]:
+        k = np.floor(dr[..., 2] / box[2] + 0.5)
+        dr[..., 2] -= k * box[2]
+        dr[..., 0] -= k * offset
+    for d in (0, 1):
+        if per[d]:
+            dr[..., d] -= box[d] * np.floor(dr[..., d] / box[d] + 0.5)
+    return (dr, k) if counts else dr
 
 
-def surface_velocity(V, Omega, R, points, box_length=None, periodic=None):
+def surface_velocity(V, Omega, R, points, box_length=None, periodic=None, offset=0.0, jump=0.0):
     """Rigid-body velocity V + Omega x (r - R) at points (N, 3), which the no-slip condition imposes.
 
-    With box_length and periodic given, r - R uses the minimum image (points may be wrapped into the box).
+    With box_length and periodic given, r - R uses the minimum image (points may be wrapped into the box);
+    under Lees-Edwards shear the centre image k boxes up z moves k ``jump`` faster along x.
     """
-    rel = minimum_image(np.asarray(points, dtype=np.float64) - np.asarray(R, dtype=np.float64),
-                        box_length, periodic)
-    return np.asarray(V, dtype=np.float64) + np.cross(np.asarray(Omega, dtype=np.float64), rel)
+    rel, k = minimum_image(np.asarray(points, dtype=np.float64) - np.asarray(R, dtype=np.float64),
+                           box_length, periodic, offset, counts=True)
+    u = np.asarray(V, dtype=np.float64) + np.cross(np.asarray(Omega, dtype=np.float64), rel)
+    u[..., 0] += k * jump
+    return u
 
 
 def body_positions(R, q, offsets):

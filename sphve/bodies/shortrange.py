@@ -23,8 +23,9 @@ from numba import njit
 #: (fraction of the radius), sphere-wall repulsion on/off.
 ShortRangeCoef = namedtuple("ShortRangeCoef",
                             "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls")
-#: Sphere centres (at the positions the kernel looks at), radii, and the box for minimum images.
-Bodies = namedtuple("Bodies", "centre radius box_length periodic")
+#: Sphere centres (at the positions the kernel looks at), radii, the box for minimum images, and under
+#: Lees-Edwards shear the x offset and x velocity jump of the images one box up z (else 0, 0).
+Bodies = namedtuple("Bodies", "centre radius box_length periodic offset jump")
 #: Close sphere pairs (pi < pj) and sphere-wall-plane pairs (ws, ww) from `close_pairs` and `wall_pairs`.
 Pairs = namedtuple("Pairs", "pi pj ws ww")
 #: Wall planes: a point of each and the unit normal into the fluid (rows as in `model.WallTable`).
@@ -32,19 +33,28 @@ Planes = namedtuple("Planes", "point normal")
 
 
 @njit(cache=True)
-def minimum_image(d, box_length, periodic):
-    """The minimum-image vector of d (3,) along the periodic axes."""
+def minimum_image(d, box_length, periodic, offset):
+    """The minimum-image vector of d = c_i - c_j (3,) along the periodic axes, and the number k of box
+    lengths up z of j's image: under Lees-Edwards shear that image also slides by k ``offset`` along x (so
+    z is wrapped first) and moves with k jump along x."""
     out = d.copy()
-    for k in range(3):
+    up = 0.0
+    if periodic[2]:
+        up = np.floor(out[2] / box_length[2] + 0.5)
+        out[2] -= box_length[2] * up
+        out[0] -= offset * up
+    for k in range(2):
         if periodic[k]:
             out[k] -= box_length[k] * np.floor(out[k] / box_length[k] + 0.5)
-    return out
+    return out, up
 
 
 @njit(cache=True)
-def close_pairs(centre, radius, box_length, periodic, reach):
+def close_pairs(centre, radius, box_length, periodic, offset, reach):
     """Sphere pairs (i < j, lexicographic order) whose surface gap is below ``reach``, with a cell list of
-    the centres (cells at least 2 a_max + reach wide), so 10^4 spheres stay cheap. Returns (i, j) arrays."""
+    the centres (cells at least 2 a_max + reach wide), so 10^4 spheres stay cheap. Across a Lees-Edwards z
+    boundary (``offset`` along x) the x cells searched are shifted by the offset, one more of them.
+    Returns (i, j) arrays."""
     n = centre.shape[0]
     if n < 2:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
@@ -84,10 +94,17 @@ def close_pairs(centre, radius, box_length, periodic, reach):
         cz = c % ncell[2]
         cy = (c // ncell[2]) % ncell[1]
         cx = c // (ncell[1] * ncell[2])
-        for ox in range(-1, 2):
-            for oy in range(-1, 2):
-                for oz in range(-1, 2):
-                    qx, qy, qz = cx + ox, cy + oy, cz + oz
+        for oz in range(-1, 2):
+            # the cells across a sheared z boundary hold partners whose images slide by -+offset along x
+            zx = cx
+            nox = 2
+            if offset != 0.0 and (cz + oz < 0 or cz + oz >= ncell[2]):
+                up = -1.0 if cz + oz < 0 else 1.0
+                zx = int(np.floor(cx - up * offset / size[0]))
+                nox = 3
+            for ox in range(-1, nox):
+                for oy in range(-1, 2):
+                    qx, qy, qz = zx + ox, cy + oy, cz + oz
                     ok = True
                     for k, q in ((0, qx), (1, qy), (2, qz)):
                         if q < 0 or q >= ncell[k]:
@@ -103,7 +120,7 @@ def close_pairs(centre, radius, box_length, periodic, reach):
                         j = order[t]
                         if j <= i:
                             continue
-                        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+                        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
                         gap = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j]
                         if gap < reach:
                             if m == cap:
@@ -186,14 +203,15 @@ def repulsion(s, a, k):
 
 
 @njit(inline="always", cache=True)
-def pair_update(V, i, j, e, f, g, mi, mj, free_j, h):
+def pair_update(V, i, j, e, f, g, mi, mj, free_j, h, dvx):
     """Backward-Euler pair update of the relative velocity under F = f (u.e) e + g (1 - ee) u over h, exact
     for the frozen coefficients; momentum conserved (physics.md 4.6). A non-free partner j (fixed,
-    prescribed) has infinite mass and keeps its velocity."""
+    prescribed) has infinite mass and keeps its velocity. The partner is j's image moving dvx faster
+    along x (a Lees-Edwards image; 0 otherwise)."""
     mu = 1.0 / mi + (1.0 / mj if free_j else 0.0)
     A = f * mu * h
     B = g * mu * h
-    ux = V[i, 0] - V[j, 0]
+    ux = V[i, 0] - V[j, 0] - dvx
     uy = V[i, 1] - V[j, 1]
     uz = V[i, 2] - V[j, 2]
     un = ux * e[0] + uy * e[1] + uz * e[2]
@@ -205,17 +223,18 @@ def pair_update(V, i, j, e, f, g, mi, mj, free_j, h):
     if free_j:
         tot = mi + mj
         for m, u in ((0, nx), (1, ny), (2, nz)):
-            vj = (mi * (V[i, m] - u) + mj * V[j, m]) / tot
-            V[j, m] = vj
+            shift = dvx if m == 0 else 0.0
+            vj = (mi * (V[i, m] - u) + mj * (V[j, m] + shift)) / tot  # the image's new velocity
+            V[j, m] = vj - shift
             V[i, m] = u + vj
     else:
-        V[i, 0] = nx + V[j, 0]
+        V[i, 0] = nx + V[j, 0] + dvx
         V[i, 1] = ny + V[j, 1]
         V[i, 2] = nz + V[j, 2]
 
 
 @njit(cache=True)
-def lubrication_solve(V, geo, mass, free, h, tol, max_sweeps):
+def lubrication_solve(V, geo, mass, free, h, tol, max_sweeps, J):
     """Backward Euler over h for all close pairs at once, by Gauss-Seidel sweeps over the pairs (sphve's
     form of physics.md 4.6): each pair takes back the impulse it gave in the previous sweep and applies its
     exact two-body backward-Euler update again from there, so the sweeps converge to the global implicit
@@ -223,13 +242,15 @@ def lubrication_solve(V, geo, mass, free, h, tol, max_sweeps):
     (physics.md's sweeps with sub-steps h/N tend instead to the exponential decay of the unforced pair,
     which, split from the kicks, loses the terminal velocity: docs/validation.md.)
 
-    ``geo`` = (pi, pj, e (np, 3), f, g, wall_s, wall_e (nw, 3), wall_f, wall_g, wall_v (nw, 3)) at frozen
-    positions; a wall is an infinite-mass partner moving at wall_v; only free spheres change velocity.
+    ``geo`` = (pi, pj, e (np, 3), f, g, dv, wall_s, wall_e (nw, 3), wall_f, wall_g, wall_v (nw, 3)) at
+    frozen positions (dv: the x velocity of j's image relative to j, Lees-Edwards); a wall is an
+    infinite-mass partner moving at wall_v; only free spheres change velocity.
     Stops when a sweep changes the velocities by less than tol of their norm (at least two sweeps, at most
-    max_sweeps); returns the number of sweeps.
+    max_sweeps); returns the number of sweeps. J (np, 3) receives each pair's impulse on its sphere i
+    (j gets -J; the contact virial of `physics.stress`).
     """
-    pi, pj, e, f, g, ws, we, wf, wg, wv = geo
-    J = np.zeros((pi.shape[0], 3))  # impulse on the pair's updated sphere a (its partner b gets -J)
+    pi, pj, e, f, g, dv, ws, we, wf, wg, wv = geo
+    J[:, :] = 0.0  # impulse on the pair's updated sphere a (its partner b gets -J)
     JW = np.zeros((ws.shape[0], 3))
     before = np.empty(3)
     prev = V.copy()
@@ -249,7 +270,7 @@ def lubrication_solve(V, geo, mass, free, h, tol, max_sweeps):
                 if fb:
                     V[b, m] += J[t, m] / mass[b]
                 before[m] = V[a, m]
-            pair_update(V, a, b, sign * e[t], f[t], g[t], mass[a], mass[b], fb, h)
+            pair_update(V, a, b, sign * e[t], f[t], g[t], mass[a], mass[b], fb, h, sign * dv[t])
             for m in range(3):
                 J[t, m] = mass[a] * (V[a, m] - before[m])
         for t in range(ws.shape[0]):
@@ -270,6 +291,10 @@ def lubrication_solve(V, geo, mass, free, h, tol, max_sweeps):
                 prev[r, m] = V[r, m]
         if n >= 2 and change <= tol * tol * max(norm, 1e-300):
             break
+    for t in range(pi.shape[0]):  # J as the impulse on i
+        if not free[pi[t]]:
+            for m in range(3):
+                J[t, m] = -J[t, m]
     return n
 
 
@@ -317,15 +342,19 @@ def approach_limit(V, geo, gap, wgap, mass, free, k, radius, dt):
     pair pushed together; above it the unclipped law closes a gap by a factor e^(-F dt/A) per step and the
     limit is not reached for F dt/A < ln 2 (docs/validation.md). Momentum is kept (the shares go by mass).
     Returns the number of limited pairs."""
-    pi, pj, e, f, g, ws, we, wf, wg, wv = geo
+    pi, pj, e, f, g, dv, ws, we, wf, wg, wv = geo
     n = 0
+    partner = np.empty(3)
     for t in range(pi.shape[0]):
         i, j = pi[t], pj[t]
         if not (free[i] or free[j]):
             continue
         wi = 1.0 if not free[j] else (0.0 if not free[i] else mass[j] / (mass[i] + mass[j]))
         room = gap[t] - STOP_FRACTION * k.s_min * 0.5 * (radius[i] + radius[j])
-        du = _limit_approach(V, i, V[j], e[t], room, wi, dt)  # i != j: the view of row j stays put
+        for m in range(3):
+            partner[m] = V[j, m]
+        partner[0] += dv[t]  # j's (Lees-Edwards) image
+        du = _limit_approach(V, i, partner, e[t], room, wi, dt)
         if du > 0.0:
             for m in range(3):
                 V[j, m] -= (1.0 - wi) * du * e[t, m]
@@ -342,8 +371,9 @@ def approach_limit(V, geo, gap, wgap, mass, free, k, radius, dt):
 @njit(cache=True)
 def lubrication_geometry(bodies, pairs, planes, k):
     """Unit vectors e_ij (from j to i, minimum image), gaps and resistances f, g of every sphere pair and
-    sphere-wall pair at the current positions; returns (e, f, g, s, we, wf, wg, wgap)."""
-    centre, radius, box_length, periodic = bodies
+    sphere-wall pair at the current positions, and dv, the x velocity of j's image relative to j
+    (Lees-Edwards; 0 otherwise); returns (e, f, g, s, dv, we, wf, wg, wgap)."""
+    centre, radius, box_length, periodic, offset, jump = bodies
     pi, pj, ws, ww = pairs
     point, normal = planes
     n_p = pi.shape[0]
@@ -351,9 +381,11 @@ def lubrication_geometry(bodies, pairs, planes, k):
     f = np.zeros(n_p)
     g = np.zeros(n_p)
     gap = np.zeros(n_p)
+    dv = np.zeros(n_p)
     for t in range(n_p):
         i, j = pi[t], pj[t]
-        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+        d, up = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
+        dv[t] = up * jump
         r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         e[t] = d / r
         gap[t] = r - radius[i] - radius[j]
@@ -370,21 +402,21 @@ def lubrication_geometry(bodies, pairs, planes, k):
                    + (centre[i, 2] - point[w, 2]) * normal[w, 2]) - radius[i]
         if k.lub_walls:
             wf[t], wg[t] = lubrication_wall(wgap[t], radius[i], k)
-    return e, f, g, gap, we, wf, wg, wgap
+    return e, f, g, gap, dv, we, wf, wg, wgap
 
 
 @njit(cache=True)
 def repulsion_forces(bodies, pairs, planes, k, out):
     """Repulsion (Eq. 9) on every sphere from its close spheres and, with rep_walls, the walls; fills out
     (n, 3) (zeroed here); equal and opposite between spheres. Returns the smallest gap seen."""
-    centre, radius, box_length, periodic = bodies
+    centre, radius, box_length, periodic, offset, _ = bodies
     pi, pj, ws, ww = pairs
     point, normal = planes
     out[:, :] = 0.0
     smallest = np.inf
     for t in range(pi.shape[0]):
         i, j = pi[t], pj[t]
-        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
         r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         s = r - radius[i] - radius[j]
         smallest = min(smallest, s)
@@ -408,13 +440,13 @@ def repulsion_forces(bodies, pairs, planes, k, out):
 def repulsion_stiffness(bodies, pairs, planes, k, mass):
     """The largest sqrt(|dF/ds| mu) over the close pairs (the fastest repulsion oscillation), from a
     centred difference of Eq. 9 at each gap; sets the repulsion sub-step."""
-    centre, radius, box_length, periodic = bodies
+    centre, radius, box_length, periodic, offset, _ = bodies
     pi, pj, ws, ww = pairs
     point, normal = planes
     worst = 0.0
     for t in range(pi.shape[0]):
         i, j = pi[t], pj[t]
-        d = minimum_image(centre[i] - centre[j], box_length, periodic)
+        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
         s = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j]
         a = 0.5 * (radius[i] + radius[j])
         ds = max(1e-3 * max(s, k.rep_s_min * a), 1e-12)
@@ -429,3 +461,19 @@ def repulsion_stiffness(bodies, pairs, planes, k, mass):
             stiff = abs(repulsion(s - ds, radius[i], k) - repulsion(s + ds, radius[i], k)) / (2 * ds)
             worst = max(worst, math.sqrt(stiff / mass[i]))
     return worst
+
+
+@njit(cache=True)
+def repulsion_virial(bodies, pairs, k, out):
+    """sum over the close sphere pairs of r_ij (x) F_ij, the repulsion of Eq. 9 on i from j's nearest
+    (Lees-Edwards) image, into out (3, 3) (zeroed here): the repulsion's share of the pair virial."""
+    centre, radius, box_length, periodic, offset, _ = bodies
+    out[:, :] = 0.0
+    for t in range(pairs.pi.shape[0]):
+        i, j = pairs.pi[t], pairs.pj[t]
+        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
+        r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        fr = repulsion(r - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]), k) / r
+        for a in range(3):
+            for b in range(3):
+                out[a, b] += d[a] * fr * d[b]

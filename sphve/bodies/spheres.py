@@ -8,6 +8,8 @@ per-particle offset array is stored or migrated. They are placed from the state 
 
 import numpy as np
 
+from decomposition import LeesEdwards
+
 from ..model import SphereTable
 from ..state import SPHERE
 from .rigid import advance_orientation, body_positions, minimum_image, sphere_mass_inertia, surface_velocity
@@ -33,9 +35,29 @@ def remove_fluid_inside(scene, x, kind, fluid_code, box_length):
     return keep
 
 
-def wrap_periodic(pos, periodic, box_lo, box_length):
-    """Positions (N, 3) wrapped into [lo, lo + L) along the periodic axes; the others unchanged."""
+def wrap_periodic(pos, periodic, box_lo, box_length, offset=0.0, vel=None, jump=0.0):
+    """Positions (N, 3) wrapped into [lo, lo + L) along the periodic axes; the others unchanged. Under
+    Lees-Edwards shear a row that crosses the z boundary k times also moves by -k ``offset`` along x and its
+    velocity row in ``vel`` (in place, if given) by -k ``jump``, as `decomposition` wraps the fluid."""
+    pos = np.array(pos, dtype=np.float64)
+    if periodic[2] and (offset or jump):
+        k = np.floor((pos[:, 2] - box_lo[2]) / box_length[2])
+        pos[:, 0] -= k * offset
+        if vel is not None:
+            vel[:, 0] -= k * jump
     return np.where(periodic, box_lo + np.mod(pos - box_lo, box_length), pos)
+
+
+def initial_motion(scene, sphere):
+    """A sphere's initial (V, Omega): its given ones, plus for a free sphere under Lees-Edwards shear with
+    ``shear.start = "linear"`` the affine motion of the fluid around it, u(R) = rate (z - L_z/2) e_x and
+    Omega = rate/2 e_y (the free sphere's motion in Stokes flow), so the start has no impulse."""
+    v, om = np.array(sphere.velocity, dtype=np.float64), np.array(sphere.omega, dtype=np.float64)
+    sh = scene.shear
+    if sh is not None and sh.start == "linear" and sphere.motion == "free":
+        v[0] += sh.rate * (sphere.centre[2] - 0.5 * scene.domain.size[2])
+        om[1] += 0.5 * sh.rate
+    return v, om
 
 
 def sphere_particles(scene, sub_lo, sub_hi, first_gid, box_lo, box_length):
@@ -46,13 +68,15 @@ def sphere_particles(scene, sub_lo, sub_hi, first_gid, box_lo, box_length):
     xs, vs, bodies, gids = [], [], [], []
     gid = first_gid
     per = np.asarray(scene.periodic)
+    jump = scene.shear.rate * box_length[2] if scene.shear is not None else 0.0  # the offset is 0 at t = 0
     for k, s in enumerate(scene.spheres):
         off = sphere_offsets(scene, s)
         x = wrap_periodic(np.asarray(s.centre) + off, per, box_lo, box_length)
         own = np.all((x >= sub_lo) & (x < sub_hi), axis=1)
         idx = np.nonzero(own)[0]
         xs.append(x[idx])
-        vs.append(np.asarray(s.velocity) + np.cross(np.asarray(s.omega), off[idx]))
+        v0, om0 = initial_motion(scene, s)
+        vs.append(surface_velocity(v0, om0, s.centre, x[idx], box_length, per, 0.0, jump))
         bodies.append(np.full(len(idx), k, dtype=np.int32))
         gids.append(gid + idx.astype(np.int64))
         gid += len(off)
@@ -90,14 +114,32 @@ class SphereSet:
         self.motion = np.array([_MOTION_CODE[s.motion] for s in sp], dtype=np.int64)
         self.f_ext = np.array([s.force for s in sp], dtype=np.float64).reshape(self.n, 3)
         self.centre = np.array([s.centre for s in sp], dtype=np.float64).reshape(self.n, 3)
-        self.velocity = np.array([s.velocity for s in sp], dtype=np.float64).reshape(self.n, 3)
-        self.omega = np.array([s.omega for s in sp], dtype=np.float64).reshape(self.n, 3)
+        motion = [initial_motion(scene, s) for s in sp]
+        self.velocity = np.array([v for v, _ in motion], dtype=np.float64).reshape(self.n, 3)
+        self.omega = np.array([om for _, om in motion], dtype=np.float64).reshape(self.n, 3)
         self.quat = np.tile(np.array([1.0, 0.0, 0.0, 0.0]), (self.n, 1))
         self.force = np.zeros((self.n, 3))  # SPH force of the last evaluation (Eq. 7), summed over ranks
         self.torque = np.zeros((self.n, 3))
         self.free = self.motion == FREE
         self.moving = self.motion != FIXED
         self.rows = np.zeros(0, np.int64)  # this rank's sphere particles: valid until the next migration
+        # Lees-Edwards shear (flow x, gradient z): the images' offset and velocity jump follow self.time
+        self.shear = LeesEdwards(scene.shear.rate, flow=0, gradient=2) if scene.shear is not None else None
+        self.time = 0.0
+
+    def set_time(self, t):
+        """The time of the Lees-Edwards image offset (the simulation's clock; the drift advances it)."""
+        self.time = float(t)
+
+    @property
+    def offset(self):
+        """The x offset of the images one box up z (0 without shear)."""
+        return self.shear.offset(self.box_length, self.time) if self.shear is not None else 0.0
+
+    @property
+    def jump(self):
+        """The x velocity of the images one box up z relative to their source (0 without shear)."""
+        return self.shear.jump(self.box_length) if self.shear is not None else 0.0
 
     def refresh(self, p):
         """Find this rank's sphere particles among the rows of ``p`` (after every migration)."""
@@ -106,7 +148,7 @@ class SphereSet:
     def table(self):
         """The `model.SphereTable` the boundary pass reads (views of the current state)."""
         return SphereTable(self.centre, self.radius, self.velocity, self.omega, self.cap, self.floor,
-                           self.surface_point, self.box_length, self.periodic)
+                           self.surface_point, self.box_length, self.periodic, self.offset, self.jump)
 
     def kick(self, dt_half):
         """V += dt/2 (F + F_ext)/M and Omega += dt/2 T/I for the free spheres."""
@@ -115,12 +157,16 @@ class SphereSet:
         self.omega[f] += dt_half * self.torque[f] / self.inertia[f, None]
 
     def drift(self, dt):
-        """R += dt V (wrapped into the box) and q <- exp(Omega dt) q for the spheres that move."""
+        """R += dt V (wrapped into the box; across a Lees-Edwards boundary with the offset and velocity jump
+        at the new time) and q <- exp(Omega dt) q for the spheres that move; the clock advances by dt."""
+        self.time += dt
         m = self.moving
         if not m.any():
             return
-        self.centre[m] = wrap_periodic(self.centre[m] + dt * self.velocity[m], self.periodic, self.box_lo,
-                                       self.box_length)
+        vel = self.velocity[m]
+        self.centre[m] = wrap_periodic(self.centre[m] + dt * vel, self.periodic, self.box_lo, self.box_length,
+                                       self.offset, vel, self.jump)
+        self.velocity[m] = vel
         self.quat[m] = advance_orientation(self.quat[m], self.omega[m], dt)
 
     def offsets_of(self, gid):
@@ -133,7 +179,7 @@ class SphereSet:
             return
         b = body[sel]
         pos = body_positions(self.centre[b], self.quat[b], self.offsets_of(gid[sel]))
-        x[sel] = wrap_periodic(pos, self.periodic, self.box_lo, self.box_length)
+        x[sel] = wrap_periodic(pos, self.periodic, self.box_lo, self.box_length, self.offset)
         self.set_velocities(x, v, body, sel)
 
     def set_velocities(self, x, v, body, sel):
@@ -142,7 +188,7 @@ class SphereSet:
             return
         b = body[sel]
         v[sel] = surface_velocity(self.velocity[b], self.omega[b], self.centre[b], x[sel], self.box_length,
-                                  self.periodic)
+                                  self.periodic, self.offset, self.jump)
 
     def local_force_torque(self, x, force, body, sel):
         """This rank's [F, T] (n, 6) from the forces on its owned boundary particles ``sel`` (Eq. 7)."""
@@ -151,7 +197,7 @@ class SphereSet:
             return out
         b = body[sel]
         f = force[sel]
-        rel = minimum_image(x[sel] - self.centre[b], self.box_length, self.periodic)
+        rel = minimum_image(x[sel] - self.centre[b], self.box_length, self.periodic, self.offset)
         t = np.cross(rel, f)
         for j in range(3):
             out[:, j] = np.bincount(b, weights=f[:, j], minlength=self.n)
@@ -198,6 +244,7 @@ class SphereGroup:
 
     def drift(self, sim, dt):
         s, p = self.spheres, sim.p
+        s.set_time(sim.t)  # each sub-drift advances it: the Lees-Edwards wraps use the offset they end at
         with sim.timers("rigid bodies"):
             if self.position_terms:
                 n = max(t.substeps(sim, dt) for t in self.position_terms)

@@ -23,8 +23,9 @@ BoundaryCells = namedtuple("BoundaryCells", "fstart fperm bstart bperm ncell k n
 Rows = namedtuple("Rows", "x v kind body")
 #: With a polymer: tau/d^2 (rows, 6) and the conformation tensor c (rows, 6); None without one.
 PolymerRows = namedtuple("PolymerRows", "taud2 c")
-#: Per sorted boundary particle (`sorted_boundary`): position, nearest sphere-centre image, rigid-body
-#: velocity there, body index, flags (1: owned, 2: on a sphere).
+#: Per sorted boundary particle (`sorted_boundary`): position, nearest sphere-centre image (and in rb[:, 3]
+#: that image's Lees-Edwards velocity shift along x), rigid-body velocity there, body index, flags (1: owned,
+#: 2: on a sphere).
 SortedBoundary = namedtuple("SortedBoundary", "xb rb ub body flags")
 
 
@@ -44,11 +45,13 @@ def sorted_boundary(bperm, rows, n_owned, sph, xb, rb, ub, body, flags):
         if rows.kind[w] == SPHERE:
             f += 2
             if sph is not None:
-                rx, ry, rz = image_of_centre(rows.x[w], sph.centre[b], sph.box_length, sph.periodic)
-                rb[kb, 0], rb[kb, 1], rb[kb, 2] = rx, ry, rz
+                rx, ry, rz, up = image_of_centre(rows.x[w], sph.centre[b], sph.box_length, sph.periodic,
+                                                 sph.offset)
+                shift = up * sph.jump  # a sheared image moves faster along x by k jump
+                rb[kb, 0], rb[kb, 1], rb[kb, 2], rb[kb, 3] = rx, ry, rz, shift
                 om, vel = sph.omega[b], sph.vel[b]
                 bx, by, bz = rows.x[w, 0] - rx, rows.x[w, 1] - ry, rows.x[w, 2] - rz
-                ub[kb, 0] = vel[0] + om[1] * bz - om[2] * by
+                ub[kb, 0] = vel[0] + shift + om[1] * bz - om[2] * by
                 ub[kb, 1] = vel[1] + om[2] * bx - om[0] * bz
                 ub[kb, 2] = vel[2] + om[0] * by - om[1] * bx
         flags[kb] = f
@@ -86,11 +89,7 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
         for cell in range(t * nc // nt, (t + 1) * nc // nt):
             if fstart[cell] == fstart[cell + 1]:
                 continue
-            cz = cell % nz
-            cy = (cell // nz) % ny
-            cx = cell // (ny * nz)
-            z0 = max(cz - k, 0)
-            z1 = min(cz + k, nz - 1)
+            cx, cy, z0, z1 = cell_stencil(cell, ny, nz, k)
             for kf in range(fstart[cell], fstart[cell + 1]):
                 f = fperm[kf]
                 ghost = f >= n_owned
@@ -102,9 +101,7 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
                 idf = fac.inv_d[f]
                 t2 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
                 if poly is not None:
-                    tf = poly.taud2
-                    t2 = (2.0 * tf[f, 0], 2.0 * tf[f, 1], 2.0 * tf[f, 2], 2.0 * tf[f, 3], 2.0 * tf[f, 4],
-                          2.0 * tf[f, 5])  # tau_w := tau_f
+                    t2 = wall_stress(poly.taud2, f)
                 s0 = s1 = s2 = 0.0
                 k0 = k1 = k2 = k3 = k4 = k5 = k6 = k7 = k8 = 0.0
                 # the fluid particle against the last sphere (centre image) it met
@@ -142,13 +139,14 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
                                         inv_dist = 1.0 / dist if dist > 0.0 else 0.0
                                         inv_den = 1.0 / max(da, sph.floor[b]) if da > 0.0 else 0.0
                                         vel, om = sph.vel[b], sph.omega[b]
+                                        v0 = vel[0] + rb[kb, 3]  # the image's (Lees-Edwards shift)
                                         # w_A = v_A - u(r_A), the velocity relative to the rigid body
-                                        wx = vf0 - (vel[0] + om[1] * nz_ - om[2] * ny_)
+                                        wx = vf0 - (v0 + om[1] * nz_ - om[2] * ny_)
                                         wy = vf1 - (vel[1] + om[2] * nx_ - om[0] * nz_)
                                         wz = vf2 - (vel[2] + om[0] * ny_ - om[1] * nx_)
                                         if sph.surface_point[b]:
                                             sr = radius * inv_dist  # v_s at a n
-                                            sx = vf0 - (vel[0] + sr * (om[1] * nz_ - om[2] * ny_))
+                                            sx = vf0 - (v0 + sr * (om[1] * nz_ - om[2] * ny_))
                                             sy = vf1 - (vel[1] + sr * (om[2] * nx_ - om[0] * nz_))
                                             sz = vf2 - (vel[2] + sr * (om[0] * ny_ - om[1] * nx_))
                                     ux, uy, uz, qx, qy, qz = sphere_pair_velocity(
@@ -208,10 +206,35 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
 
 
 @njit(inline="always", cache=True)
+def cell_stencil(cell, ny, nz, k):
+    """The x and y cell indices of a cell and the z range [z0, z1] of its stencil (half-width k cells)."""
+    cz = cell % nz
+    return cell // (ny * nz), (cell // nz) % ny, max(cz - k, 0), min(cz + k, nz - 1)
+
+
+@njit(inline="always", cache=True)
+def wall_stress(taud2, f):
+    """2 tau/d^2 of fluid particle f, which its boundary partners take (tau_w := tau_f); zeros without a
+    polymer (taud2 None)."""
+    if taud2 is None:
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return (2.0 * taud2[f, 0], 2.0 * taud2[f, 1], 2.0 * taud2[f, 2], 2.0 * taud2[f, 3], 2.0 * taud2[f, 4],
+            2.0 * taud2[f, 5])
+
+
+@njit(inline="always", cache=True)
 def _pair_force(rv, u, q, pd2, idf, t2, polymer, coef):
     """Force on fluid particle f from a boundary particle at rv = x_f - x_w seen with the no-slip velocities
     u and q, and g = W' e; the boundary particle takes f's d, P and tau (physics.md 3.3): pd2 = P_f/d_f^2,
     idf = 1/d_f, t2 = 2 tau_f/d_f^2 (six rows, used with a polymer)."""
+    fp, fv, fs, g = pair_force_parts(rv, u, q, pd2, idf, t2, polymer, coef)
+    return fp[0] + fv[0] + fs[0], fp[1] + fv[1] + fs[1], fp[2] + fv[2] + fs[2], g[0], g[1], g[2]
+
+
+@njit(inline="always", cache=True)
+def pair_force_parts(rv, u, q, pd2, idf, t2, polymer, coef):
+    """The pressure, viscous and polymer parts of `_pair_force` (each a 3-tuple) and g = W' e: the boundary
+    pairs' shares of the stress by term (`physics.stress`)."""
     rx, ry, rz = rv
     ux, uy, uz = u
     qx, qy, qz = q
@@ -222,22 +245,17 @@ def _pair_force(rv, u, q, pd2, idf, t2, polymer, coef):
     gz = fw * rz
     id2 = idf * idf
     sc = terms.pressure(pd2, pd2)  # Eq. (1), pressure, with P_w := P_f, d_w := d_f
+    fp = (sc * gx, sc * gy, sc * gz)
     if coef.boundary_morris:
         # Eq. (1), viscous in Morris's form (sphve's default here) with the rotation-free pair velocity q,
         # so that rigid co-rotation of fluid and sphere is force-free
         mv = terms.morris(coef.eta_s, id2, id2, fw)
-        fx = sc * gx + mv * qx
-        fy = sc * gy + mv * qy
-        fz = sc * gz + mv * qz
+        fv = (mv * qx, mv * qy, mv * qz)
     else:
         # Eq. (1), viscous, Hu-Adams (model = "paper"); e.u = e.q: the rotation across the pair is normal to e
-        sc += terms.hu_adams(coef.visc, id2, id2, rx, ry, rz, ux, uy, uz, 1.0 / (r * r))
-        fx = sc * gx
-        fy = sc * gy
-        fz = sc * gz
+        sv = terms.hu_adams(coef.visc, id2, id2, rx, ry, rz, ux, uy, uz, 1.0 / (r * r))
+        fv = (sv * gx, sv * gy, sv * gz)
+    fs = (0.0, 0.0, 0.0)
     if polymer:
-        px, py, pz = terms.polymer(t2[0], t2[1], t2[2], t2[3], t2[4], t2[5], gx, gy, gz)  # Eq. (1), polymer
-        fx += px
-        fy += py
-        fz += pz
-    return fx, fy, fz, gx, gy, gz
+        fs = terms.polymer(t2[0], t2[1], t2[2], t2[3], t2[4], t2[5], gx, gy, gz)  # Eq. (1), polymer
+    return fp, fv, fs, (gx, gy, gz)

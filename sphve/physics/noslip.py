@@ -28,18 +28,23 @@ def wall_relative_velocity(xi, xj, vi, walls, k):
 
 
 @njit(inline="always", cache=True)
-def image_of_centre(xj, centre, box_length, periodic):
-    """The periodic image of a sphere centre nearest to its boundary particle at xj (|xj - R| < a < L/2)."""
+def image_of_centre(xj, centre, box_length, periodic, offset):
+    """The periodic image of a sphere centre nearest to its boundary particle at xj (|xj - R| < a < L/2), and
+    k, the number of box lengths it lies up z: under Lees-Edwards shear (``offset`` along x of an image one
+    box up z; 0 without shear) that image also slides by k offset and moves with k jump along x."""
     rx = centre[0]
     ry = centre[1]
     rz = centre[2]
+    k = 0.0
+    if periodic[2]:
+        k = np.floor((xj[2] - rz) / box_length[2] + 0.5)
+        rz += box_length[2] * k
+        rx += offset * k
     if periodic[0]:
         rx += box_length[0] * np.floor((xj[0] - rx) / box_length[0] + 0.5)
     if periodic[1]:
         ry += box_length[1] * np.floor((xj[1] - ry) / box_length[1] + 0.5)
-    if periodic[2]:
-        rz += box_length[2] * np.floor((xj[2] - rz) / box_length[2] + 0.5)
-    return rx, ry, rz
+    return rx, ry, rz, k
 
 
 @njit(inline="always", cache=True)
@@ -60,8 +65,9 @@ def sphere_relative_velocity(xi, xj, vi, sph, k):
     that rigid co-rotation of fluid and sphere is force-free under it too (issue 11). ``sph`` is the
     `model.SphereTable`, k the sphere's row.
     """
-    centre, radius, vel, omega = sph.centre[k], sph.radius[k], sph.vel[k], sph.omega[k]
-    rx, ry, rz = image_of_centre(xj, centre, sph.box_length, sph.periodic)
+    centre, radius, omega = sph.centre[k], sph.radius[k], sph.omega[k]
+    rx, ry, rz, up = image_of_centre(xj, centre, sph.box_length, sph.periodic, sph.offset)
+    vel = (sph.vel[k, 0] + up * sph.jump, sph.vel[k, 1], sph.vel[k, 2])  # the image's velocity
     bx = xj[0] - rx
     by = xj[1] - ry
     bz = xj[2] - rz

@@ -1,10 +1,17 @@
-"""The stress tensor of the fluid: kinetic part plus the pair virial of Eq. 1, split by its terms.
+"""The stress tensor of the system: kinetic part plus the pair virial of Eq. 1, split by its terms.
 
 Irving-Kirkwood for pair forces: P = (1/V) [sum_i m (v_i - u(r_i)) (v_i - u(r_i)) + sum_pairs r_ij F_ij],
 with F_ij the force on i from j and r_ij = r_i - r_j (across a periodic or Lees-Edwards image, the image's
 position and velocity); the stress is sigma = -P. Eq. 1's pair force holds the pressure, viscous and polymer
 terms, so their virials are kept apart (the polymer stress is not added again on top). A pair with a ghost
 is counted with weight 1/2: the rank (or image) that owns the ghost counts the same pair too.
+
+A rigid sphere: its boundary particles are held by constraint forces whose virial is (quasi-statically,
+neglecting the sphere's own inertia) minus the first moment of the forces on them about the centre, so a
+fluid-sphere pair counts with the lever r_i - R from the sphere's centre image instead of r_i - r_j
+(`boundary_virial`); the stresslet of a force-free sphere comes out of it. The sphere pairs' lubrication
+and repulsion add r_ij F_ij across the centres (`terms.short_range.ShortRange.take_virial`), the spheres'
+kinetic part M (V - u(R))(V - u(R)).
 """
 
 import numpy as np
@@ -12,7 +19,10 @@ from numba import njit
 
 from ..kernel import dw_spline
 from ..neighbours import home_segments, new_segments, segment_range
+from ..state import SPHERE
 from . import terms
+from .boundary import cell_stencil, pair_force_parts, wall_stress
+from .noslip import image_of_centre, sphere_relative_velocity
 
 #: Rows of the virial: pressure, viscous, polymer; each a row-major 3x3 sum of r_a F_b.
 PARTS = ("pressure", "viscous", "polymer")
@@ -83,3 +93,57 @@ def kinetic(x, v, kind_is_fluid, mass, rate, z_mid):
     if rate:
         u[:, 0] -= rate * (x[kind_is_fluid, 2] - z_mid)
     return mass * u.T @ u
+
+
+@njit(cache=True)
+def boundary_virial(cells, rows, fac, taud2, coef, sph, out):
+    """Fill ``out`` (3, 9) with the sums of (r_i - R) (x) F_ib over the pairs of an owned fluid particle i
+    and a sphere's boundary particle b (R: the centre image nearest b, Lees-Edwards offset included), by
+    term (`PARTS`), with the forces of `boundary.boundary_pairs` (cells: its `BoundaryCells`, rows its
+    `Rows`, taud2 tau/d^2 of the rows or None). Wall particles are skipped (no stress is asked with
+    walls). Serial: writer steps only."""
+    rc2 = coef.r_cut * coef.r_cut
+    fstart, fperm, bstart, bperm = cells.fstart, cells.fperm, cells.bstart, cells.bperm
+    k, n_owned = cells.k, cells.n_owned
+    nx, ny, nz = cells.ncell[0], cells.ncell[1], cells.ncell[2]
+    x, v = rows.x, rows.v
+    out[:, :] = 0.0
+    polymer = taud2 is not None
+    for cell in range(nx * ny * nz):
+        cx, cy, z0, z1 = cell_stencil(cell, ny, nz, k)
+        for kf in range(fstart[cell], fstart[cell + 1]):
+            f = fperm[kf]
+            if f >= n_owned:
+                continue
+            t2 = wall_stress(taud2, f)
+            for px in range(max(cx - k, 0), min(cx + k, nx - 1) + 1):
+                for py in range(max(cy - k, 0), min(cy + k, ny - 1) + 1):
+                    base = (px * ny + py) * nz
+                    for kb in range(bstart[base + z0], bstart[base + z1 + 1]):
+                        w = bperm[kb]
+                        if rows.kind[w] != SPHERE:
+                            continue
+                        rv = (x[f, 0] - x[w, 0], x[f, 1] - x[w, 1], x[f, 2] - x[w, 2])
+                        if rv[0] * rv[0] + rv[1] * rv[1] + rv[2] * rv[2] >= rc2:
+                            continue
+                        b = rows.body[w]
+                        ux, uy, uz, qx, qy, qz = sphere_relative_velocity(x[f], x[w], v[f], sph, b)
+                        parts = pair_force_parts(rv, (ux, uy, uz), (qx, qy, qz), fac.pd2[f], fac.inv_d[f],
+                                                 t2, polymer, coef)
+                        cxr, cyr, czr, _ = image_of_centre(x[w], sph.centre[b], sph.box_length, sph.periodic,
+                                                          sph.offset)
+                        lever = (x[f, 0] - cxr, x[f, 1] - cyr, x[f, 2] - czr)
+                        for part in range(3):
+                            ff = parts[part]
+                            for a in range(3):
+                                for c in range(3):
+                                    out[part, 3 * a + c] += lever[a] * ff[c]
+
+
+def sphere_kinetic(spheres, rate, z_mid):
+    """sum_b M_b (V_b - u(R_b))(V_b - u(R_b)) over the spheres (3x3), u the imposed shear as in `kinetic`
+    (the rotation's kinetic part, O(Re) of the stress, is left out)."""
+    u = spheres.velocity.copy()
+    if rate:
+        u[:, 0] -= rate * (spheres.centre[:, 2] - z_mid)
+    return (spheres.mass[:, None] * u).T @ u

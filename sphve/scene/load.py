@@ -16,6 +16,7 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .placement import random_centres, sphere_count
 from .schema import (
     DEFAULT_MODEL,
     MODELS,
@@ -30,6 +31,7 @@ from .schema import (
     SceneError,
     Shear,
     Sphere,
+    Suspension,
     Time,
     Walls,
     Writer,
@@ -57,6 +59,7 @@ _TABLES: dict[str, tuple[type, bool]] = {
     "guards": (Guards, False),
     "balance": (Balance, False),
     "shear": (Shear, False),
+    "suspension": (Suspension, False),
 }
 _TOP_SCALARS = ("name", "description", "model")
 # The array of tables [[spheres]]: one Sphere per entry, read as tables spheres[0], spheres[1], ...
@@ -64,7 +67,8 @@ _ARRAYS: dict[str, type] = {"spheres": Sphere, "writers": Writer}
 # A table or an array of tables: [walls] is one wall pair, [[walls]] one entry per wall axis.
 _TABLE_OR_ARRAY: dict[str, type] = {"walls": Walls}
 # Dataclass fields that are required in code but optional in the file (the loader derives them).
-_DERIVED = {(Fluid, "rho0"), (Output, "every"), (Walls, "layers"), (Sphere, "density")}
+_DERIVED = {(Fluid, "rho0"), (Output, "every"), (Walls, "layers"), (Sphere, "density"),
+            (Suspension, "density")}
 # Field annotation (as written in schema.py) -> value kind in the file.
 _KINDS = {
     "float": "float",
@@ -246,6 +250,11 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         sphere_values.setdefault("ratio_cap", preset["ratio_cap"])
         sphere_values.setdefault("d_floor", preset["d_floor"])
         spheres.append(Sphere(**sphere_values))
+    suspension = None
+    if "suspension" in tables:
+        suspension = _suspension(tables["suspension"], fluid, domain, walls, spheres, preset)
+        spheres.extend(suspension[1])
+        suspension = suspension[0]
     time = Time(**tables["time"])
     output_values = tables.get("output", {})
     output_values.setdefault("every", time.t_end / 10)
@@ -268,8 +277,29 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         guards=Guards(**tables.get("guards", {})),
         balance=Balance(**tables.get("balance", {})),
         shear=Shear(**tables["shear"]) if "shear" in tables else None,
+        suspension=suspension,
         writers=tuple(writers),
     )
+
+
+def _suspension(values, fluid, domain, walls, spheres, preset):
+    """The [suspension] table and its spheres, placed at random (`placement.random_centres`) around the
+    scene's own spheres."""
+    values.setdefault("density", fluid.rho)
+    sus = Suspension(**values)
+    periodic = [True, True, True]
+    for w in walls:
+        periodic["xyz".index(w.normal)] = False
+    n = sphere_count(sus.phi, sus.radius, domain.size)
+    try:
+        centres = random_centres(n, sus.radius, domain.size, periodic, sus.seed, sus.min_gap,
+                                 [(s.centre, s.radius) for s in spheres])
+    except RuntimeError as err:
+        raise SceneError(f"suspension.phi = {sus.phi!r}: {err} (lower phi or min_gap)",
+                         "suspension.phi") from None
+    made = [Sphere(centre=tuple(float(v) for v in c), radius=sus.radius, density=sus.density,
+                   ratio_cap=preset["ratio_cap"], d_floor=preset["d_floor"]) for c in centres]
+    return sus, made
 
 
 def _scenes_dir() -> Traversable:

@@ -5,7 +5,9 @@ Shear scenes (one wall pair normal to z, moving along x) use the shear rate gamm
 sphere radius a and the fastest wall speed V: De = lambda gamma, Re = rho gamma a^2/eta_t, Ma = V/c_s,
 blockage 2a/H. Settling scenes (spheres with an external force, no moving wall) use the isolated-sphere
 Stokes velocity V_s = |F|/(6 pi eta_t a): Re = rho a V_s/eta_t, Ma = V_s/c_s, De = lambda V_s/(L_x/2) (the
-paper's definition for its benchmark D) and the solid volume fraction.
+paper's definition for its benchmark D) and the solid volume fraction. Lees-Edwards scenes with spheres
+(`[shear]`) use the imposed rate: Wi = De = lambda gamma, Re = rho gamma a^2/eta_t, Ma = gamma L_z/(2 c_s)
+(the images' speed) and the solid volume fraction phi.
 """
 
 import math
@@ -22,7 +24,13 @@ def dimensionless(scene):
     a = scene.spheres[0].radius
     moving = [w for w in scene.walls if any(w.velocity_low) or any(w.velocity_high)]
     forced = [s for s in scene.spheres if any(s.force)]
-    if len(moving) == 1 and moving[0].normal == "z":
+    solid = sum(4.0 / 3.0 * math.pi * s.radius ** 3 for s in scene.spheres)
+    if scene.shear is not None:
+        gamma = scene.shear.rate
+        out.update(kind="bulk shear", gamma=gamma, De=lam * abs(gamma),
+                   Re=fl.rho * abs(gamma) * a * a / fl.eta, Ma=abs(gamma) * dom.size[2] / (2 * fl.c_s),
+                   solid_fraction=solid / math.prod(dom.size))
+    elif len(moving) == 1 and moving[0].normal == "z":
         w = moving[0]
         H = dom.size[2]
         gamma = (w.velocity_high[0] - w.velocity_low[0]) / H
@@ -32,7 +40,6 @@ def dimensionless(scene):
     elif forced and not moving:
         F = math.sqrt(sum(f * f for f in forced[0].force))
         vs = F / (6 * math.pi * fl.eta * a)
-        solid = sum(4.0 / 3.0 * math.pi * s.radius ** 3 for s in scene.spheres)
         out.update(kind="settling", V_s=vs, De=lam * vs / (0.5 * dom.size[0]), Re=fl.rho * a * vs / fl.eta,
                    Ma=vs / fl.c_s, solid_fraction=solid / math.prod(dom.size))
     else:
@@ -44,6 +51,11 @@ def describe(numbers):
     """One line for `sphve plan`: the numbers with the definitions they use."""
     if not numbers:
         return ""
+    if numbers["kind"] == "bulk shear":
+        return (f"bulk shear (Lees-Edwards): gamma = {numbers['gamma']:.4g}, Wi = lambda gamma = "
+                f"{numbers['De']:.3g}, beta = {numbers['beta']:.3g}, Re = rho gamma a^2/eta_t = "
+                f"{numbers['Re']:.3g}, Ma = gamma L_z/(2 c_s) = {numbers['Ma']:.3g}, "
+                f"phi = {numbers['solid_fraction']:.3g}")
     if numbers["kind"] == "shear":
         return (f"shear: gamma = {numbers['gamma']:.4g}, De = lambda gamma = {numbers['De']:.3g}, "
                 f"beta = {numbers['beta']:.3g}, Re = rho gamma a^2/eta_t = {numbers['Re']:.3g}, "

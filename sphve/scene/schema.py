@@ -420,6 +420,34 @@ class Shear:
 
 
 @dataclass(frozen=True, kw_only=True)
+class Suspension:
+    """Spheres placed at random without overlap (random sequential addition, `scene.placement`): as many
+    equal spheres of ``radius`` as make the volume fraction nearest ``phi``, from the generator seeded with
+    ``seed`` (the same centres on every rank and machine), each surface gap at least ``min_gap`` radii,
+    also to the periodic images. They are added after the scene's own [[spheres]], free, of ``density``
+    (default fluid.rho: neutrally buoyant)."""
+
+    phi: float
+    radius: float
+    seed: int = 0
+    min_gap: float = 0.05
+    density: float  # the loader defaults it to fluid.rho
+
+    def __post_init__(self) -> None:
+        if not 0 < self.phi < 0.5:
+            raise out_of_range("suspension.phi", self.phi,
+                               "in (0, 0.5): random sequential addition jams near 0.38")
+        if not self.radius > 0:
+            raise out_of_range("suspension.radius", self.radius, "> 0")
+        if not self.min_gap >= 0:
+            raise out_of_range("suspension.min_gap", self.min_gap, ">= 0 (in radii)")
+        if not self.density > 0:
+            raise out_of_range("suspension.density", self.density, "> 0")
+        if self.seed < 0:
+            raise out_of_range("suspension.seed", self.seed, ">= 0")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Time:
     """Run length and step control; ``dt = 0`` means choose it from the stability limits."""
 
@@ -573,6 +601,7 @@ class Scene:
     guards: Guards = field(default_factory=Guards)
     balance: Balance = field(default_factory=Balance)
     shear: Shear | None = None
+    suspension: Suspension | None = None  # already expanded into spheres (the last ones) by the loader
     writers: tuple[Writer, ...] = ()
 
     def __post_init__(self) -> None:
@@ -610,15 +639,12 @@ class Scene:
             stems[stem] = f"{key}.file"
 
     def _check_shear(self) -> None:
-        """Lees-Edwards shear replaces walls, keeps the flow direction x whole and has no spheres (yet)."""
+        """Lees-Edwards shear replaces walls and keeps the flow direction x whole."""
         if self.shear is None:
             return
         if self.walls:
             raise SceneError(f"shear.rate = {self.shear.rate!r} with [walls]: Lees-Edwards shear replaces "
                              "the walls (the box is periodic in every direction): remove one", "shear")
-        if self.spheres:
-            raise SceneError(f"shear.rate = {self.shear.rate!r} with {len(self.spheres)} sphere(s): spheres "
-                             "across the Lees-Edwards boundary are not supported yet", "shear")
         dims = self.domain.dims
         if dims is not None and dims[0] > 1:
             raise SceneError(f"domain.dims = {format_value(dims)} splits x, the flow direction of the "

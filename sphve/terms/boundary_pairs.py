@@ -28,7 +28,7 @@ class BoundaryPairs:
         ext = Rows(work.halo.x, rows["v"], rows["kind"], rows["body"])
         poly = PolymerRows(work.taud2, rows["c"]) if coef.polymer else None
         sph = spheres.table() if spheres is not None else None
-        bs = SortedBoundary(np.empty((nb, 3)), np.zeros((nb, 3)), np.zeros((nb, 3)), np.empty(nb, np.int64),
+        bs = SortedBoundary(np.empty((nb, 3)), np.zeros((nb, 4)), np.zeros((nb, 3)), np.empty(nb, np.int64),
                             np.empty(nb, np.int8))
         sorted_boundary(b.perm, ext, work.n, sph, bs.xb, bs.rb, bs.ub, bs.body, bs.flags)
         work.wf = sim.scratch.array("wf", (sim.threads, 2 * len(sim.scene.walls), 3))

@@ -25,6 +25,7 @@ from ..bodies.shortrange import (
     lubrication_solve,
     repulsion_forces,
     repulsion_stiffness,
+    repulsion_virial,
     wall_pairs,
 )
 
@@ -75,6 +76,8 @@ class ShortRange:
         self.reach_rep = self.k.rep_cut / self.k.tau if self.k.rep_force > 0 else 0.0
         self._rep = np.zeros((len(scene.spheres), 3))
         self._pair_cache = None
+        self._lub_virial = np.zeros((3, 3))  # sum of r_ij (x) J_ij over the splits since `take_virial`
+        self._lub_time = 0.0
 
     # --- geometry ----------------------------------------------------------------------------------------
     def take_min_gap(self):
@@ -89,12 +92,13 @@ class ShortRange:
 
     def _pairs(self, s, reach):
         point, normal, _ = self._planes()
-        pi, pj = close_pairs(s.centre, s.radius, s.box_length, s.periodic, reach)
+        pi, pj = close_pairs(s.centre, s.radius, s.box_length, s.periodic, s.offset, reach)
         ws, ww = wall_pairs(s.centre, s.radius, point, normal, reach)
         return Pairs(pi, pj, ws, ww)
 
     def _bodies(self, s, centre=None):
-        return Bodies(s.centre if centre is None else centre, s.radius, s.box_length, s.periodic)
+        return Bodies(s.centre if centre is None else centre, s.radius, s.box_length, s.periodic, s.offset,
+                      s.jump)
 
     # --- lubrication: the split operator ---------------------------------------------------------------
     def split(self, sim, h):
@@ -103,18 +107,23 @@ class ShortRange:
         if self.reach_lub <= 0:
             return
         with sim.timers(self.phase):
+            self._lub_time += h
             pairs = self._pairs(s, self.reach_lub)
             pi, pj, ws, ww = pairs
             if not (len(pi) or (self.k.lub_walls and len(ws))):
                 return
             point, normal, vel = self._planes()
-            e, f, g, gap, we, wf, wg, wgap = lubrication_geometry(self._bodies(s), pairs,
-                                                                  Planes(point, normal), self.k)
-            geo = (pi, pj, e, f, g, ws, we, wf, wg, vel[ww] if len(ww) else np.zeros((0, 3)))
+            e, f, g, gap, dv, we, wf, wg, wgap = lubrication_geometry(self._bodies(s), pairs,
+                                                                      Planes(point, normal), self.k)
+            geo = (pi, pj, e, f, g, dv, ws, we, wf, wg, vel[ww] if len(ww) else np.zeros((0, 3)))
             self.min_gap = min(self.min_gap, gap.min() if len(gap) else np.inf,
                                wgap.min() if len(wgap) else np.inf)
+            J = np.zeros((len(pi), 3))
             self.sweeps = lubrication_solve(s.velocity, geo, s.mass, s.free, h, self.tolerance,
-                                            self.max_sweeps)
+                                            self.max_sweeps, J)
+            # r_ij = e (gap + a_i + a_j) across j's nearest image; J the impulse on i over h
+            r = e * (gap + s.radius[pi] + s.radius[pj])[:, None]
+            self._lub_virial += r.T @ J
             # the drift that follows (this step's, or after the second half the next step's) is 2h long
             self.limited = approach_limit(s.velocity, geo, gap, wgap, s.mass, s.free, self.k, s.radius, 2 * h)
 
@@ -148,3 +157,18 @@ class ShortRange:
         point, normal, _ = self._planes()
         gap = repulsion_forces(self._bodies(s, centre), self._pair_cache, Planes(point, normal), self.k, out)
         self.min_gap = min(self.min_gap, gap)
+
+    # --- the contact share of the stress (`Simulation.stress`) --------------------------------------------
+    def take_virial(self, sim):
+        """(lubrication, repulsion) sums of r_ij (x) F_ij over the sphere pairs, each 3x3: the lubrication
+        impulses of the splits since the last call divided by their time (a time average: its forces are
+        impulses, not a state function), the repulsion at the current positions. Sphere-wall pairs are
+        left out (there are no walls under Lees-Edwards shear, the only scenes that ask for a stress)."""
+        lub = self._lub_virial / self._lub_time if self._lub_time > 0 else np.zeros((3, 3))
+        self._lub_virial = np.zeros((3, 3))
+        self._lub_time = 0.0
+        rep = np.zeros((3, 3))
+        if self.k.rep_force > 0:
+            s = sim.spheres
+            repulsion_virial(self._bodies(s), self._pairs(s, self.reach_rep), self.k, rep)
+        return lub, rep

@@ -16,6 +16,7 @@ from .report import advance_to, case_result
 from .shear_cases import SHEAR_CASES
 from .shortrange_cases import SHORTRANGE_CASES
 from .sphere_cases import SPHERE_CASES
+from .suspension_cases import SUSPENSION_CASES
 
 # Channel of width L = 1 between walls normal to z; x and y periodic (8 dx wide: 2 cut-offs).
 
@@ -224,6 +225,7 @@ CASES = {
     **SPHERE_CASES,
     **SHORTRANGE_CASES,
     **SHEAR_CASES,
+    **SUSPENSION_CASES,
 }
 
 

@@ -48,3 +48,36 @@ def test_one_vs_n_ranks_with_lees_edwards(dims, gather):
     # the shear has acted: the conformation left c = I and the flow kept its profile's extremes
     assert np.abs(par["c"] - [1, 0, 0, 1, 0, 1]).max() > 1e-3
     assert np.abs(par["v"][:, 0]).max() > 0.3
+
+
+#: A small suspension: random spheres plus one straddling the shear boundary z = 0 and moving down through
+#: it, so centre wraps, sheared images of boundary particles, image velocities and lubrication across it
+#: all take part.
+SUSPENSION = ["domain.size=[0.4, 0.4, 0.4]", "shear.rate=2.0", "suspension.phi=0.08",
+              "spheres=[{centre=[0.2, 0.1, 0.001], radius=0.0625, velocity=[0.0, 0.0, -0.5]}]"]
+
+
+@pytest.mark.mpi(min_size=2)
+def test_one_vs_n_ranks_with_spheres_across_the_shear_boundary(gather):
+    over = SUSPENSION + ["domain.dims=[1, 1, 0]"]
+    par_sim = _run(load_scene("suspension-rheology", over), MPI.COMM_WORLD)
+    ser_sim = _run(load_scene("suspension-rheology", SUSPENSION), MPI.COMM_SELF)
+    par, ser = gather(par_sim, ["x", "v", "c"]), gather(ser_sim, ["x", "v", "c"])
+    assert np.array_equal(par["gid"], ser["gid"])
+    length = par_sim.decomp.length
+    errs = {"x": _periodic_rel(par["x"], ser["x"], length)}
+    for k in ("v", "c"):
+        errs[k] = float(np.max(np.abs(par[k] - ser[k])) / np.max(np.abs(ser[k])))
+    ps, ss = par_sim.spheres, ser_sim.spheres
+    errs["centre"] = _periodic_rel(ps.centre, ss.centre, length)
+    for k in ("velocity", "omega"):
+        errs[k] = float(np.max(np.abs(getattr(ps, k) - getattr(ss, k))) / np.max(np.abs(getattr(ss, k))))
+    sp, st = par_sim.stress()["total"], ser_sim.stress()["total"]
+    errs["stress"] = float(np.max(np.abs(sp - st)) / np.max(np.abs(st)))
+    if MPI.COMM_WORLD.rank == 0:
+        print(f"\nsuspension under Lees-Edwards, dims {par_sim.decomp.dims}: 1 vs {MPI.COMM_WORLD.size} "
+              f"ranks after {STEPS} steps, max relative differences {errs}")
+    assert max(errs.values()) <= 1e-10, errs
+    # the straddling sphere crossed the shear boundary downwards: wrapped to the top, where its x velocity
+    # rose by the jump rate L_z = 0.8 from the bottom's affine -0.4 to about the top's +0.4
+    assert ps.centre[0, 2] > 0.3 and ps.velocity[0, 0] > 0.2, (ps.centre[0], ps.velocity[0])

@@ -22,8 +22,8 @@ SMALL = ["domain.size=[0.3, 0.3, 0.3]"]
 def test_shear_scene_checks():
     with pytest.raises(SceneError, match="shear.rate = 1.0 with \\[walls\\]"):
         load_scene("couette-startup", ["shear.rate=1.0"])
-    with pytest.raises(SceneError, match="spheres across the Lees-Edwards boundary"):
-        load_scene("rotation-small", ["shear.rate=1.0", "walls=[]"])
+    with pytest.raises(SceneError, match="suspension.phi = 0.6"):
+        load_scene("bulk-shear-newtonian", ["suspension={phi=0.6, radius=0.05}"])
     with pytest.raises(SceneError, match="domain.dims = \\[2, 1, 1\\] splits x"):
         load_scene("bulk-shear-newtonian", ["domain.dims=[2, 1, 1]"])
     with pytest.raises(SceneError, match="shear.rate"):
@@ -72,3 +72,32 @@ def test_unsheared_box_has_no_shear_stress():
     sim.initialise()
     s = sim.stress()
     assert abs(s["total"][2, 0]) < 1e-10 * max(1.0, abs(s["total"][0, 0]))
+
+
+def _one_sphere(z):
+    """A free sphere (a/dx = 2.5) on the affine motion at height z in the Newtonian bulk-shear box."""
+    over = ["domain.jitter=0.0", f"spheres=[{{centre=[0.25, 0.25, {z}], radius=0.0625}}]"]
+    return Simulation(load_scene("bulk-shear-newtonian", over), MPI.COMM_SELF)
+
+
+def test_sphere_across_the_shear_boundary_sees_the_same_flow():
+    """Reference: Lees-Edwards shear is invariant under a shift by L_z/2 along z with a Galilean boost by
+    -rate L_z/2 along x (the shift is 10 dx: the lattice maps onto itself). A sphere straddling the shear
+    boundary (z = 0: half its boundary particles, their ghosts and its centre image across it) must feel the
+    force and torque of the same sphere in mid-box (z = L_z/2), step after step, and keep the same velocity
+    relative to the affine flow."""
+    mid, edge = _one_sphere(0.25), _one_sphere(0.0)
+    for _ in range(30):
+        mid.step()
+        edge.step()
+    a, b = mid.spheres, edge.spheres
+    scale = np.abs(a.force).max()
+    assert scale > 0
+    np.testing.assert_allclose(b.force, a.force, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(b.torque, a.torque, rtol=0, atol=1e-9 * np.abs(a.torque).max())
+    def peculiar(s):  # V - u(R); the edge sphere may have wrapped to the top (its V_x then rose by the jump)
+        return s.velocity - np.array([[1.0 * (s.centre[0, 2] - 0.25), 0.0, 0.0]])
+
+    np.testing.assert_allclose(peculiar(b), peculiar(a), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(b.omega, a.omega, rtol=0, atol=1e-10)
+    assert abs(a.omega[0, 1] - 0.5) < 0.1  # it turns with the flow's vorticity / 2

@@ -59,7 +59,7 @@ def test_pair_update_is_backward_euler_and_conserves_momentum():
     f, g, h = -30.0, -4.0, 0.1
     p0 = m @ V
     u = V[0] - V[1]
-    pair_update(V, 0, 1, e, f, g, m[0], m[1], True, h)
+    pair_update(V, 0, 1, e, f, g, m[0], m[1], True, h, 0.0)
     mu = 1 / m[0] + 1 / m[1]
     un, ut = np.dot(u, e) * e, u - np.dot(u, e) * e
     u_new = un / (1 - f * mu * h) + ut / (1 - g * mu * h)
@@ -69,7 +69,7 @@ def test_pair_update_is_backward_euler_and_conserves_momentum():
 
 def test_fixed_partner_keeps_its_velocity():
     V = np.array([[1.0, 0.5, 0.0], [0.2, 0.0, 0.0]])
-    pair_update(V, 0, 1, np.array([1.0, 0.0, 0.0]), -10.0, -1.0, 1.0, np.inf, False, 0.1)
+    pair_update(V, 0, 1, np.array([1.0, 0.0, 0.0]), -10.0, -1.0, 1.0, np.inf, False, 0.1, 0.0)
     assert np.allclose(V[1], [0.2, 0.0, 0.0])
     assert V[0, 0] == pytest.approx(0.2 + 0.8 / 2.0) and V[0, 1] == pytest.approx(0.5 / 1.1)
 
@@ -80,7 +80,7 @@ def _cluster():
     mass = np.array([1.0, 2.0, 3.0])
     e = np.array([[-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
     geo = (np.array([0, 1]), np.array([1, 2]), e, np.array([-50.0, -20.0]), np.array([-5.0, -2.0]),
-           np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
+           np.zeros(2), np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
     return V, mass, geo
 
 
@@ -89,7 +89,7 @@ def test_sweeps_conserve_the_momentum_of_a_cluster(max_sweeps):
     """Any number of sweeps keeps the total momentum (each pair's update does)."""
     V, mass, geo = _cluster()
     p0 = mass @ V
-    lubrication_solve(V, geo, mass, np.ones(3, np.bool_), 0.5, 0.0, max_sweeps)
+    lubrication_solve(V, geo, mass, np.ones(3, np.bool_), 0.5, 0.0, max_sweeps, np.zeros((2, 3)))
     assert np.allclose(mass @ V, p0, atol=1e-14)
 
 
@@ -106,17 +106,17 @@ def test_sweeps_converge_to_the_global_backward_euler_step():
             A[3 * a:3 * a + 3, 3 * a:3 * a + 3] -= h * R
             A[3 * a:3 * a + 3, 3 * b:3 * b + 3] += h * R
     want = np.linalg.solve(A, (mass[:, None] * V).ravel()).reshape(3, 3)
-    n = lubrication_solve(V, geo, mass, np.ones(3, np.bool_), h, 1e-13, 100000)
+    n = lubrication_solve(V, geo, mass, np.ones(3, np.bool_), h, 1e-13, 100000, np.zeros((2, 3)))
     assert np.allclose(V, want, rtol=0, atol=1e-10), (n, V - want)
 
 
 def test_one_pair_is_exact_after_one_sweep():
     """With one pair the first sweep is the exact pair update; the second only confirms it."""
     V, mass, geo = _cluster()
-    geo = tuple(x[:1] if k < 5 else x for k, x in enumerate(geo))
+    geo = tuple(x[:1] if k < 6 else x for k, x in enumerate(geo))
     W = V.copy()
-    pair_update(W, 0, 1, geo[2][0], geo[3][0], geo[4][0], mass[0], mass[1], True, 0.5)
-    assert lubrication_solve(V, geo, mass, np.ones(3, np.bool_), 0.5, 1e-12, 100) == 2
+    pair_update(W, 0, 1, geo[2][0], geo[3][0], geo[4][0], mass[0], mass[1], True, 0.5, 0.0)
+    assert lubrication_solve(V, geo, mass, np.ones(3, np.bool_), 0.5, 1e-12, 100, np.zeros((1, 3))) == 2
     assert np.allclose(V, W, rtol=0, atol=1e-15)
 
 
@@ -137,7 +137,7 @@ def test_close_pairs_match_all_pairs(periodic):
     centre = rng.random((n, 3)) * L
     radius = rng.uniform(0.2, 0.5, n)
     reach = 0.4
-    pi, pj = close_pairs(centre, radius, L, np.array(periodic), reach)
+    pi, pj = close_pairs(centre, radius, L, np.array(periodic), 0.0, reach)
     want = []
     for i in range(n):
         for j in range(i + 1, n):
@@ -158,7 +158,7 @@ def test_approach_limit_halves_the_room_and_keeps_momentum():
     V = np.array([[-1.0, 0.2, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
     e = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])  # from j to i: u_n = (V_i - V_j) . e
     gap = np.array([1e-4, 1e-4])
-    geo = (np.array([0, 2]), np.array([1, 3]), e, np.zeros(2), np.zeros(2),
+    geo = (np.array([0, 2]), np.array([1, 3]), e, np.zeros(2), np.zeros(2), np.zeros(2),
            np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
     p0 = mass @ V
     dt = 0.01

@@ -113,7 +113,7 @@ def _rel_both(form, xa, xb, va, V, W, cap=0.5, floor=0.0):
     f = np.asarray
     sph = SphereTable(np.zeros((1, 3)), np.ones(1), f([V], float), f([W], float), np.array([cap], float),
                       np.array([floor], float), np.array([form == "surface-point"]), np.full(3, 10.0),
-                      np.ones(3, np.bool_))
+                      np.ones(3, np.bool_), 0.0, 0.0)
     out = np.array(sphere_relative_velocity(f(xa, float), f(xb, float), f(va, float), sph, 0))
     return out[:3], out[3:]
 

@@ -1,0 +1,120 @@
+"""Suspension rheology under Lees-Edwards shear: the stress tensor of `Simulation.stress` with spheres.
+
+dilute-suspension-viscosity (sphve validate only): one free, neutrally buoyant sphere (a/dx = 4) in the middle
+of a periodic box of L = 24, 20, 17 dx (phi = 0.0194, 0.0335, 0.0546) in a sheared Newtonian fluid; eta_r is
+the time-averaged sigma_zx over one strain period (the sheared image lattice repeats every unit of strain)
+after one unit of start-up, divided by that of a fluid-only run at the same resolution. (eta_r - 1)/phi,
+fitted linearly in phi and extrapolated to phi -> 0, must be within 10% of Einstein's 2.5.
+Report only, in the same result: a dense point, the suspension-rheology scene at phi = 0.3 in a Newtonian
+matrix (37 random spheres, a/dx = 2.5), next to the correlations of Krieger & Dougherty, Eilers and
+Batchelor & Green.
+"""
+
+import time
+
+import numpy as np
+
+from ..scene import load_scene
+from ..simulation import Simulation
+from .report import advance_to, bind_case, case_result
+
+#: The dilute runs: resolution, fluid, shear; box sizes in dx (one sphere of radius A_DX dx each).
+DILUTE = dict(dx=0.025, a_dx=4, boxes=(24, 20, 17), eta=0.1, c_s=10.0, rate=1.0)
+EINSTEIN = 2.5
+TOL = 0.10
+START, WINDOW = 1.0, 1.0  # strain before averaging, strain averaged (one period of the image lattice)
+SAMPLE = 0.02  # strain between stress samples
+
+
+def mean_stress(sim, start, window, every):
+    """Run to start + window (in time), sampling the total stress every ``every`` from ``start`` on; returns
+    the mean of sigma_zx, N1 = sigma_xx - sigma_zz and N2 = sigma_zz - sigma_yy over the samples and the
+    standard error of sigma_zx from 5 block averages."""
+    advance_to(sim, start)
+    sim.stress()  # restarts the lubrication average at the window's start
+    zx, n1, n2 = [], [], []
+    while sim.t < start + window - 1e-9 * sim.dt:
+        advance_to(sim, sim.t + every)
+        T = sim.stress()["total"]
+        zx.append(T[2, 0])
+        n1.append(T[0, 0] - T[2, 2])
+        n2.append(T[2, 2] - T[1, 1])
+    blocks = np.array([b.mean() for b in np.array_split(np.array(zx), 5)])
+    return (float(np.mean(zx)), float(np.mean(n1)), float(np.mean(n2)),
+            float(blocks.std(ddof=1) / np.sqrt(len(blocks))))
+
+
+def _box(L, sphere, overrides):
+    p = DILUTE
+    size = L * p["dx"]
+    over = [f"domain.size=[{size}, {size}, {size}]", f"domain.dx={p['dx']}", "domain.jitter=0.0",
+            f"fluid.eta={p['eta']}", f"fluid.c_s={p['c_s']}", f"shear.rate={p['rate']}",
+            f"time.t_end={(START + WINDOW) / p['rate']}", "fluid.viscous_form='hu-adams'"]
+    if sphere:
+        h = 0.5 * size
+        over.append(f"spheres=[{{centre=[{h}, {h}, {h}], radius={p['a_dx'] * p['dx']}}}]")
+    return load_scene("bulk-shear-newtonian", over + list(overrides))
+
+
+def _dense(comm, overrides):
+    """The suspension-rheology scene at phi = 0.3 in a Newtonian matrix: eta_r against correlations."""
+    over = ["suspension.phi=0.3", "fluid.beta=0.0", "fluid.relaxation_time=0.0", "time.t_end=3.0"]
+    sim = Simulation(load_scene("suspension-rheology", over + list(overrides)), comm)
+    sim.initialise()
+    rate = sim.scene.shear.rate
+    zx, n1, n2, err = mean_stress(sim, 1.0 / rate, 2.0 / rate, SAMPLE / rate)
+    fluid = Simulation(load_scene("bulk-shear-newtonian", ["time.t_end=1.0", "fluid.viscous_form='hu-adams'"]
+                                  + list(overrides)), comm)
+    fluid.initialise()
+    zx0 = mean_stress(fluid, 0.5, 0.5, SAMPLE)[0]
+    phi = len(sim.scene.spheres) * sim.scene.spheres[0].volume / float(np.prod(sim.decomp.length))
+    kd = (1 - phi / 0.63) ** (-2.5 * 0.63)
+    eilers = (1 + 1.25 * phi / (1 - phi / 0.64)) ** 2
+    bg = 1 + 2.5 * phi + 5.2 * phi ** 2
+    return {"phi": float(phi), "spheres": len(sim.scene.spheres), "eta_r": zx / zx0,
+            "eta_r_error": err / zx0, "N1_over_eta_rate": n1 / zx0, "N2_over_eta_rate": n2 / zx0,
+            "published": {"Krieger-Dougherty (1959), phi_m = 0.63, [eta] = 2.5": kd,
+                          "Eilers (1941), 1.25, phi_m = 0.64": eilers,
+                          "Batchelor & Green (1972), 1 + 2.5 phi + 5.2 phi^2 (dilute limit)": bg},
+            "a_over_dx": sim.scene.spheres[0].radius / sim.scene.domain.dx}
+
+
+def _dilute(case, comm, quick, overrides):
+    p = DILUTE
+    t0 = time.perf_counter()
+    every = SAMPLE / p["rate"]
+    fluid = Simulation(_box(p["boxes"][1], False, overrides), comm)
+    fluid.initialise()
+    zx0 = mean_stress(fluid, START / p["rate"], WINDOW / p["rate"], every)[0]
+    runs, phis, ks = [], [], []
+    sim = fluid
+    for L in p["boxes"][:1] if quick else p["boxes"]:
+        sim = Simulation(_box(L, True, overrides), comm)
+        sim.initialise()
+        zx, n1, n2, err = mean_stress(sim, START / p["rate"], WINDOW / p["rate"], every)
+        phi = 4 / 3 * np.pi * p["a_dx"] ** 3 / L ** 3
+        eta_r = zx / zx0
+        runs.append({"L_dx": L, "phi": phi, "eta_r": eta_r, "eta_r_error": err / zx0,
+                     "intrinsic": (eta_r - 1) / phi, "N1_over_eta_rate": n1 / zx0,
+                     "sphere_omega_y": float(sim.spheres.omega[0, 1])})
+        phis.append(phi)
+        ks.append((eta_r - 1) / phi)
+    if len(phis) > 1:
+        slope, k0 = np.polyfit(phis, ks, 1)
+    else:
+        slope, k0 = 0.0, ks[0]
+    err = abs(k0 / EINSTEIN - 1)
+    params = {**DILUTE, "strain_start": START, "strain_window": WINDOW,
+              "Re_a": p["rate"] * (p["a_dx"] * p["dx"]) ** 2 / p["eta"],
+              "reference": "Einstein (1906, 1911): eta_r = 1 + 2.5 phi; eta_r normalised by a fluid-only run"}
+    extra = {"fluid_sigma_zx": zx0, "fluid_eta": zx0 / p["rate"], "runs": runs,
+             "extrapolated_intrinsic_viscosity": float(k0), "slope": float(slope)}
+    if not quick:
+        extra["dense"] = _dense(comm, overrides)
+    return case_result(case, "|[eta] / 2.5 - 1|, [eta] = (eta_r - 1)/phi extrapolated to phi -> 0",
+                       err, TOL, sim, t0, params, extra)
+
+
+SUSPENSION_CASES = {
+    "dilute-suspension-viscosity": bind_case("dilute-suspension-viscosity", _dilute),
+}
