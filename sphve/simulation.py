@@ -245,8 +245,13 @@ class Simulation:
             cells = BoundaryCells(fcols.start, fcols.perm, bcols.start, bcols.perm, self.grid.ncell,
                                   self.grid.k, n)
             rows = Rows(halo.x, v_ext, kinds, halo.get(p["body"]))
+            # the mean fluid pressure: its share of the fluid-sphere pairs is the exact p_ref V_s I
+            own = fluid[:n]
+            pres = fac.pd2[:n][own] / (fac.inv_d[:n][own] ** 2)
+            p_ref = self.decomp.sum(np.array([pres.sum(), float(own.sum())]))
+            p_ref = float(p_ref[0] / max(p_ref[1], 1.0))
             fb = np.zeros((3, 9))
-            boundary_virial(cells, rows, fac, taud2, coef.pair, self.spheres.table(), fb)
+            boundary_virial(cells, rows, fac, taud2, coef.pair, self.spheres.table(), p_ref, fb)
             virial += fb
         kin = kinetic(p["x"][:n], p["v"][:n], fluid[:n], coef.mass, rate, z_mid)
         local = np.concatenate([kin.ravel(), virial.ravel()])
@@ -259,6 +264,8 @@ class Simulation:
         lub = rep = np.zeros((3, 3))
         if self.spheres is not None:
             parts["kinetic"] = parts["kinetic"] - sphere_kinetic(self.spheres, rate, z_mid) / volume
+            solid = float(np.sum(4.0 / 3.0 * np.pi * self.spheres.radius ** 3))
+            parts["pressure"] = parts["pressure"] - p_ref * solid / volume * np.eye(3)
             short = [t for t in self.terms if hasattr(t, "take_virial")]
             if short:
                 lub, rep = short[0].take_virial(self)

@@ -96,12 +96,15 @@ def kinetic(x, v, kind_is_fluid, mass, rate, z_mid):
 
 
 @njit(cache=True)
-def boundary_virial(cells, rows, fac, taud2, coef, sph, out):
+def boundary_virial(cells, rows, fac, taud2, coef, sph, p_ref, out):
     """Fill ``out`` (3, 9) with the sums of (r_i - R) (x) F_ib over the pairs of an owned fluid particle i
     and a sphere's boundary particle b (R: the centre image nearest b, Lees-Edwards offset included), by
     term (`PARTS`), with the forces of `boundary.boundary_pairs` (cells: its `BoundaryCells`, rows its
-    `Rows`, taud2 tau/d^2 of the rows or None). Wall particles are skipped (no stress is asked with
-    walls). Serial: writer steps only."""
+    `Rows`, taud2 tau/d^2 of the rows or None). The pressure part takes P - p_ref: a uniform pressure's
+    share is the exact p_ref V_s I, added by the caller, because on the shells' discrete points (rings
+    about the body's z axis) the weakly compressible fluid's background pressure would show as a normal-
+    stress difference that turns with the sphere (docs/validation.md). Wall particles are skipped (no
+    stress is asked with walls). Serial: writer steps only."""
     rc2 = coef.r_cut * coef.r_cut
     fstart, fperm, bstart, bperm = cells.fstart, cells.fperm, cells.bstart, cells.bperm
     k, n_owned = cells.k, cells.n_owned
@@ -128,8 +131,9 @@ def boundary_virial(cells, rows, fac, taud2, coef, sph, out):
                             continue
                         b = rows.body[w]
                         ux, uy, uz, qx, qy, qz = sphere_relative_velocity(x[f], x[w], v[f], sph, b)
-                        parts = pair_force_parts(rv, (ux, uy, uz), (qx, qy, qz), fac.pd2[f], fac.inv_d[f],
-                                                 t2, polymer, coef)
+                        dp = fac.pd2[f] - p_ref * fac.inv_d[f] * fac.inv_d[f]  # (P_f - p_ref)/d_f^2
+                        parts = pair_force_parts(rv, (ux, uy, uz), (qx, qy, qz), dp, fac.inv_d[f], t2,
+                                                 polymer, coef)
                         cxr, cyr, czr, _ = image_of_centre(x[w], sph.centre[b], sph.box_length, sph.periodic,
                                                           sph.offset)
                         lever = (x[f, 0] - cxr, x[f, 1] - cyr, x[f, 2] - czr)

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 #: Draws per sphere before the placement gives up (the error names suspension.phi).
-ATTEMPTS_PER_SPHERE = 20_000
+ATTEMPTS_PER_SPHERE = 100_000
 
 
 def sphere_count(phi, radius, size):

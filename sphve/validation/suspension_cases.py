@@ -58,7 +58,8 @@ def _box(L, sphere, overrides):
 
 def _dense(comm, overrides):
     """The suspension-rheology scene at phi = 0.3 in a Newtonian matrix: eta_r against correlations."""
-    over = ["suspension.phi=0.3", "fluid.beta=0.0", "fluid.relaxation_time=0.0", "time.t_end=3.0"]
+    over = ["suspension.phi=0.3", "suspension.min_gap=0.05", "fluid.beta=0.0", "fluid.relaxation_time=0.0",
+            "time.t_end=3.0"]
     sim = Simulation(load_scene("suspension-rheology", over + list(overrides)), comm)
     sim.initialise()
     rate = sim.scene.shear.rate
@@ -96,6 +97,7 @@ def _dilute(case, comm, quick, overrides):
         eta_r = zx / zx0
         runs.append({"L_dx": L, "phi": phi, "eta_r": eta_r, "eta_r_error": err / zx0,
                      "intrinsic": (eta_r - 1) / phi, "N1_over_eta_rate": n1 / zx0,
+                     "N2_over_eta_rate": n2 / zx0,
                      "sphere_omega_y": float(sim.spheres.omega[0, 1])})
         phis.append(phi)
         ks.append((eta_r - 1) / phi)
