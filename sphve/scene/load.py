@@ -479,6 +479,9 @@ def scene_to_dict(scene: Scene) -> dict[str, Any]:
             out[name] = [_table(entry) for entry in entries]
     for name in _ARRAYS:
         entries = getattr(scene, name)
+        if name == "spheres" and scene.suspension is not None:  # [suspension] places the last ones
+            sus = scene.suspension
+            entries = entries[:len(entries) - sphere_count(sus.phi, sus.radius, scene.domain.size)]
         if entries:
             out[name] = [_table(entry) for entry in entries]
     return out
