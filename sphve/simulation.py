@@ -53,7 +53,7 @@ class Simulation:
         self.terms = build_terms(scene, coef)
         groups = [FluidGroup(coef.polymer)]
         if scene.spheres:
-            self.spheres = SphereSet(scene, lo, hi - lo, lattice.n_lattice_sites(scene))
+            self.spheres = SphereSet(scene, lo, hi - lo, lattice.n_lattice_sites(scene), self.decomp.shear)
             groups.append(SphereGroup(self.spheres, [t for t in self.terms if hasattr(t, "position_forces")]))
         self.pair_terms = [t for t in self.terms if hasattr(t, "pairs")]
         self.body_terms = [t for t in self.terms if hasattr(t, "bodies")]
@@ -264,7 +264,7 @@ class Simulation:
         lub = rep = np.zeros((3, 3))
         if self.spheres is not None:
             parts["kinetic"] = parts["kinetic"] - sphere_kinetic(self.spheres, rate, z_mid) / volume
-            solid = float(np.sum(4.0 / 3.0 * np.pi * self.spheres.radius ** 3))
+            solid = sum(sp.volume for sp in self.scene.spheres)
             parts["pressure"] = parts["pressure"] - p_ref * solid / volume * np.eye(3)
             short = [t for t in self.terms if hasattr(t, "take_virial")]
             if short:

@@ -8,8 +8,6 @@ per-particle offset array is stored or migrated. They are placed from the state 
 
 import numpy as np
 
-from decomposition import LeesEdwards
-
 from ..model import SphereTable
 from ..state import SPHERE
 from .rigid import advance_orientation, body_positions, minimum_image, sphere_mass_inertia, surface_velocity
@@ -95,7 +93,7 @@ class SphereSet:
     [BCAM-CUDA]: half kick, drift (R += dt V, q <- exp(Omega dt) q), forces, half kick.
     """
 
-    def __init__(self, scene, box_lo, box_length, first_gid):
+    def __init__(self, scene, box_lo, box_length, first_gid, shear=None):
         sp = scene.spheres
         self.first_gid = first_gid
         # body-frame offsets of every sphere's boundary particles, in id order (a few KB per sphere)
@@ -123,8 +121,9 @@ class SphereSet:
         self.free = self.motion == FREE
         self.moving = self.motion != FIXED
         self.rows = np.zeros(0, np.int64)  # this rank's sphere particles: valid until the next migration
-        # Lees-Edwards shear (flow x, gradient z): the images' offset and velocity jump follow self.time
-        self.shear = LeesEdwards(scene.shear.rate, flow=0, gradient=2) if scene.shear is not None else None
+        # the decomposition's Lees-Edwards shear (flow x, gradient z) or None: the images' offset and velocity
+        # jump follow self.time
+        self.shear = shear
         self.time = 0.0
 
     def set_time(self, t):

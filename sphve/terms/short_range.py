@@ -76,6 +76,7 @@ class ShortRange:
         self.reach_rep = self.k.rep_cut / self.k.tau if self.k.rep_force > 0 else 0.0
         self._rep = np.zeros((len(scene.spheres), 3))
         self._pair_cache = None
+        self._virial = scene.shear is not None  # the stress is asked for under Lees-Edwards shear only
         self._lub_virial = np.zeros((3, 3))  # sum of r_ij (x) J_ij over the splits since `take_virial`
         self._lub_time = 0.0
 
@@ -121,9 +122,9 @@ class ShortRange:
             J = np.zeros((len(pi), 3))
             self.sweeps = lubrication_solve(s.velocity, geo, s.mass, s.free, h, self.tolerance,
                                             self.max_sweeps, J)
-            # r_ij = e (gap + a_i + a_j) across j's nearest image; J the impulse on i over h
-            r = e * (gap + s.radius[pi] + s.radius[pj])[:, None]
-            self._lub_virial += r.T @ J
+            if self._virial:  # r_ij = e (gap + a_i + a_j) across j's nearest image; J the impulse on i over h
+                r = e * (gap + s.radius[pi] + s.radius[pj])[:, None]
+                self._lub_virial += r.T @ J
             # the drift that follows (this step's, or after the second half the next step's) is 2h long
             self.limited = approach_limit(s.velocity, geo, gap, wgap, s.mass, s.free, self.k, s.radius, 2 * h)
 
