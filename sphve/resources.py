@@ -141,7 +141,7 @@ def particle_kinds(scene):
     n_box = int(math.prod(int(v) for v in lattice.lattice_counts(scene)))
     fluid, spheres, shells = float(n_box), 0, {}
     for sp in scene.spheres:
-        key = (sp.radius, sp.all_shells)
+        key = (sp.radius, sp.all_shells, sp.shells)
         if key not in shells:
             shells[key] = len(sphere_offsets(scene, sp))
         spheres += shells[key]

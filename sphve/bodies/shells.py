@@ -1,12 +1,22 @@
-"""Boundary particles of a rigid sphere: concentric shells, [BCAM-SPH] placement "psfdrm" (physics.md 3.4).
+"""Boundary particles of a rigid sphere: concentric shells r_m = a - (m - 1/2) dx (physics.md 3.4).
 
-Source: BCAM-SPH colloid_create_boundary_particle_3D_sphere.F90 (placement 5). Roundings are half away from
-zero, like Fortran NINT.
+Two placements of the points on a shell, with the same count per shell:
+
+- "rings" ([BCAM-SPH] placement "psfdrm", colloid_create_boundary_particle_3D_sphere.F90, placement 5;
+  roundings half away from zero like Fortran NINT): polar rings about the body z axis, the authors' code
+  and ``model = "paper"``. The rings carry a preferred axis: a uniform pressure on them leaves an
+  anisotropic stress of about 1e-2 p phi that turns with the sphere (docs/validation.md).
+- "fibonacci" (the default model's): a spherical Fibonacci spiral per shell, nudged until its mean is
+  zero and its second moment isotropic, each shell turned by its own fixed rotation so that the shells
+  share no axis; the static anisotropic stress drops to about 3e-4 p phi.
 """
+
+import functools
 
 import numpy as np
 
 from sphve.bodies.rigid import minimum_image
+from sphve.scene.schema import SHELL_PLACEMENTS
 
 
 def _nint(x):
@@ -37,6 +47,53 @@ def _shell_points(r, dx):
     return np.concatenate(pts)
 
 
+_GOLDEN_ANGLE = np.pi * (3.0 - np.sqrt(5.0))
+#: Seed of the fixed turn of each "fibonacci" shell (shell m uses the stream [SHELL_SEED, m]).
+SHELL_SEED = 20180628
+
+
+def _fibonacci_unit(n):
+    """n points z_k = 1 - (2k + 1)/n, azimuth k times the golden angle: a near-uniform cover of the sphere."""
+    k = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * k / n
+    s = np.sqrt(np.maximum(0.0, 1.0 - z * z))
+    t = _GOLDEN_ANGLE * k
+    return np.stack([s * np.cos(t), s * np.sin(t), z], axis=1)
+
+
+def _balanced(u, tol=1e-13, max_sweeps=100):
+    """Unit vectors u moved (few 1e-3 of their spacing) until their mean is zero and their second moment
+    isotropic: alternately centred and mapped by S^(-1/2) (S the second moment scaled to trace 1), each
+    time back onto the sphere. A uniform pressure on the shell then exerts no net force and pushes equally
+    along every axis. Converges in about 25 sweeps from 32 points up; tiny shells keep the best reached."""
+    for _ in range(max_sweeps):
+        u = u - u.mean(axis=0)
+        u /= np.linalg.norm(u, axis=1)[:, None]
+        w, V = np.linalg.eigh(u.T @ u / len(u))
+        u = u @ (V @ np.diag((w / w.mean()) ** -0.5) @ V.T)
+        u /= np.linalg.norm(u, axis=1)[:, None]
+        if max(np.abs(u.T @ u / len(u) - np.eye(3) / 3).max(), np.abs(u.mean(axis=0)).max()) < tol:
+            break
+    return u
+
+
+def _turn(m):
+    """The fixed rotation matrix of shell m: a uniformly random unit quaternion from the seeded stream."""
+    w, x, y, z = (q := np.random.default_rng([SHELL_SEED, m]).normal(size=4)) / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def _fibonacci_shell(r, dx, m):
+    """Shell m (1-based) of radius r: as many points as the ring placement puts there, on a turned,
+    isotropised Fibonacci spiral."""
+    n = len(_shell_points(r, dx))
+    if n == 1:
+        return np.zeros((1, 3))
+    return r * (_balanced(_fibonacci_unit(n)) @ _turn(m).T)
+
+
 def shell_radii(radius, dx, depth=None):
     """Shell radii r_m = a - (m - 1/2) dx, m = 1, 2, ..., that are > 0 and, with depth, > a - depth."""
     n = int(np.ceil(radius / dx - 0.5))
@@ -47,15 +104,27 @@ def shell_radii(radius, dx, depth=None):
     return r
 
 
-def sphere_shell_offsets(radius, dx, depth=None):
+def sphere_shell_offsets(radius, dx, depth=None, placement="rings"):
     """Body-frame offsets (M, 3) of the boundary particles filling a sphere of the given radius.
 
-    depth = r_cut keeps only shells within r_cut of the surface, since deeper ones never see fluid.
+    depth = r_cut keeps only shells within r_cut of the surface, since deeper ones never see fluid;
+    placement is "rings" or "fibonacci" (module docstring). A fresh array: callers may modify it.
     """
+    return _offsets(float(radius), float(dx), None if depth is None else float(depth), placement).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _offsets(radius, dx, depth, placement):
+    """Cached body of `sphere_shell_offsets` (a suspension builds the same sphere many times)."""
+    if placement not in SHELL_PLACEMENTS:
+        raise ValueError(f"shell placement {placement!r} is not one of {SHELL_PLACEMENTS}")
     radii = shell_radii(radius, dx, depth)
     if radii.size == 0:
         return np.zeros((0, 3))
-    return np.concatenate([_shell_points(r, dx) for r in radii])
+    if placement == "rings":
+        return np.concatenate([_shell_points(r, dx) for r in radii])
+    # shell m counts from the surface (radii start at m = 1): a shallow sphere has the full one's outer shells
+    return np.concatenate([_fibonacci_shell(r, dx, m) for m, r in enumerate(radii, 1)])
 
 
 def fluid_inside(positions, centre, radius, box_length=None, periodic=None):

@@ -20,7 +20,7 @@ _MOTION_CODE = {"free": FREE, "fixed": FIXED, "prescribed": PRESCRIBED}
 def sphere_offsets(scene, sphere):
     """Body-frame offsets of one sphere's boundary particles; shells deeper than r_cut are left out."""
     depth = None if sphere.all_shells else scene.domain.cutoff
-    return sphere_shell_offsets(sphere.radius, scene.domain.dx, depth)
+    return sphere_shell_offsets(sphere.radius, scene.domain.dx, depth, sphere.shells)
 
 
 def remove_fluid_inside(scene, x, kind, fluid_code, box_length):

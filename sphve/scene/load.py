@@ -249,6 +249,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         sphere_values.setdefault("density", fluid.rho)
         sphere_values.setdefault("ratio_cap", preset["ratio_cap"])
         sphere_values.setdefault("d_floor", preset["d_floor"])
+        sphere_values.setdefault("shells", preset["shells"])
         spheres.append(Sphere(**sphere_values))
     suspension = None
     if "suspension" in tables:
@@ -298,7 +299,8 @@ def _suspension(values, fluid, domain, walls, spheres, preset):
         raise SceneError(f"suspension.phi = {sus.phi!r}: {err} (lower phi or min_gap)",
                          "suspension.phi") from None
     made = [Sphere(centre=tuple(float(v) for v in c), radius=sus.radius, density=sus.density,
-                   ratio_cap=preset["ratio_cap"], d_floor=preset["d_floor"]) for c in centres]
+                   ratio_cap=preset["ratio_cap"], d_floor=preset["d_floor"], shells=preset["shells"])
+            for c in centres]
     return sus, made
 
 

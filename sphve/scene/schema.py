@@ -26,19 +26,24 @@ INF_ALLOWED = {"allow_inf": True}
 #: v_A - v_B of the artificial velocity ("full", default: a rigidly co-rotating fluid then has the rigid
 #: velocity gradient), or the pair velocity without the rigid rotation across the pair ("rotation-free").
 BOUNDARY_GRADIENTS = ("full", "rotation-free")
+#: Placement of a sphere's boundary particles on each shell (`sphve.bodies.shells`): the authors' polar
+#: rings, or turned, isotropised Fibonacci spirals (no preferred axis: docs/validation.md).
+SHELL_PLACEMENTS = ("rings", "fibonacci")
 #: Top-level ``model`` presets: the defaults they give the keys a scene leaves out (explicit keys win).
 #: "sphve" (the default): the paper's central Hu-Adams term in fluid-fluid pairs (angular momentum), Morris
 #: et al. (1997)'s full-vector form in fluid-boundary pairs, the artificial velocity uncapped with a floor
 #: dx/2 on d_A: slip-free walls and spheres (docs/validation.md has the measurements behind it).
 #: "paper": the paper exactly, Hu-Adams everywhere and Morris's cap 0.5 (beta_max = 1.5), no floor.
 #: "morris": Morris's form everywhere, uncapped, floor dx/4: for solvent-only flows (its pair forces are
-#: not central, so free spheres turn too fast).
+#: not central, so free spheres turn too fast). The sphve preset puts a sphere's boundary particles on
+#: turned Fibonacci shells (no preferred axis, so no static anisotropic stress); "paper" and "morris" keep
+#: the authors' polar rings (SHELL_PLACEMENTS).
 MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
-                    "d_floor": 0.5},
+                    "d_floor": 0.5, "shells": "fibonacci"},
           "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
-                    "d_floor": 0.0},
+                    "d_floor": 0.0, "shells": "rings"},
           "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
-                     "d_floor": 0.25}}
+                     "d_floor": 0.25, "shells": "rings"}}
 DEFAULT_MODEL = "sphve"
 #: Particle elements an output writer can store (``output.fields``; `sphve.io.h5md.ELEMENTS` writes them).
 OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
@@ -277,6 +282,8 @@ class Sphere:
     # relative to the surface point facing the fluid particle ("surface-point", physics.md 3.2); the latter
     # adds a spurious torque ~ r_cut/a on rotating spheres (docs/validation.md).
     noslip: str = "rigid-frame"
+    # boundary particles on each shell (SHELL_PLACEMENTS); the loader takes it from the model preset
+    shells: str = "fibonacci"
 
     def __post_init__(self) -> None:
         for name in ("centre", "velocity", "omega", "force"):
@@ -298,6 +305,9 @@ class Sphere:
             raise out_of_range(f"{key}.radius", self.radius, "> 0")
         if self.motion not in MOTIONS:
             raise out_of_range(f"{key}.motion", self.motion, "one of " + ", ".join(map(repr, MOTIONS)))
+        if self.shells not in SHELL_PLACEMENTS:
+            raise out_of_range(f"{key}.shells", self.shells,
+                               "one of " + ", ".join(map(repr, SHELL_PLACEMENTS)))
         if not self.density > 0:
             raise out_of_range(f"{key}.density", self.density, "> 0")
         if not self.ratio_cap > 0:

@@ -26,6 +26,23 @@ START, WINDOW = 1.0, 1.0  # strain before averaging, strain averaged (one period
 SAMPLE = 0.02  # strain between stress samples
 
 
+def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None):
+    """The total stress of one sphere (a = 0.1 = 4 dx) in a 0.5 box of fluid at rest (rate 1e-9) on an
+    unjittered lattice, its body turned about y by ``tilt``, after one evaluation of the rates. A uniform
+    pressure should leave no anisotropic part: what is left is the discretisation's (docs/validation.md)."""
+    from mpi4py import MPI
+
+    sphere = f"centre=[{centre}, {centre}, {centre}], radius=0.1" + (f", shells='{shells}'" if shells else "")
+    sim = Simulation(load_scene("bulk-shear-newtonian", ["shear.rate=1e-9", "domain.jitter=0.0",
+                                                         f"spheres=[{{{sphere}}}]"]), comm or MPI.COMM_SELF)
+    s = sim.spheres
+    s.quat[0] = [np.cos(tilt / 2), 0.0, np.sin(tilt / 2), 0.0]
+    s.refresh(sim.p)
+    s.place(sim.p["x"], sim.p["v"], sim.p["body"], sim.p["gid"], s.rows)
+    sim.evaluate_rates()
+    return sim.stress()["total"]
+
+
 def mean_stress(sim, start, window, every):
     """Run to start + window (in time), sampling the total stress every ``every`` from ``start`` on; returns
     the mean of sigma_zx, N1 = sigma_xx - sigma_zz and N2 = sigma_zz - sigma_yy over the samples and the

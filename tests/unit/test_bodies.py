@@ -36,21 +36,25 @@ def test_shell_counts_match_area_sum(res):
     assert abs(len(off) / ref - 1.0) < 0.02
 
 
+@pytest.mark.parametrize("placement", ["rings", "fibonacci"])
 @pytest.mark.parametrize("res", [5, 10])
-def test_points_lie_on_shells_and_centre_of_mass_is_zero(res):
-    # Reference: by construction every point is at some r_m = a - (m - 1/2) dx; the placement is symmetric.
+def test_points_lie_on_shells_and_centre_of_mass_is_zero(res, placement):
+    # Reference: by construction every point is at some r_m = a - (m - 1/2) dx; both placements have zero
+    # mean (rings by symmetry, fibonacci shells are balanced).
     dx, a = 0.25, 0.25 * res
-    off = sphere_shell_offsets(a, dx)
+    off = sphere_shell_offsets(a, dx, placement=placement)
     r = np.linalg.norm(off, axis=1)
     radii = a - (np.arange(1, res + 1) - 0.5) * dx
     assert np.min(np.abs(r[:, None] - radii[None, :]), axis=1).max() < 1e-12
     assert np.abs(off.mean(axis=0)).max() < 1e-3 * dx
 
 
-def test_shell_nearest_neighbour_spacing():
-    # Reference: the placement targets a spacing dx along the polar and azimuthal directions.
+@pytest.mark.parametrize("placement", ["rings", "fibonacci"])
+def test_shell_nearest_neighbour_spacing(placement):
+    # Reference: the placement targets a spacing dx along the polar and azimuthal directions (the spiral
+    # keeps the rings' count per shell, so its mean spacing is the same).
     dx, a = 1.0, 10.0
-    off = sphere_shell_offsets(a, dx)
+    off = sphere_shell_offsets(a, dx, placement=placement)
     r = np.linalg.norm(off, axis=1)
     for rm in a - (np.arange(1, 11) - 0.5) * dx:  # every shell, 0.71 dx (5 points at r = dx/2) to 1.03 dx
         pts = off[np.abs(r - rm) < 1e-9]
@@ -60,11 +64,13 @@ def test_shell_nearest_neighbour_spacing():
         assert 0.6 * dx <= nn.min() and nn.max() <= 1.4 * dx, (rm, nn.min(), nn.max())
 
 
-def test_depth_keeps_only_outer_shells():
+@pytest.mark.parametrize("placement", ["rings", "fibonacci"])
+def test_depth_keeps_only_outer_shells(placement):
     # Reference: physics.md 3.4 ([BCAM-CUDA]) keeps shells with r_m > a - r_cut; here r_cut = 4 dx.
     dx, a = 0.5, 5.0
-    full = sphere_shell_offsets(a, dx)
-    part = sphere_shell_offsets(a, dx, depth=4 * dx)
+    full = sphere_shell_offsets(a, dx, placement=placement)
+    part = sphere_shell_offsets(a, dx, depth=4 * dx, placement=placement)
+    np.testing.assert_array_equal(part, full[:len(part)])  # the same outer shells, the same points
     r_part = np.unique(np.round(np.linalg.norm(part, axis=1), 9))
     np.testing.assert_allclose(np.sort(r_part)[::-1], a - (np.arange(1, 5) - 0.5) * dx, atol=1e-9)
     r_full = np.linalg.norm(full, axis=1)
@@ -72,10 +78,40 @@ def test_depth_keeps_only_outer_shells():
     np.testing.assert_allclose(shell_radii(a, dx, 4 * dx), a - (np.arange(1, 5) - 0.5) * dx)
 
 
-def test_tiny_sphere_is_one_centre_point():
+@pytest.mark.parametrize("placement", ["rings", "fibonacci"])
+def test_tiny_sphere_is_one_centre_point(placement):
     # Reference: round(pi r_1/dx) = 0 for a = 0.6 dx (r_1 = 0.1 dx), so the single shell degenerates to R.
-    off = sphere_shell_offsets(0.6, 1.0)
+    off = sphere_shell_offsets(0.6, 1.0, placement=placement)
     np.testing.assert_array_equal(off, np.zeros((1, 3)))
+
+
+@pytest.mark.parametrize("res", [4, 10])
+def test_fibonacci_shells_are_balanced_and_keep_the_ring_counts(res):
+    # Reference: the fibonacci placement puts the rings' number of points on each shell, and every shell of
+    # 32 points or more has zero mean and the isotropic second moment r^2 I / 3 (to 1e-12), so a uniform
+    # pressure gives no force and no anisotropic stress; the shells share no axis (their turns differ).
+    dx, a = 0.25, 0.25 * res
+    fib = sphere_shell_offsets(a, dx, placement="fibonacci")
+    rings = sphere_shell_offsets(a, dx, placement="rings")
+    r_f, r_r = np.linalg.norm(fib, axis=1), np.linalg.norm(rings, axis=1)
+    turns = []
+    for rm in shell_radii(a, dx):
+        p = fib[np.abs(r_f - rm) < 1e-9]
+        assert len(p) == np.count_nonzero(np.abs(r_r - rm) < 1e-9)
+        if len(p) >= 32:
+            np.testing.assert_allclose(p.mean(axis=0), 0.0, atol=1e-12 * rm)
+            np.testing.assert_allclose(p.T @ p / len(p), rm**2 * np.eye(3) / 3, atol=1e-12 * rm**2)
+        turns.append(p[0] / rm)
+    assert np.min(np.abs(np.diff(np.array(turns), axis=0)).max(axis=1)) > 1e-3  # first points differ
+
+
+def test_shell_offsets_are_fresh_arrays():
+    # Reference: the offsets are cached per sphere size; a caller changing its copy must not change others.
+    a = sphere_shell_offsets(1.0, 0.25, placement="fibonacci")
+    a[:] = 0.0
+    assert np.abs(sphere_shell_offsets(1.0, 0.25, placement="fibonacci")).max() > 0.5
+    with pytest.raises(ValueError, match="cube"):
+        sphere_shell_offsets(1.0, 0.25, placement="cube")
 
 
 def test_fluid_inside_across_periodic_boundary():

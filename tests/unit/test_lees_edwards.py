@@ -15,6 +15,7 @@ from sphve import post
 from sphve.runner import run_scene
 from sphve.scene import SceneError, load_scene
 from sphve.simulation import Simulation
+from sphve.validation.suspension_cases import static_sphere_stress
 
 SMALL = ["domain.size=[0.3, 0.3, 0.3]"]
 
@@ -103,28 +104,27 @@ def test_sphere_across_the_shear_boundary_sees_the_same_flow():
     assert abs(a.omega[0, 1] - 0.5) < 0.1  # it turns with the flow's vorticity / 2
 
 
-@pytest.mark.xfail(strict=True, reason="known shortfall (docs/validation.md): the shells' rings about the "
-                   "body's z axis leave an anisotropic static stress, N1 = 1.7e-2 p_0 phi and sigma_zx up to "
-                   "1.1e-2 p_0 phi at rest; isotropic shells are the fix")
-@pytest.mark.parametrize("tilt", [0.0, 0.7])
+@pytest.mark.parametrize("tilt", [0.0, 0.7, 1.05])
 def test_background_pressure_leaves_no_anisotropic_stress_on_a_sphere(tilt):
     """Reference: a uniform pressure exerts an isotropic stress, p (1 - phi) I from the fluid and p phi I
-    from the sphere. A sphere in a fluid at rest (rate 1e-9: no viscous or polymer stress to speak of) at the
-    background pressure p_0 = c_s^2 (rho - rho0) = 10, its shells' polar axis along z or tilted by 0.7 rad
-    about y: sigma_zx, N1 and N2 stay below 1e-3 p_0 phi. (Summing the background pressure over the shells'
-    discrete points gave about 1e-2 p_0 phi, turning with the sphere: docs/validation.md.)"""
-    sc = load_scene("bulk-shear-newtonian", ["shear.rate=1e-9", "domain.jitter=0.0",
-                                             "spheres=[{centre=[0.25, 0.25, 0.25], radius=0.1}]"])
-    sim = Simulation(sc, MPI.COMM_SELF)
-    s = sim.spheres
-    s.quat[0] = [np.cos(tilt / 2), 0.0, np.sin(tilt / 2), 0.0]
-    s.refresh(sim.p)
-    s.place(sim.p["x"], sim.p["v"], sim.p["body"], sim.p["gid"], s.rows)
-    sim.evaluate_rates()
-    T = sim.stress()["total"]
+    from the sphere. A sphere (the default "fibonacci" shells) in a fluid at rest (rate 1e-9: no viscous or
+    polymer stress to speak of) at the background pressure p_0 = c_s^2 (rho - rho0) = 10, turned by 0, 0.7
+    or 1.05 rad about y: sigma_zx, N1 and N2 stay below 1e-3 p_0 phi (measured: 2.6e-4 at most). The
+    "rings" placement leaves 1.7e-2 p_0 phi, turning with the sphere (scripts/sphere_static_stress.py)."""
+    assert load_scene("bulk-shear-newtonian", ["spheres=[{centre=[0.25, 0.25, 0.25], radius=0.1}]"]).spheres[
+        0].shells == "fibonacci"
+    T = static_sphere_stress(tilt)
     phi = 4 / 3 * np.pi * 0.1**3 / 0.5**3
     p0 = -np.trace(T) / 3
     assert 8 < p0 < 12
     scale = 1e-3 * p0 * phi
     assert abs(T[2, 0]) < scale and abs(T[0, 2]) < scale, T
     assert abs(T[0, 0] - T[2, 2]) < scale and abs(T[2, 2] - T[1, 1]) < scale, T
+
+
+def test_ring_shells_leave_an_anisotropic_static_stress():
+    """Reference: the same set-up with the authors' "rings" (model = "paper") at tilt 0: the rings about z
+    give N1 = -N2 = +0.0055 = 1.7e-2 p_0 phi (docs/validation.md), so the test above can tell them apart."""
+    T = static_sphere_stress(0.0, shells="rings")
+    scale = 1e-3 * (-np.trace(T) / 3) * 4 / 3 * np.pi * 0.1**3 / 0.5**3
+    assert T[0, 0] - T[2, 2] > 10 * scale and T[2, 2] - T[1, 1] < -10 * scale, T

@@ -710,6 +710,9 @@ def test_model_preset_supplies_defaults_and_explicit_keys_win():
     assert morris.fluid.viscous_form == morris.fluid.boundary_viscous_form == "morris"
     assert math.isinf(morris.walls[0].ratio_cap) and math.isinf(morris.spheres[0].ratio_cap)
     assert morris.walls[0].d_floor == morris.spheres[0].d_floor == 0.25 and paper.walls[0].d_floor == 0.0
+    assert default.spheres[0].shells == "fibonacci"
+    assert paper.spheres[0].shells == morris.spheres[0].shells == "rings"
+    assert load_scene(data, ["model=paper", "spheres.0.shells=fibonacci"]).spheres[0].shells == "fibonacci"
     mixed = load_scene(data, ["model=morris", "walls.ratio_cap=0.5", "fluid.viscous_form=hu-adams"])
     assert mixed.walls[0].ratio_cap == 0.5 and mixed.fluid.viscous_form == "hu-adams"
     assert math.isinf(mixed.spheres[0].ratio_cap)
@@ -732,6 +735,8 @@ def test_model_preset_supplies_defaults_and_explicit_keys_win():
         (["walls.d_floor=-0.1"], "walls.d_floor = -0.1 is out of range: must be in [0, 1] (fraction of dx)"),
         (["spheres.0.d_floor=2"],
          "spheres[0].d_floor = 2.0 is out of range: must be in [0, 1] (fraction of dx)"),
+        (["spheres.0.shells=cubic"],
+         "spheres[0].shells = 'cubic' is out of range: must be one of 'rings', 'fibonacci'"),
     ],
 )
 def test_model_viscous_form_and_floor_errors(overrides, expected):
