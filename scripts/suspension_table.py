@@ -2,7 +2,8 @@
 
 For each phi and Wi the scene runs under Lees-Edwards shear; sigma_zx, N1 and N2 are averaged over the
 steady window (Wi = 0: strain 1 to 3; Wi = 1: 3 to 6, after the polymer's start-up) and divided by those
-of a fluid-only run of the same fluid, box and resolution (eta_r = sigma_zx / sigma_zx,fluid). One JSON
+of a fluid-only run of the same fluid, box and resolution (eta_r = sigma_zx / sigma_zx,fluid); each with
+the standard error of 5 block averages (``*_error``, in the same units). One JSON
 line per run on stdout (rank 0), with its wall time.
 
     NUMBA_NUM_THREADS=1 mpiexec -n 2 python scripts/suspension_table.py --phi 0.05 0.1 0.2 \
@@ -33,9 +34,8 @@ def run(scene, comm, wi, extra=()):
     t0 = time.perf_counter()
     sim = Simulation(load_scene(scene, over), comm)
     sim.initialise()
-    zx, n1, n2, err = mean_stress(sim, start, length, 0.02)
-    return sim, {"sigma_zx": zx, "N1": n1, "N2": n2, "sigma_zx_error": err,
-                 "wall_s": round(time.perf_counter() - t0, 1), "steps": sim.step_count, "dt": sim.dt}
+    return sim, {**mean_stress(sim, start, length, 0.02), "wall_s": round(time.perf_counter() - t0, 1),
+                 "steps": sim.step_count, "dt": sim.dt}
 
 
 def main():
@@ -53,8 +53,10 @@ def main():
             sim, r = run("suspension-rheology", comm, wi, [f"suspension.phi={phi}"])
             sc = sim.scene
             phi_actual = len(sc.spheres) * sc.spheres[0].volume / float(sim.decomp.length.prod())
-            r.update(eta_r=r["sigma_zx"] / ref["sigma_zx"], eta_r_error=r["sigma_zx_error"] / ref["sigma_zx"],
-                     N1_over_fluid_sigma_zx=r["N1"] / ref["sigma_zx"],
+            z = ref["sigma_zx"]
+            r.update(eta_r=r["sigma_zx"] / z, eta_r_error=r["sigma_zx_error"] / z,
+                     N1_over_fluid_sigma_zx=r["N1"] / z, N1_over_fluid_error=r["N1_error"] / z,
+                     N2_over_fluid_sigma_zx=r["N2"] / z, N2_over_fluid_error=r["N2_error"] / z,
                      N1_ratio=r["N1"] / ref["N1"] if wi > 0 else None, spheres=len(sc.spheres),
                      n_particles=sim.n_total())
             if comm.rank == 0:

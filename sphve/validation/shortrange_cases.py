@@ -131,7 +131,8 @@ def _squeeze(case, comm, quick, overrides, wall=False, res=None):
     if missing:
         err = math.inf
     ref = "Brenner (1961) sphere-wall series" if wall else "two-sphere free-surface series"
-    params = {"Re": 0.05, "Ma": 0.05, "resolution": f"a/dx = {res}", "box": f"{box}a",
+    form = f", quick form ({box}a box from {s0} a)" if quick else ""
+    params = {"Re": 0.05, "Ma": 0.05, "resolution": f"a/dx = {res}{form}", "box": f"{box}a",
               "lubrication cut-off": f"{sim.scene.lubrication.cutoff} dx",
               "reference": f"{ref}, physics.md 8.5"}
     extra = {"gaps": rows, "min_gap": float(samples[:, 1].min()), "missing_gaps": missing,

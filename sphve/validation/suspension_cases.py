@@ -45,8 +45,8 @@ def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None):
 
 def mean_stress(sim, start, window, every):
     """Run to start + window (in time), sampling the total stress every ``every`` from ``start`` on; returns
-    the mean of sigma_zx, N1 = sigma_xx - sigma_zz and N2 = sigma_zz - sigma_yy over the samples and the
-    standard error of sigma_zx from 5 block averages."""
+    a dict of the means of sigma_zx, N1 = sigma_xx - sigma_zz and N2 = sigma_zz - sigma_yy over the samples
+    and their standard errors from 5 block averages (``sigma_zx_error``, ``N1_error``, ``N2_error``)."""
     advance_to(sim, start)
     sim.stress()  # restarts the lubrication average at the window's start
     zx, n1, n2 = [], [], []
@@ -56,9 +56,12 @@ def mean_stress(sim, start, window, every):
         zx.append(T[2, 0])
         n1.append(T[0, 0] - T[2, 2])
         n2.append(T[2, 2] - T[1, 1])
-    blocks = np.array([b.mean() for b in np.array_split(np.array(zx), 5)])
-    return (float(np.mean(zx)), float(np.mean(n1)), float(np.mean(n2)),
-            float(blocks.std(ddof=1) / np.sqrt(len(blocks))))
+    out = {}
+    for name, samples in (("sigma_zx", zx), ("N1", n1), ("N2", n2)):
+        blocks = np.array([b.mean() for b in np.array_split(np.array(samples), 5)])
+        out[name] = float(np.mean(samples))
+        out[name + "_error"] = float(blocks.std(ddof=1) / np.sqrt(len(blocks)))
+    return out
 
 
 def _box(L, sphere, overrides):
@@ -80,17 +83,19 @@ def _dense(comm, overrides):
     sim = Simulation(load_scene("suspension-rheology", over + list(overrides)), comm)
     sim.initialise()
     rate = sim.scene.shear.rate
-    zx, n1, n2, err = mean_stress(sim, 1.0 / rate, 2.0 / rate, SAMPLE / rate)
+    m = mean_stress(sim, 1.0 / rate, 2.0 / rate, SAMPLE / rate)
     fluid = Simulation(load_scene("bulk-shear-newtonian", ["time.t_end=1.0", "fluid.viscous_form='hu-adams'"]
                                   + list(overrides)), comm)
     fluid.initialise()
-    zx0 = mean_stress(fluid, 0.5, 0.5, SAMPLE)[0]
+    zx0 = mean_stress(fluid, 0.5, 0.5, SAMPLE)["sigma_zx"]
     phi = len(sim.scene.spheres) * sim.scene.spheres[0].volume / float(np.prod(sim.decomp.length))
     kd = (1 - phi / 0.63) ** (-2.5 * 0.63)
     eilers = (1 + 1.25 * phi / (1 - phi / 0.64)) ** 2
     bg = 1 + 2.5 * phi + 5.2 * phi ** 2
-    return {"phi": float(phi), "spheres": len(sim.scene.spheres), "eta_r": zx / zx0,
-            "eta_r_error": err / zx0, "N1_over_eta_rate": n1 / zx0, "N2_over_eta_rate": n2 / zx0,
+    return {"phi": float(phi), "spheres": len(sim.scene.spheres), "eta_r": m["sigma_zx"] / zx0,
+            "eta_r_error": m["sigma_zx_error"] / zx0, "N1_over_eta_rate": m["N1"] / zx0,
+            "N1_error": m["N1_error"] / zx0, "N2_over_eta_rate": m["N2"] / zx0,
+            "N2_error": m["N2_error"] / zx0,
             "published": {"Krieger-Dougherty (1959), phi_m = 0.63, [eta] = 2.5": kd,
                           "Eilers (1941), 1.25, phi_m = 0.64": eilers,
                           "Batchelor & Green (1972), 1 + 2.5 phi + 5.2 phi^2 (dilute limit)": bg},
@@ -103,18 +108,19 @@ def _dilute(case, comm, quick, overrides):
     every = SAMPLE / p["rate"]
     fluid = Simulation(_box(p["boxes"][1], False, overrides), comm)
     fluid.initialise()
-    zx0 = mean_stress(fluid, START / p["rate"], WINDOW / p["rate"], every)[0]
+    zx0 = mean_stress(fluid, START / p["rate"], WINDOW / p["rate"], every)["sigma_zx"]
     runs, phis, ks = [], [], []
     sim = fluid
     for L in p["boxes"][:1] if quick else p["boxes"]:
         sim = Simulation(_box(L, True, overrides), comm)
         sim.initialise()
-        zx, n1, n2, err = mean_stress(sim, START / p["rate"], WINDOW / p["rate"], every)
+        m = mean_stress(sim, START / p["rate"], WINDOW / p["rate"], every)
         phi = 4 / 3 * np.pi * p["a_dx"] ** 3 / L ** 3
-        eta_r = zx / zx0
-        runs.append({"L_dx": L, "phi": phi, "eta_r": eta_r, "eta_r_error": err / zx0,
-                     "intrinsic": (eta_r - 1) / phi, "N1_over_eta_rate": n1 / zx0,
-                     "N2_over_eta_rate": n2 / zx0,
+        eta_r = m["sigma_zx"] / zx0
+        runs.append({"L_dx": L, "phi": phi, "eta_r": eta_r, "eta_r_error": m["sigma_zx_error"] / zx0,
+                     "intrinsic": (eta_r - 1) / phi, "N1_over_eta_rate": m["N1"] / zx0,
+                     "N1_error": m["N1_error"] / zx0, "N2_over_eta_rate": m["N2"] / zx0,
+                     "N2_error": m["N2_error"] / zx0,
                      "sphere_omega_y": float(sim.spheres.omega[0, 1])})
         phis.append(phi)
         ks.append((eta_r - 1) / phi)
