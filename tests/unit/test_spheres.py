@@ -175,9 +175,10 @@ def test_penetrated_fluid_particle_sees_rigid_velocity():
 
 
 def test_sphere_force_sums_match_fluid_reaction_at_rest():
-    """Fluid at rest around a fixed sphere in a periodic box: the SPH sphere force is ~0 (pressure balances),
-    and the force on the sphere equals minus the boundary forces on the fluid (momentum conservation)."""
-    sc = _scene({"centre": [2.0, 2.0, 2.0], "radius": 1.0, "motion": "fixed"})
+    """Fluid at rest around a fixed sphere (the authors' "rings" shells) in a periodic box: the SPH sphere
+    force is ~0 (pressure balances), and the force on the sphere equals minus the boundary forces on the
+    fluid (momentum conservation)."""
+    sc = _scene({"centre": [2.0, 2.0, 2.0], "radius": 1.0, "motion": "fixed", "shells": "rings"})
     sim = Simulation(sc, MPI.COMM_SELF)
     sim.initialise()
     fluid = sim.fluid_mask()
@@ -188,6 +189,28 @@ def test_sphere_force_sums_match_fluid_reaction_at_rest():
     p0_area = sc.fluid.c_s**2 * (sc.fluid.rho - sc.fluid.rho0) * np.pi
     assert np.abs(sim.spheres.force).max() < 1e-5 * p0_area
     assert np.abs(sim.spheres.torque).max() < 1e-5 * p0_area
+
+
+def test_fibonacci_sphere_force_relaxes_at_rest():
+    """The same fixed sphere on the default "fibonacci" shells, which have no mirror symmetry: on the
+    unrelaxed lattice the force is 1.05e-3 P0 pi a^2 (docs/validation.md), but a fixed body at hydrostatic
+    rest feels no net force, so after 500 steps (t = 4.2, 4 a^2/nu) it is below the rings' 1e-5 P0 pi a^2
+    (measured 3.2e-6), and momentum stays exact. The static torque (3.7e-5 P0 pi a^3 at 500 steps, slowly
+    decaying; rings: 0 by symmetry) must stay below 1e-4 P0 pi a^3: it would turn a free sphere at
+    T / (8 pi eta a^3) < 1.3e-4 here, about 1e-4 of a unit shear rate."""
+    sc = _scene({"centre": [2.0, 2.0, 2.0], "radius": 1.0, "motion": "fixed"})
+    assert sc.spheres[0].shells == "fibonacci"
+    sim = Simulation(sc, MPI.COMM_SELF)
+    sim.initialise()
+    p0_area = sc.fluid.c_s**2 * (sc.fluid.rho - sc.fluid.rho0) * np.pi
+    assert np.abs(sim.spheres.force).max() > 1e-4 * p0_area  # the unrelaxed lattice's force (see above)
+    while sim.step_count < 500:
+        sim.step()
+    fluid = sim.fluid_mask()
+    total_fluid = sim.mass * sim.p["a"][fluid].sum(axis=0)
+    assert np.allclose(total_fluid + sim.spheres.force[0], 0.0, atol=1e-9 * np.abs(total_fluid).max() + 1e-12)
+    assert np.abs(sim.spheres.force).max() < 1e-5 * p0_area
+    assert np.abs(sim.spheres.torque).max() < 1e-4 * p0_area
 
 
 def test_kernel_cache_key_covers_inlined_helpers(tmp_path):
