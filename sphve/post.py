@@ -11,6 +11,7 @@ import numpy as np
 
 from .io.h5md import read_frame, read_observables
 from .state import FLUID
+from .statistics import block_average
 from .validation import analytic
 
 
@@ -258,12 +259,9 @@ def rheology(path, blocks=5, skip=0.5):
     out = {"time": t, "rate": rate, "eta": eta, "from_time": float(t[first]) if first < len(t) else None}
     for name, y in series.items():
         run = np.cumsum(y) / np.arange(1, len(y) + 1)
-        tail = y[first:]
-        nb = min(blocks, len(tail))
-        means = np.array([b.mean() for b in np.array_split(tail, nb)]) if nb else np.array([])
-        err = float(means.std(ddof=1) / np.sqrt(nb)) if nb > 1 else float("nan")
-        out[name] = {"values": y, "running": run, "mean": float(means.mean()) if nb else float("nan"),
-                     "error": err, "blocks": nb}
+        mean, err = block_average(y[first:], blocks)
+        out[name] = {"values": y, "running": run, "mean": mean, "error": err,
+                     "blocks": min(blocks, len(y) - first)}
     return out
 
 

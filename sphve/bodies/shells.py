@@ -15,7 +15,7 @@ import functools
 
 import numpy as np
 
-from sphve.bodies.rigid import minimum_image
+from sphve.bodies.rigid import minimum_image, quat_normalise, quat_rotate
 from sphve.scene.schema import SHELL_PLACEMENTS
 
 
@@ -78,11 +78,8 @@ def _balanced(u, tol=1e-13, max_sweeps=100):
 
 
 def _turn(m):
-    """The fixed rotation matrix of shell m: a uniformly random unit quaternion from the seeded stream."""
-    w, x, y, z = (q := np.random.default_rng([SHELL_SEED, m]).normal(size=4)) / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    """The fixed turn of shell m: a uniformly random unit quaternion from the stream [SHELL_SEED, m]."""
+    return quat_normalise(np.random.default_rng([SHELL_SEED, m]).normal(size=4))
 
 
 def _fibonacci_shell(r, dx, m):
@@ -91,7 +88,7 @@ def _fibonacci_shell(r, dx, m):
     n = len(_shell_points(r, dx))
     if n == 1:
         return np.zeros((1, 3))
-    return r * (_balanced(_fibonacci_unit(n)) @ _turn(m).T)
+    return r * quat_rotate(_turn(m), _balanced(_fibonacci_unit(n)))
 
 
 def shell_radii(radius, dx, depth=None):

@@ -14,8 +14,10 @@ import time
 
 import numpy as np
 
+from ..bodies.rigid import quat_from_rotation_vector
 from ..scene import load_scene
 from ..simulation import Simulation
+from ..statistics import block_average
 from .report import advance_to, bind_case, case_result
 
 #: The dilute runs: resolution, fluid, shear; box sizes in dx (one sphere of radius A_DX dx each).
@@ -36,7 +38,7 @@ def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None):
     sim = Simulation(load_scene("bulk-shear-newtonian", ["shear.rate=1e-9", "domain.jitter=0.0",
                                                          f"spheres=[{{{sphere}}}]"]), comm or MPI.COMM_SELF)
     s = sim.spheres
-    s.quat[0] = [np.cos(tilt / 2), 0.0, np.sin(tilt / 2), 0.0]
+    s.quat[0] = quat_from_rotation_vector([0.0, tilt, 0.0])
     s.refresh(sim.p)
     s.place(sim.p["x"], sim.p["v"], sim.p["body"], sim.p["gid"], s.rows)
     sim.evaluate_rates()
@@ -58,9 +60,7 @@ def mean_stress(sim, start, window, every):
         n2.append(T[2, 2] - T[1, 1])
     out = {}
     for name, samples in (("sigma_zx", zx), ("N1", n1), ("N2", n2)):
-        blocks = np.array([b.mean() for b in np.array_split(np.array(samples), 5)])
-        out[name] = float(np.mean(samples))
-        out[name + "_error"] = float(blocks.std(ddof=1) / np.sqrt(len(blocks)))
+        out[name], out[name + "_error"] = block_average(samples, 5)
     return out
 
 
