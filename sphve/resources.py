@@ -156,13 +156,13 @@ def count_particles(scene):
 
 def plan(scene, ranks=1, threads=1):
     """What a run of ``scene`` costs: particles, dt and its binding limit, steps, memory, predicted wall
-    time and core-hours (a dict; `sphve plan` prints it)."""
-    from .timestep import choose_dt
+    time and core-hours (a dict; `sphve plan` prints it). dt, its limit and the steps are the run's own
+    (`timestep.scene_timestep`, as `Simulation` takes them), up to the initial accelerations a run may
+    tighten dt for."""
+    from .timestep import scene_timestep
 
-    ts = choose_dt(scene)
-    steps = max(1, math.ceil(scene.time.t_end / ts.dt - 1e-6))
-    if scene.time.max_steps:
-        steps = min(steps, scene.time.max_steps)
+    ts = scene_timestep(scene)  # what `Simulation` takes: the plan cannot drift from the run
+    steps = ts.steps
     total, per = estimate_bytes(scene, ranks)
     wall = predicted_seconds(scene, steps, ranks, threads)
     m = measured()

@@ -1,7 +1,14 @@
-"""Time-step limits (physics.md 7.2) and the choice of dt, with the name of the limit that binds."""
+"""Time-step limits (physics.md 7.2) and the choice of dt, with the name of the limit that binds.
 
+`scene_timestep` is the one place the dt and the step count of a run of a scene are decided: `sphve plan`
+(`resources.plan`) and `Simulation` both take them from it, so the plan states what the run takes.
+"""
+
+import dataclasses
 import math
 from dataclasses import dataclass
+
+from .model import max_surface_speed
 
 
 class TimeStepError(ValueError):
@@ -16,6 +23,7 @@ class TimeStep:
     limits: dict
     binding: str
     forced: bool = False
+    steps: int | None = None  # `scene_timestep`: the steps to the scene's t_end at dt (time.max_steps caps)
 
     def describe(self):
         """One line for the run log: dt, the binding limit and the others."""
@@ -71,8 +79,23 @@ def choose_dt(scene, max_speed=0.0, max_accel=0.0):
     return TimeStep(t_end / nsteps, lim, binding)
 
 
-def steps_to(sim, t_end, max_steps):
-    """The step count at which a run from its present state to ``t_end`` at its present dt (capped at
-    ``max_steps`` steps in all) ends; a millionth of a step short of t_end counts as there."""
-    nsteps = sim.step_count + max(0, math.ceil((t_end - sim.t) / sim.dt - 1e-6))
+def scene_timestep(scene, max_accel=0.0):
+    """The time step a run of ``scene`` takes from its start: `choose_dt` with the fastest solid surface
+    of the scene (walls, sphere motion, Lees-Edwards images: `model.max_surface_speed`) in the sound
+    limit, and ``steps``, the step count to time.t_end (capped at time.max_steps). `resources.plan` and
+    `Simulation` both call it; ``max_accel`` is the initial accelerations' share, which only a run knows
+    (`Simulation.initialise`: it may tighten an automatic dt)."""
+    ts = choose_dt(scene, max_speed=max_surface_speed(scene), max_accel=max_accel)
+    return dataclasses.replace(ts, steps=count_steps(ts.dt, scene.time.t_end, scene.time.max_steps or None))
+
+
+def count_steps(dt, t_end, max_steps=None, t=0.0, step=0):
+    """The step count at which a run at ``dt`` from time ``t`` at step ``step`` to ``t_end`` (capped at
+    ``max_steps`` steps in all; None: no cap) ends; a millionth of a step short of t_end counts as there."""
+    nsteps = step + max(0, math.ceil((t_end - t) / dt - 1e-6))
     return nsteps if max_steps is None else min(nsteps, max_steps)
+
+
+def steps_to(sim, t_end, max_steps):
+    """`count_steps` from the simulation's present state (time, step count, dt)."""
+    return count_steps(sim.dt, t_end, max_steps, sim.t, sim.step_count)

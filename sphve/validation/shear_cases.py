@@ -22,6 +22,10 @@ from .report import advance_to, bind_case, case_result
 SIZE = dict(L=0.5, dx=0.025, eta=0.1, c_s=10.0, rate=1.0)
 RESOLUTION = f"L/dx = {round(SIZE['L'] / SIZE['dx'])}"
 TOL = 0.01
+# TOL_QUICK = TOL: the quick forms run the same box at the same L/dx = 20 against the same exact
+# references, over a shorter strain (Newtonian: the mean over strain 1 reads 1.0034 eta rate against
+# 1.0038 over 4, docs/validation.md) or Wi = 0.5 to t = lambda (the start-up part of the full form)
+TOL_QUICK = TOL
 WIS = (0.5, 2.0)  # the full form's Weissenberg numbers
 
 
@@ -72,12 +76,12 @@ def _newtonian(case, comm, quick, overrides):
     params = {"eta": eta, "rate": rate, "strain": strain, "resolution": RESOLUTION,
               "viscous_form": scene.fluid.viscous_form, "samples": len(samples),
               "reference": "Newtonian shear stress eta rate; linear profile rate (z - L/2)"}
-    res = case_result(case, "|<sigma_zx>/(eta rate) - 1| over the strain window", err, TOL, sim, t0, params,
-                      {"eta_measured": eta_meas, "profile_kink": kink, "profile_tolerance": TOL,
-                       "N1_N2_over_eta_rate": (np.mean(normal, axis=0) / (eta * rate)).tolist(),
-                       "sigma_zx_min_max": [float(min(samples)), float(max(samples))]})
-    res["passed"] = bool(res["passed"] and kink <= TOL)
-    return res
+    tol = TOL_QUICK if quick else TOL
+    return case_result(case, "|<sigma_zx>/(eta rate) - 1| over the strain window", err, tol, sim, t0, params,
+                       {"eta_measured": eta_meas, "profile_kink": kink, "profile_tolerance": tol,
+                        "N1_N2_over_eta_rate": (np.mean(normal, axis=0) / (eta * rate)).tolist(),
+                        "sigma_zx_min_max": [float(min(samples)), float(max(samples))]},
+                       checks=kink <= tol)
 
 
 def _oldroyd_b(case, comm, quick, overrides):
@@ -132,7 +136,7 @@ def _oldroyd_b(case, comm, quick, overrides):
                            "N1 = 2 eta_p lambda rate^2 as scales"}
     quantity = ("max rel. error of the polymer tau_zx and N1 in start-up (of their steady values)"
                 + ("" if quick else "; total sigma_zx and N1 over 4-6 lambda against the exact"))
-    return case_result(case, quantity, worst, TOL, sim, t0, params, {"runs": runs})
+    return case_result(case, quantity, worst, TOL_QUICK if quick else TOL, sim, t0, params, {"runs": runs})
 
 
 SHEAR_CASES = {

@@ -10,7 +10,7 @@ import numpy as np
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
-from .report import case_result
+from .report import SMOKE, case_result
 
 GAPS = (1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01)  # gaps s/a at which the approach velocity is compared
 
@@ -108,9 +108,11 @@ def squeeze_errors(samples, F, eta, gaps, wall):
 # s0 = 2.5: the flow around the spheres needs ~20 a^2/nu from the impulsive start to become quasi-steady
 # (starting at 1.2 a the first gap still sees 8% of transient resistance, docs/validation.md). The quick
 # form: an 8a box from 1.5 a (in a 6a box from 0.8 a the pair's periodic images and the start add
-# resistance: -12% at 0.1 a with the 1 dx cut-off, against -8.9% in the 8a box)
+# resistance: -12% at 0.1 a with the 1 dx cut-off, against -8.9% in the 8a box). tol_quick = tol: the
+# reference is exact and the 8a box keeps the images and the start within it (tests/validation/test_quick.py;
+# at the default 2 dx cut-off both forms read the same known shortfall, docs/validation.md)
 SQUEEZE = dict(res=5, box=10, s0=2.5, res_quick=4, box_quick=8, s0_quick=1.5, gaps_quick=(0.5, 0.2, 0.1),
-               tol=0.10)
+               tol=0.10, tol_quick=0.10)
 
 
 def _squeeze(case, comm, quick, overrides, wall=False, res=None):
@@ -137,14 +139,17 @@ def _squeeze(case, comm, quick, overrides, wall=False, res=None):
               "reference": f"{ref}, physics.md 8.5"}
     extra = {"gaps": rows, "min_gap": float(samples[:, 1].min()), "missing_gaps": missing,
              "sweeps_last": next((t.sweeps for t in sim.terms if hasattr(t, "sweeps")), None)}
-    return case_result(case, "max |U/U_exact - 1| over the gaps", err, p["tol"], sim, t0, params, extra)
+    return case_result(case, "max |U/U_exact - 1| over the gaps", err, p["tol_quick"] if quick else p["tol"],
+                       sim, t0, params, extra)
 
 
 # --- settle-floor ------------------------------------------------------------------------------------------
 
 # tau = 8: the equilibrium gap (0.27 a) leaves about one particle spacing between sphere and floor at a/dx = 4
+# tol_quick = tol: the same a/dx = 4 against the same exact balance at hydrostatic rest (the quick form
+# drops only the fluid-at-rest criterion, docs/validation.md; tests/validation/test_quick.py)
 SETTLE = dict(res=4, box=(5.0, 5.0, 6.0), s0=1.0, U=0.05, res_quick=4, box_quick=(4.0, 4.0, 4.0),
-              s0_quick=0.5, U_quick=0.2, ma=0.05, tau=8.0, tol=0.10, rest_tol=1e-3)
+              s0_quick=0.5, U_quick=0.2, ma=0.05, tau=8.0, tol=0.10, tol_quick=0.10, rest_tol=1e-3)
 
 
 def settle_scene(res, box, s0, U=0.05, ma=0.05, tau=20.0, closed=True):
@@ -220,10 +225,9 @@ def _settle(case, comm, quick, overrides):
              "fluid_inside_depth_dx": depth,
              "fluid_speed_over_settling": vmax / v_settle, "fluid_rms_over_settling": vrms / v_settle,
              "stopped_at": stopped_at, "fluid_at_rest": bool(vmax <= p["rest_tol"] * v_settle)}
-    res_ = case_result(case, "|gap/gap_eq - 1| at rest", err, p["tol"], sim, t0, params, extra)
-    res_["passed"] = bool(res_["passed"] and inside == 0 and stopped_at is not None
-                          and (quick or extra["fluid_at_rest"]))
-    return res_
+    checks = inside == 0 and stopped_at is not None and (quick or extra["fluid_at_rest"])
+    return case_result(case, "|gap/gap_eq - 1| at rest", err, p["tol_quick"] if quick else p["tol"], sim, t0,
+                       params, extra, checks)
 
 
 def _fluid_inside(sim, box):
@@ -245,9 +249,11 @@ def _fluid_inside(sim, box):
 # --- pair-shear-newtonian ---------------------------------------------------------------------------------
 
 # Ma = 0.2 of the wall speed (0.02 of the spheres' relative speed gamma * offset), so that the sound limit
-# does not bind far below the viscous one
+# does not bind far below the viscous one. The quick form (strain 8) is a smoke run: the spheres close at
+# gamma * offset = 0.5 a per unit strain from 10 a apart and turn at |X| ~ 5.6 a (docs/validation.md), so
+# it never reaches the outgoing |X| = 0.8 X0 that the symmetry is measured at: no bound applies
 PAIR_SHEAR = dict(res=4, box=(20.0, 6.0, 10.0), offset=0.5, gamma=1.0, re=0.2, ma=0.2, strain=40.0,
-                  tol=0.02)
+                  tol=0.02, tol_quick=SMOKE)
 
 
 def pair_shear_scene(res, box, offset, gamma=1.0, re=0.1, ma=0.05, strain=40.0):
@@ -333,7 +339,7 @@ def _pair_shear(case, comm, quick, overrides):
              "offset_final": float(dz1), "final_minus_initial": float(abs(dz1 - dz0)), "min_gap": min_gap,
              "path": path}
     return case_result(case, "fore-aft asymmetry of the offset / a", math.inf if err is None else err,
-                       p["tol"], sim, t0, params, extra)
+                       p["tol_quick"] if quick else p["tol"], sim, t0, params, extra)
 
 
 # --- stiff cases -----------------------------------------------------------------------------------------
@@ -385,6 +391,9 @@ def stiff_run(kind, comm, steps=200, overrides=()):
             "steps": sim.step_count}, sim
 
 
+STIFF_TOL = 1e-10  # relative momentum drift: round-off
+
+
 def _stiff(case, comm, quick, overrides):
     """Stiff short-range cells: each must keep s > 0, stay finite and conserve the total momentum (fluid
     and spheres: every force is internal) to round-off; dt stays the SPH one (the splitting's point)."""
@@ -393,16 +402,14 @@ def _stiff(case, comm, quick, overrides):
     for kind in ("repulsion", "push", "close"):
         row, sim = stiff_run(kind, comm, 60 if quick else 400, overrides)
         rows.append(row)
-    ok = all(r["min_gap"] > 0 and r["finite"] and r["momentum_drift"] < 1e-10
-             and r["dt_limit"] != "acceleration" for r in rows)
+    ok = all(r["min_gap"] > 0 and r["finite"] and r["dt_limit"] != "acceleration" for r in rows)
     worst = max(r["momentum_drift"] for r in rows)
     params = {"resolution": "a/dx = 4", "box": "6a periodic",
               "cases": "F_rep = 100 tau = 1000; 100x squeeze force; start at s = 2 s_min",
               "reference": "s > 0, momentum conservation (exact)"}
-    res_ = case_result(case, "max relative total-momentum drift", worst, 1e-10, sim, t0, params,
-                       {"runs": rows})
-    res_["passed"] = bool(ok)
-    return res_
+    # every force is internal: the drift is round-off however many steps, so both forms take 1e-10
+    return case_result(case, "max relative total-momentum drift", worst, STIFF_TOL, sim, t0, params,
+                       {"runs": rows}, checks=ok)
 
 
 def _case(name, func, **kw):

@@ -24,6 +24,8 @@ def _fluid_mean_velocity(sim):
 
 # --- sphere-rotation-newtonian --------------------------------------------------------------------------
 
+# tol_quick: the quick form's own, a/dx = 4 in a 6a box for half the time: 3% covers the confinement at
+# 2a/H = 1/3 and the shorter run (tests/validation/test_quick.py); lateral_tol holds for both forms
 ROTATION = dict(res=5, box=8, res_quick=4, box_quick=6, gamma=1.0, re=0.05, ma=0.05, t_end=2.0,
                 t_end_quick=1.0, tol=0.01, tol_quick=0.03, lateral_tol=0.01)
 
@@ -90,14 +92,15 @@ def _rotation(case, comm, quick, overrides, res=None):
     extra = {"omega_ratio": float(omega_ratio), "omega_ratio_std": float(samples[:, 1].std() / (0.5 * gamma)),
              "omega_other": float(np.abs(samples[:, [0, 2]]).max() / (0.5 * gamma)),
              "lateral_force": lateral, "lateral_force_scale": "6 pi eta a (gamma a/2)"}
-    res_ = case_result(case, "|Omega_y / (gamma/2) - 1|", err, tol, sim, t0, params, extra)
-    res_["passed"] = bool(res_["passed"] and lateral <= p["lateral_tol"])
-    return res_
+    return case_result(case, "|Omega_y / (gamma/2) - 1|", err, tol, sim, t0, params, extra,
+                       checks=lateral <= p["lateral_tol"])
 
 
 # --- periodic-array-drag and sphere-settling ------------------------------------------------------------
 
-# cells per box side at a/dx ~ 5, 7.5 and 10 for each phi, and the tolerance at each level (issue 11)
+# cells per box side at a/dx ~ 5, 7.5 and 10 for each phi, and the tolerance at each level (issue 11).
+# The quick form is one run of the full form's matrix (phi = 0.125 at a/dx ~ 5), judged by its level's own
+# tolerance tols[0] (4%), as in the full form (tests/validation/test_quick.py)
 DRAG = dict(phis=(0.064, 0.125), levels={0.064: (20, 30, 40), 0.125: (16, 24, 32)}, tols=(0.04, 0.02, 0.02),
             quick_phi=0.125, quick_cells=16, U=0.05, ma=0.01, t_end=0.45, t_end_quick=0.3)
 
@@ -191,8 +194,12 @@ def _array_drag(case, comm, quick, overrides):
                        worst * p["tols"][0], p["tols"][0], sim, t0, params, {"runs": runs})
 
 
+# tol_quick: the quick form (phi = 0.125, 16 cells: a/dx = 4.96) is, in the sphere's frame, the fixed
+# array of periodic-array-drag's a/dx ~ 5 level at the same phi and cells (`_settling`), whose K carries
+# that level's tolerance DRAG["tols"][0] = 4% (issue 11; K there -3.0% after the same 0.3 L^2/nu, -2.64%
+# after the full 0.45: tests/validation/test_quick.py, docs/validation.md)
 SETTLING = dict(phi=0.064, cells=20, quick_cells=16, quick_phi=0.125, U=0.05, ma=0.01, t_end=0.45,
-                t_end_quick=0.3, tol=0.02)
+                t_end_quick=0.3, tol=0.02, tol_quick=DRAG["tols"][0])
 
 
 def _settling(case, comm, quick, overrides):
@@ -233,7 +240,8 @@ def _settling(case, comm, quick, overrides):
              "v_drift_last_20pct": abs(hist[-1] / hist[0] - 1),
              "momentum_x_over_sphere_momentum":
                  float(momentum / (sim.spheres.mass[0] * sim.spheres.velocity[0, 0]))}
-    return case_result(case, "|V_rel / V_ref - 1|", err, p["tol"], sim, t0, params, extra)
+    return case_result(case, "|V_rel / V_ref - 1|", err, p["tol_quick"] if quick else p["tol"], sim, t0,
+                       params, extra)
 
 
 SPHERE_CASES = {

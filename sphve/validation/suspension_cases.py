@@ -18,12 +18,16 @@ from ..bodies.rigid import quat_from_rotation_vector
 from ..scene import load_scene
 from ..simulation import Simulation
 from ..statistics import block_average
-from .report import advance_to, bind_case, case_result
+from .report import SMOKE, advance_to, bind_case, case_result
 
 #: The dilute runs: resolution, fluid, shear; box sizes in dx (one sphere of radius A_DX dx each).
 DILUTE = dict(dx=0.025, a_dx=4, boxes=(24, 20, 17), eta=0.1, c_s=10.0, rate=1.0)
 EINSTEIN = 2.5
 TOL = 0.10
+# The quick form (the L = 24 dx box alone: (eta_r - 1)/phi at phi = 0.0194, no extrapolation) is a smoke
+# run: that one point's block standard error, 0.0058 in eta_r (docs/validation.md), is 0.30 in [eta], 12% of
+# 2.5, more than TOL itself, and its O(phi) term is not removed: no bound can be justified for it
+TOL_QUICK = SMOKE
 START, WINDOW = 1.0, 1.0  # strain before averaging, strain averaged (one period of the image lattice)
 SAMPLE = 0.02  # strain between stress samples
 
@@ -137,7 +141,7 @@ def _dilute(case, comm, quick, overrides):
     if not quick:
         extra["dense"] = _dense(comm, overrides)
     return case_result(case, "|[eta] / 2.5 - 1|, [eta] = (eta_r - 1)/phi extrapolated to phi -> 0",
-                       err, TOL, sim, t0, params, extra)
+                       err, TOL_QUICK if quick else TOL, sim, t0, params, extra)
 
 
 SUSPENSION_CASES = {

@@ -56,7 +56,7 @@ def test_plan_command(capsys):
     out = capsys.readouterr().out
     assert "1,920 particles" in out and "set by the sound limit" in out and "core-hours" in out
     r = plan(load_scene("couette-startup"), ranks=2)
-    assert r["steps"] == 1200 and r["predicted_wall_s"] > 0 and r["memory_bytes"] > 1920 * 100
+    assert r["steps"] == 1320 and r["predicted_wall_s"] > 0 and r["memory_bytes"] > 1920 * 100
 
 
 @pytest.mark.parametrize("p", [1.0, 2.0, 1.5])

@@ -57,11 +57,14 @@ def test_quick_periodic_array_drag():
 
 def test_quick_sphere_settling_conserves_momentum():
     """Free sphere pushed by F while the fluid carries -F: fluid + sphere momentum stays zero, to 1e-8 of
-    the sphere's own momentum (equal and opposite pair forces, Eq. 7, and the rigid-body kick)."""
+    the sphere's own momentum (equal and opposite pair forces, Eq. 7, and the rigid-body kick). The quick
+    form (phi = 0.125, a/dx = 4.96) is judged by its own bound, the 4% of periodic-array-drag's a/dx ~ 5
+    level at the same cell (in the sphere's frame the same flow), not the full form's 2% at phi = 0.064."""
     res = run_case("sphere-settling", MPI.COMM_SELF, quick=True)
     print(res)
     assert abs(res["momentum_x_over_sphere_momentum"]) <= 1e-8, res
     assert res["v_rel"] > 0 and res["v_drift_last_20pct"] <= 0.01
+    assert res["tolerance"] == 0.04 and res["result"] == "pass" and res["passed"], res
 
 
 @pytest.mark.parametrize("model", ["sphve", "morris"])
