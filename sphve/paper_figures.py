@@ -19,6 +19,7 @@ from importlib import resources
 import h5py
 import numpy as np
 
+from . import logs
 from .io.h5md import read_observables
 from .post import _pyplot, scene_of
 
@@ -30,7 +31,25 @@ PAPER_FALL = 61.4
 
 def run_dir(path):
     """The run folder of a path: the folder itself, or the folder holding a file of the run."""
-    return path if os.path.isdir(path) else os.path.dirname(os.path.abspath(path))
+    return os.path.normpath(path) if os.path.isdir(path) else os.path.dirname(os.path.abspath(path))
+
+
+def run_name(path):
+    """The name of the run in ``path`` in the rows: its folder's name (``runs/x/`` and ``runs/x`` alike)."""
+    return os.path.basename(os.path.abspath(run_dir(path)))
+
+
+def why_not_run(path):
+    """Why ``path`` holds no sphve run (a string), or None when it does (an .h5 file with the scene)."""
+    if not os.path.exists(path):
+        return "no such file or folder"
+    try:
+        scene_of_run(path)
+    except OSError as exc:  # an .h5 file that HDF5 cannot open
+        return f"no sphve run in it ({exc})"
+    except (ValueError, KeyError):
+        return "no sphve run in it (no .h5 file with the scene)"
+    return None
 
 
 def scene_of_run(path):
@@ -123,8 +142,8 @@ def rotation_point(path):
     ratio = obs["spheres/angular_velocity"][:, 0, 1] / (0.5 * gamma)
     w = max(lam, 2.0 / abs(gamma))
     value, earlier = window_means(t, ratio, w)
-    return {"run": os.path.basename(run_dir(path)), "De": lam * gamma, "beta": fl.get("beta", 0.0),
-            "a/dx": 1.0 / scene["domain"]["dx"], "t_end": float(t[-1]), "window": w,
+    return {"run": run_name(path), "De": lam * gamma, "beta": fl.get("beta", 0.0),
+            "a/dx": scene["spheres"][0]["radius"] / scene["domain"]["dx"], "t_end": float(t[-1]), "window": w,
             "omega_ratio": value, "earlier": earlier}
 
 
@@ -138,7 +157,7 @@ def migration_curve(path):
     strain = gamma * obs["time"]
     k = max(1, len(z) // 5)
     rate = float((z[-1] - z[-k - 1]) / (strain[-1] - strain[-k - 1])) if len(z) > k else math.nan
-    return {"run": os.path.basename(run_dir(path)), "start": float(z[0]), "end": float(z[-1]),
+    return {"run": run_name(path), "start": float(z[0]), "end": float(z[-1]),
             "strain_end": float(strain[-1]), "drift_per_strain_last_fifth": rate,
             "De": scene["fluid"].get("relaxation_time", 0.0) * gamma}, strain, z
 
@@ -190,7 +209,7 @@ def pair_curve(path):
     rep = scene.get("repulsion", {})
     crossed = np.nonzero(np.sign(X) != np.sign(X[0]))[0]
     after = np.nonzero((np.sign(X) != np.sign(X[0])) & (np.abs(X) >= abs(X[0])))[0]
-    return {"run": os.path.basename(run_dir(path)), "zt_start": float(Z[0]), "zt_end": float(Z[-1]),
+    return {"run": run_name(path), "zt_start": float(Z[0]), "zt_end": float(Z[-1]),
             "zt_mirror": float(Z[after[0]]) if len(after) else math.nan,
             "outcome": outcome, "min_gap_over_a": float(sep.min() / a), "gap_end_over_a": float(sep[-1] / a),
             "strain_cross": float(shear_rate(scene) * obs["time"][crossed[0]]) if len(crossed) else math.nan,
@@ -225,7 +244,7 @@ def sedimentation_summary(path):
         snaps.append({"t": float(t[k]), "mean_height": float(z[k].mean()),
                       "height_std": float(z[k].std() / a),
                       "highway": highway_index(z[0] - z[k], inner), "settled": int(settled[k])})
-    return {"run": os.path.basename(run_dir(path)), "n_spheres": len(sph), "V_s": vs,
+    return {"run": run_name(path), "n_spheres": len(sph), "V_s": vs,
             "F_rep": rep.get("force", 0.0), "tau": rep.get("tau", 0.0), "t_end": float(t[-1]),
             "mean_height_start": float(z[0].mean()), "mean_height_end": float(z[-1].mean()),
             "settled_end": int(settled[-1]), "snapshot_times": times, "snapshots": snaps}, t, z, settled
@@ -380,4 +399,14 @@ def benchmark_figure(bench, paths, png):
         raise ValueError(f"--benchmark {bench!r}: expected one of {', '.join(BENCHMARKS)}")
     if not paths:
         raise ValueError(f"--benchmark {bench}: no runs given")
-    return FIGURES[bench](list(paths), png)
+    runs = []
+    for p in paths:
+        why = why_not_run(p)
+        if why is None:
+            runs.append(p)
+        else:
+            logs.get().info(f"sphve post --benchmark {bench}: skipped {p}: {why}")
+    if not runs:
+        more = f" and {len(paths) - 1} more" if len(paths) > 1 else ""
+        raise ValueError(f"no sphve run (an .h5 file with the scene) in {paths[0]}{more}")
+    return FIGURES[bench](runs, png)

@@ -187,10 +187,18 @@ def parse_plane(text, box_lo, box_hi):
         raise ValueError(f"--plane {text!r}: {value!r} is not a number") from None
 
 
+def lattice_plane(coords, value, dx):
+    """The lattice plane nearest ``value`` of particle coordinates ``coords`` along one axis, planes dx apart:
+    their offset is the circular mean of the coordinates modulo dx (robust to small displacements)."""
+    phase = np.exp(2j * np.pi * np.asarray(coords, dtype=float) / dx)
+    offset = float(np.angle(phase.mean())) / (2 * np.pi) * dx
+    return offset + round((value - offset) / dx) * dx
+
+
 def slice_plot(path, png, field="auto", plane="y", frame=-1):
     """A 2D map of Tr(c) (``trc``) or the speed |u| (``speed``) of the fluid particles within dx/2 of a
-    plane, averaged on the dx lattice of the plane, at one frame; solid particles in grey. Returns
-    (field, time, min, max) of the plotted values."""
+    plane (the lattice plane nearest the one asked, `lattice_plane`), averaged on the dx lattice of the plane,
+    at one frame; solid particles in grey. Returns (field, time, min, max, plane used as "y = 3.9")."""
     scene = scene_of(path)
     dx = scene["domain"]["dx"]
     with h5py.File(path, "r") as f:
@@ -208,6 +216,8 @@ def slice_plot(path, png, field="auto", plane="y", frame=-1):
     axis, value = parse_plane(plane, lo, hi)
     d = read_frame(path, frame, ("position", "id", "species", need[field]))
     x = d["position"]
+    fluid_x = x[d["species"] == FLUID, axis]
+    value = lattice_plane(fluid_x if len(fluid_x) else x[:, axis], value, dx)
     near = np.abs(x[:, axis] - value) <= 0.5 * dx
     if not near.any():
         raise ValueError(f"--plane {plane!r}: no particle within dx/2 of it (box {lo} to {hi})")
@@ -236,7 +246,7 @@ def slice_plot(path, png, field="auto", plane="y", frame=-1):
     fig.savefig(png, dpi=120)
     plt.close(fig)
     ok = vals[fluid]
-    return field, d["time"], float(ok.min()), float(ok.max())
+    return field, d["time"], float(ok.min()), float(ok.max()), f"{names[axis]} = {value:.4g}"
 
 
 def rheology(path, blocks=5, skip=0.5):

@@ -9,8 +9,13 @@
 # that a guard stopped (exit 3) is marked .guard and skipped from then on; the others still run, the figure
 # is drawn, and the launcher exits 3.
 set -uo pipefail
+usage="usage: jobs/local/benchmark.sh BENCH [--size small|paper] [-n RANKS] [--piece S] [--out ROOT] [CASE ...]"
+for a in "$@"; do   # -h/--help anywhere: the usage and this header, nothing run
+  case "$a" in -h|--help) echo "$usage"; sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"; exit 0 ;; esac
+done
+[ $# -gt 0 ] || { echo "$usage" >&2; exit 2; }
 cd "$(dirname "$0")/../.."
-bench="${1:?usage: jobs/local/benchmark.sh BENCH [--size small|paper] [-n RANKS] [--piece S] [--out ROOT] [CASE ...]}"
+bench="$1"
 shift
 size=small; np=2; piece=0; root=runs; only=()
 while [ $# -gt 0 ]; do
@@ -19,7 +24,7 @@ while [ $# -gt 0 ]; do
     -n) np="$2"; shift 2 ;;
     --piece) piece="$2"; shift 2 ;;
     --out) root="$2"; shift 2 ;;
-    -*) echo "unknown option $1" >&2; exit 2 ;;
+    -*) echo "unknown option $1" >&2; echo "$usage" >&2; exit 2 ;;
     *) only+=("$1"); shift ;;
   esac
 done
@@ -30,11 +35,19 @@ source scripts/mpi-env.sh
 export NUMBA_NUM_THREADS=1
 dir="$root/$bench-$size"
 mkdir -p "$dir"
-seed_numba_cache "$dir/numba-cache"
+# the kernel cache is a dot folder, outside the runs/BENCH-SIZE/*/ glob of `sphve post --benchmark`
+if [ -d "$dir/numba-cache" ] && [ ! -e "$dir/.numba-cache" ]; then mv "$dir/numba-cache" "$dir/.numba-cache"; fi
+seed_numba_cache "$dir/.numba-cache"
 launch="mpiexec.openmpi -n $np"
 if [ "$piece" != 0 ]; then launch="timeout --preserve-status -s USR1 $piece $launch"; fi
 rc=0
 guarded=0
+# the shortened form (SPHVE_SMOKE, sphve/smoke.py: a few steps per run) runs the table's first case only
+# unless cases are named
+if [ -n "${SPHVE_SMOKE:-}" ] && [ ${#only[@]} -eq 0 ]; then
+  only=("$(sweep_cases "$table" | head -1 | awk '{print $1}')")
+  echo "== smoke run (SPHVE_SMOKE=$SPHVE_SMOKE): the first case only, ${only[0]}"
+fi
 while read -r name args <&3; do   # fd 3: mpiexec would swallow stdin
   if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $name "* ]]; then continue; fi
   start=$(date +%s)

@@ -5,6 +5,10 @@
 # SPHVE_CHECKPOINT_WALL seconds (default 3600); resubmit the same array (or set SPHVE_REQUEUE=1 to requeue
 # the task itself) to continue. Each task gets its own numba cache, seeded from the installed one.
 bench="${1:?benchmark}"; size="${2:-paper}"
+case "$size" in   # the usage and the header of jobs/slurm/BENCH.sbatch, nothing run
+  -h|--help) echo "usage: sbatch --array=0-<cases - 1> jobs/slurm/$bench.sbatch [paper|small]"
+    if [ -f "$0" ]; then sed -n '2,/^[^#]/{/^#SBATCH/d;s/^# \{0,1\}//p}' "$0"; fi; exit 0 ;;
+esac
 cd "${SLURM_SUBMIT_DIR:-.}" || exit 2
 source jobs/lib/benchmark.sh
 table=$(sweep_file "$bench" "$size") || exit 2
@@ -16,7 +20,7 @@ line=$(sweep_cases "$table" | sed -n "$((task + 1))p")
 read -r name args <<< "$line"
 out="${SPHVE_RUNS:-runs}/$bench-$size/$name"
 mkdir -p "$out"
-seed_numba_cache "$out/numba-cache"
+seed_numba_cache "$out/.numba-cache"
 # shellcheck disable=SC2086
 run_case srun "$bench-$size" "$out" $args
 rc=$?

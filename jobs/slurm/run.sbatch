@@ -10,8 +10,11 @@
 #SBATCH --signal=USR1@600
 #SBATCH --output=sphve-%j.log
 set -uo pipefail
+usage="usage: sbatch --ntasks=N jobs/slurm/run.sbatch SCENE OUT [sphve run args]"
+case "${1:-}" in -h|--help) echo "$usage"; sed -n '2,/^[^#]/{/^#SBATCH/d;s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
+[ $# -ge 2 ] || { echo "$usage" >&2; exit 2; }
 cd "${SLURM_SUBMIT_DIR:-.}"
-scene="${1:?usage: sbatch jobs/slurm/run.sbatch SCENE OUT [args]}"; out="${2:?OUT folder}"; shift 2
+scene="$1"; out="$2"; shift 2
 export NUMBA_NUM_THREADS="${SLURM_CPUS_PER_TASK:-1}"
 export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$PWD/.numba-cache}"   # shared, writable kernel cache
 export OMPI_MCA_orte_execute_quiet=1

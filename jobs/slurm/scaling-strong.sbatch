@@ -7,5 +7,9 @@
 #SBATCH --cpus-per-task=1
 #SBATCH --time=02:00:00
 #SBATCH --output=sphve-strong-%j.log
+case "${1:-}" in
+  -h|--help) echo "usage: sbatch --ntasks=P jobs/slurm/scaling-strong.sbatch [N [WORKLOAD [STEPS]]]"
+    sed -n '2,/^[^#]/{/^#SBATCH/d;s/^# \{0,1\}//p}' "$0"; exit 0 ;;
+esac
 cd "${SLURM_SUBMIT_DIR:-.}"
 exec bash jobs/slurm/scaling.sh strong "${1:-126}" "${2:-oldroyd-b-box}" "${3:-5}" scaling

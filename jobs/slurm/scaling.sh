@@ -5,6 +5,9 @@
 # strong: the same N^3 particles at every rank count; weak: round(N P^(1/3))^3 particles on P ranks
 # (N^3 per rank). Efficiency = throughput per core over the 1-rank throughput (scripts/scaling_plot.py).
 set -uo pipefail
+usage="usage: jobs/slurm/scaling.sh strong|weak N WORKLOAD STEPS OUTDIR (inside a Slurm allocation)"
+case "${1:-}" in -h|--help) echo "$usage"; sed -n '2,/^[^#]/{/^#SBATCH/d;s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
+if [ $# -ne 5 ] || { [ "$1" != strong ] && [ "$1" != weak ]; }; then echo "$usage" >&2; exit 2; fi
 kind="$1"; n="$2"; workload="$3"; steps="$4"; out="$5"
 max="${SLURM_NTASKS:?run inside a Slurm allocation (or set SLURM_NTASKS)}"
 mkdir -p "$out"

@@ -191,7 +191,7 @@ def test_slurm_body_runs_a_case_and_skips_it_when_done(tmp_path):
     first = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
     assert first.returncode == 0, first.stdout + first.stderr
     case = tmp_path / "runs" / "pair-small" / "zt0.8"
-    assert (case / ".done").exists() and (case / "bodies.h5").exists() and (case / "numba-cache").is_dir()
+    assert (case / ".done").exists() and (case / "bodies.h5").exists() and (case / ".numba-cache").is_dir()
     again = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
     assert again.returncode == 0 and "done, skipped" in again.stdout
     env["SLURM_ARRAY_TASK_ID"] = "99"

@@ -106,7 +106,8 @@ def test_post_writes_csv_and_plots(tmp_path, capsys):
         assert (out / png).stat().st_size > 10_000
     assert main(["post", str(out / "sphve.h5"), "--slice", str(tmp_path / "u.png"), "--field", "speed",
                  "--plane", "x=2.0", "--frame", "0"]) == 0
-    assert "speed on x=2.0 at t = 0" in capsys.readouterr().out
+    log = capsys.readouterr().out  # x = 2.0 lies between the lattice planes 1.75 and 2.25: one is used
+    assert "speed on the lattice plane x = " in log and "nearest --plane x=2.0, at t = 0:" in log
     with pytest.raises(SystemExit) as exc:
         main(["post", str(out / "sphve.h5"), "--slice", str(tmp_path / "v.png"), "--plane", "w=1"])
     assert exc.value.code == 2
