@@ -8,6 +8,7 @@ time model and throughput file (sphve/data/throughput.json), the one `sphve plan
 """
 
 import json
+import math
 import sys
 
 from sphve.resources import measured, seconds_for
@@ -17,6 +18,9 @@ def main(paths):
     rows = [json.loads(line) for p in paths for line in open(p) if line.startswith("{")]
     for r in rows:
         r["predicted_wall_s"] = seconds_for(r["n_of_kinds"], r["steps"], r["ranks"], 1, r["polymer"])
+        for key in ("error", "value", "wall_s"):  # null in a smoke run's rows (SPHVE_SMOKE): nothing measured
+            if key in r and not r[key]:
+                r[key] = math.nan if r[key] is None or key == "wall_s" else r[key]
     print(f"(plan's predictions from {measured()['source']})\n")
     cases = {}
     for r in rows:
@@ -29,7 +33,7 @@ def main(paths):
         print("|---|---|---|---|---|---|---|---|---|---|" + ("---|" if valued else ""))
         for r in rs:
             order = "" if r.get("order") is None else f"{r['order']:.2f}"
-            value = f"{r['value']:.4f} | " if valued else ""
+            value = f"{r.get('value', math.nan):.4f} | " if valued else ""
             print(f"| {' '.join(r['overrides'])} | {r['res_name']} = {r['res']} | {r['n_particles']} | "
                   f"{r['steps']} | {r['dt']:.3e} | {r['wall_s']:.1f} | {r['core_s']:.1f} | "
                   f"{r['predicted_wall_s']:.1f} s ({r['predicted_wall_s'] / r['wall_s'] - 1:+.0%}) | "

@@ -8,6 +8,7 @@ study's error against wall time, one panel per case, the models (and levers) of 
 
 import argparse
 import json
+import math
 import os
 
 
@@ -28,6 +29,8 @@ def main():
         for line in open(path):
             if line.startswith("{"):
                 r = json.loads(line)
+                if r.get("error") is None:  # a smoke run's row (SPHVE_SMOKE): nothing measured, no point
+                    r["error"] = math.nan
                 label = " ".join(r["overrides"])
                 cases.setdefault(r["case"], {}).setdefault(label, []).append(r)
                 per_file.setdefault(label, []).append(r)

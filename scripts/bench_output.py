@@ -28,6 +28,10 @@ def main():
     ap.add_argument("--frames", type=int, default=3, help="frames and checkpoints written (default 3)")
     ap.add_argument("--dir", default=None, help="folder for the files (default: a temporary one in /tmp)")
     args = ap.parse_args()
+    from sphve import smoke
+
+    args.n, args.steps, args.frames = smoke.own_sizes(n=(args.n, 12), steps=(args.steps, 1),
+                                                      frames=(args.frames, 1)).values()
     from sphve.bench import _scene
     from sphve.io.checkpoint import write_checkpoint
     from sphve.io.h5md import H5MDFile, parallel_hdf5_available

@@ -42,7 +42,8 @@ def _require(ok, message):
 
 def env():
     """The environment of a child run: 1 numba thread, Open MPI as root, no banner on a non-zero exit."""
-    return dict(os.environ, NUMBA_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
+    env = {k: v for k, v in os.environ.items() if k != "SPHVE_SMOKE"}  # a trial must outlive its kill
+    return dict(env, NUMBA_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
                 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1",
                 OMPI_MCA_btl_vader_single_copy_mechanism="none", OMPI_MCA_orte_execute_quiet="1")
 
@@ -160,6 +161,9 @@ def main():
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--seed", type=int, default=2026)
     args = ap.parse_args()
+    if os.environ.get("SPHVE_SMOKE") and args.trials > 1:  # the shortened form (sphve/smoke.py): one trial
+        print(f"smoke run (SPHVE_SMOKE): 1 trial of the {args.trials} asked")
+        args.trials = 1
     rng = random.Random(args.seed)
     base = tempfile.mkdtemp(prefix="sphve-kill-")
     failures = 0

@@ -21,6 +21,7 @@ import time
 import numba
 from mpi4py import MPI
 
+from sphve import smoke
 from sphve.bench import _scene
 from sphve.simulation import Simulation
 
@@ -83,6 +84,7 @@ def main():
     mode = sys.argv[1]
     n = int(sys.argv[2]) if len(sys.argv) > 2 else 50
     rounds = int(sys.argv[3]) if len(sys.argv) > 3 else 9
+    n, rounds = smoke.own_sizes(n=(n, 12), rounds=(rounds, 1)).values()
     t = {"threads": threads, "ranks": ranks}[mode](n, rounds)
     if t is None:
         return

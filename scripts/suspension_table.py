@@ -11,11 +11,12 @@ line per run on stdout (rank 0), with its wall time.
 """
 
 import argparse
-import json
 import time
 
 from mpi4py import MPI
 
+from sphve import smoke
+from sphve.logs import json_line
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
 from sphve.validation.suspension_cases import mean_stress
@@ -46,9 +47,15 @@ def main():
     comm = MPI.COMM_WORLD
     for wi in args.wi:
         # the fluid alone: the suspension scene's fluid, box and lattice (no spheres: phi -> its own row)
-        _, ref = run("bulk-shear-newtonian", comm, wi, ["fluid.viscous_form='hu-adams'"])
+        t0 = time.perf_counter()
+        try:
+            _, ref = run("bulk-shear-newtonian", comm, wi, ["fluid.viscous_form='hu-adams'"])
+        except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): one row says so, nothing measured
+            if comm.rank == 0:
+                print(json_line({"Wi": wi, "phi": 0.0, **smoke.result(exc, t0)}), flush=True)
+            continue
         if comm.rank == 0:
-            print(json.dumps({"Wi": wi, "phi": 0.0, **ref}), flush=True)
+            print(json_line({"Wi": wi, "phi": 0.0, **ref}), flush=True)
         for phi in args.phi:
             sim, r = run("suspension-rheology", comm, wi, [f"suspension.phi={phi}"])
             sc = sim.scene
@@ -60,7 +67,7 @@ def main():
                      N1_ratio=r["N1"] / ref["N1"] if wi > 0 else None, spheres=len(sc.spheres),
                      n_particles=sim.n_total())
             if comm.rank == 0:
-                print(json.dumps({"Wi": wi, "phi": phi_actual, "phi_asked": phi, **r}), flush=True)
+                print(json_line({"Wi": wi, "phi": phi_actual, "phi_asked": phi, **r}), flush=True)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,9 @@ def main(path=None):
         keys = [k for k in ("beta", "E", "Wi", "Re", "Ma", "resolution") if k in p]
         par = ", ".join(f"{k}={p[k]:.3g}" if isinstance(p[k], float) else f"{k}: {p[k]}" for k in keys)
         quantity = r["quantity"].replace("|", "\\|")  # a literal | would end the markdown cell
-        if r.get("report_only"):
+        if r.get("result") == "smoke":  # SPHVE_SMOKE: the case ran a few steps and measured nothing
+            err, tol, result = "-", "-", "smoke"
+        elif r.get("report_only"):
             err = ", ".join(f"{lv['error']:.2%}" for lv in r["levels"])
             tol, result = "-", "report"
         else:

@@ -8,8 +8,6 @@ from cache) every kernel. Compare figures only within one run: the machines are 
 import json
 import os
 import resource
-import shlex
-import shutil
 import statistics
 import subprocess
 import sys
@@ -157,18 +155,15 @@ DEFAULT_LAYOUTS = {"oldroyd-b-box": [(1, 1), (2, 1), (1, 2)]}
 def _run_worker(workload, ranks, threads, n, steps, launcher=None):
     """One measurement in its own `mpiexec -n ranks` (or ``launcher``, a command template with {ranks}
     and {threads}, e.g. srun on a cluster) with ``threads`` numba threads per rank."""
-    env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), OMPI_ALLOW_RUN_AS_ROOT="1",
-               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
-    if launcher:
-        start = shlex.split(launcher.format(ranks=ranks, threads=threads))
-    else:
-        mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
-        start = [mpiexec, "-n", str(ranks)] + (["--bind-to", "none"] if threads > 1 else [])
-    cmd = start + [sys.executable, "-m", "sphve.bench", workload, str(n), str(steps)]
-    out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
+    from .launch import python_job, run
+
+    cmd, env = python_job(ranks, ["-m", "sphve.bench", workload, str(n), str(steps)], threads, launcher)
+    out = run(cmd, env, capture=True)
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
-    if out.returncode != 0 or not lines:
-        raise RuntimeError(f"bench worker failed: {' '.join(cmd)}\n{out.stderr[-2000:]}")
+    if not lines:
+        from .launch import LaunchError
+
+        raise LaunchError(f"bench worker printed no result: {' '.join(cmd)}")
     return json.loads(lines[-1])
 
 

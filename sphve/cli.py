@@ -2,12 +2,12 @@
 `mpiexec -n N`."""
 
 import argparse
-import json
 import os
 import sys
 import time
 
-from . import logs
+from . import logs, smoke
+from .launch import LAUNCHER_HELP
 
 
 def _comm():
@@ -137,16 +137,30 @@ def cmd_validate(args, comm):
     ok = True
     for name in names:
         res = run_case(name, comm, quick=args.quick, overrides=args.set or ())
-        ok &= bool(res["passed"])
+        verdict = verdict_of(res)
+        ok &= verdict != "FAIL"
         if args.json:
-            logs.get().info(json.dumps(res))
-        else:
-            tol = "report only" if res["tolerance"] is None else f"tolerance {res['tolerance']:.1%}"
-            logs.get().info(f"{res['case']}: {res['quantity']} error {res['error']:.3%} ({tol}) -> "
-                            f"{'PASS' if res['passed'] else 'FAIL'}  [{res['n_particles']} particles, "
-                            f"{res['ranks']} ranks, {res['steps']} steps, {res['wall_s']:.1f} s]"
-                            + (f" with {' '.join(args.set)}" if args.set else ""))
+            logs.get().info(logs.json_line(res))
+            continue
+        cost = (f"  [{res['n_particles']} particles, {res['ranks']} ranks, {res['steps']} steps, "
+                f"{res['wall_s']:.1f} s]" + (f" with {' '.join(args.set)}" if args.set else ""))
+        if verdict == "smoke":
+            why = res.get("smoke_reason", "SPHVE_SMOKE: cut short, nothing measured")
+            logs.get().info(f"{res['case']}: smoke run ({why}){cost}")
+            continue
+        tol = "report only" if res["tolerance"] is None else f"tolerance {res['tolerance']:.1%}"
+        logs.get().info(f"{res['case']}: {res['quantity']} error {res['error']:.3%} ({tol}) -> "
+                        f"{verdict.upper() if verdict == 'pass' else verdict}{cost}")
     return 0 if ok else 1
+
+
+def verdict_of(res):
+    """A validation result's verdict: "pass", "FAIL", "report" (no tolerance) or "smoke" (no verdict)."""
+    if res.get("result"):
+        return res["result"]
+    if res["tolerance"] is None:
+        return "report"
+    return "pass" if res["passed"] else "FAIL"
 
 
 def cmd_profile(args, comm):
@@ -157,6 +171,20 @@ def cmd_profile(args, comm):
         worst = profile_plot(args.file, args.png)
         logs.get().info(f"wrote {args.png}; max |u - u_exact| over the plotted snapshots = {worst:.4g}")
     return 0
+
+
+def _without_launch_options(argv):
+    """A command line without its --ranks/--launcher options (either `--opt V` or `--opt=V`): what the
+    launched ranks run."""
+    out, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+        elif a in ("--ranks", "--launcher"):
+            skip = True
+        elif not a.startswith(("--ranks=", "--launcher=")):
+            out.append(a)
+    return out
 
 
 def cmd_study(args, comm):
@@ -170,14 +198,15 @@ def cmd_study(args, comm):
             _fail(comm, f"--ranks {args.ranks}: must be >= 1")
         if comm.Get_size() > 1:
             _fail(comm, f"--ranks {args.ranks}: already running on {comm.Get_size()} ranks; launch once")
-        import shutil
-        import subprocess
+        from .launch import LaunchError, python_job, run
 
-        mpiexec = shutil.which("mpiexec.openmpi") or shutil.which("mpiexec")
-        argv = [a for a in sys.argv[1:]]
-        k = argv.index("--ranks")
-        del argv[k:k + 2]
-        return subprocess.call([mpiexec, "-n", str(args.ranks), sys.executable, "-m", "sphve.cli", *argv])
+        try:
+            cmd, env = python_job(args.ranks, ["-m", "sphve.cli", *_without_launch_options(sys.argv[1:])],
+                                  template=args.launcher)
+            run(cmd, env)
+        except (LaunchError, ValueError) as exc:
+            _fail(comm, str(exc), code=1)
+        return 0
     try:
         levels = [int(v) for v in args.res.split(",")] if args.res else None
     except ValueError:
@@ -193,13 +222,14 @@ def cmd_study(args, comm):
 
     def report(row):
         if args.json:
-            logs.get().info(json.dumps(row))
+            logs.get().info(logs.json_line(row))
         else:
             order = "" if row.get("order") is None else f", order {row['order']:.2f}"
             head = f"{row['case']} [{' '.join(row['overrides'])}] {row['res_name']} = {row['res']}"
             logs.get().info(f"{head}: {row['n_particles']} particles, {row['steps']} steps, wall "
-                            f"{row['wall_s']:.1f} s (predicted {row['predicted_wall_s']:.1f} s), error "
-                            f"{row['error']:.4%}{order}")
+                            f"{row['wall_s']:.1f} s (predicted {row['predicted_wall_s']:.1f} s), "
+                            + ("smoke run (SPHVE_SMOKE), nothing measured" if row.get("result") == "smoke"
+                               else f"error {row['error']:.4%}{order}"))
 
     series = []
     for m in models:
@@ -226,7 +256,7 @@ def cmd_plan(args, comm):
         overrides.append(f"time.t_end={args.t_end}")
     r = plan(load_scene(args.scene, overrides), args.ranks, args.threads)
     if args.json:
-        logs.get().info(json.dumps(r))
+        logs.get().info(logs.json_line(r))
         return 0
     log = logs.get()
     kinds = ", ".join(f"{n:,} {k}" for k, n in r["n_of_kinds"].items() if n)
@@ -252,7 +282,7 @@ def cmd_stability(args, comm):
 
     def report(row):
         if args.json:
-            logs.get().info(json.dumps(row))
+            logs.get().info(logs.json_line(row))
         else:
             what = row["outcome"] + (f": {row['reason']}" if row["reason"] else "")
             logs.get().info(f"{row['group']:17s} {row['cell']:38s} {row['steps']:4d} steps  {what}")
@@ -301,8 +331,9 @@ def cmd_post(args, comm):
                 f"{k} = {r[k]['mean']:.5g} +- {r[k]['error']:.2g}" for k in ("eta_r", "N1", "N2")))
         if args.slice or (not chosen and particles):
             out = args.slice or f"{stem}-slice.png"
-            field, t, lo, hi = post.slice_plot(path, out, args.field, args.plane, args.frame)
-            logs.get().info(f"wrote {out} ({field} on {args.plane} at t = {t:.4g}: {lo:.4g} .. {hi:.4g})")
+            field, t, lo, hi, where = post.slice_plot(path, out, args.field, args.plane, args.frame)
+            logs.get().info(f"wrote {out} ({field} on the lattice plane {where} nearest --plane "
+                            f"{args.plane}, at t = {t:.4g}: {lo:.4g} .. {hi:.4g})")
     except (ValueError, KeyError, IndexError) as exc:
         _fail(comm, f"sphve post {path}: {exc}")
     if not (particles or observables):
@@ -322,7 +353,7 @@ def _post_benchmark(args, comm):
         _fail(comm, f"sphve post --benchmark {args.benchmark}: {exc}")
     for r in rows:
         if args.json:
-            print(json.dumps(r), flush=True)
+            print(logs.json_line(r), flush=True)
         else:
             logs.get().info("  ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
                                       for k, v in r.items() if not isinstance(v, list)))
@@ -333,8 +364,13 @@ def _post_benchmark(args, comm):
 def cmd_bench(args, comm):
     """Benchmark standard workloads on several layouts (each in its own mpiexec)."""
     from .bench import WORKLOADS, check_size, launch
+    from .launch import LaunchError, check_template
 
     workloads = args.workloads.split(",") if args.workloads else list(WORKLOADS)
+    if smoke.active():  # the shortened form: the smallest box every workload builds, one timed step
+        args.n, args.steps, args.repeat, args.no_start_up = min(args.n, 21), 1, 1, True
+        logs.get().info(f"smoke run ({smoke.ENV_STEPS}): --n {args.n} --steps 1 --repeat 1, no start-up "
+                        "measurement; the figures mean nothing")
     for w in workloads:
         if w not in WORKLOADS:
             _fail(comm, f"unknown bench workload {w!r}; workloads: {', '.join(WORKLOADS)}")
@@ -361,13 +397,11 @@ def cmd_bench(args, comm):
             _fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... e.g. 1x1,2x1")
         if any(len(lay) != 2 or min(lay) < 1 for lay in layouts):
             _fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... with both >= 1")
-    if args.launcher is not None:
-        try:
-            args.launcher.format(ranks=1, threads=1)
-        except (KeyError, IndexError, ValueError) as exc:
-            _fail(comm, f"--launcher {args.launcher!r}: only {{ranks}} and {{threads}} may be filled in "
-                  f"({exc!r})")
-    launch(layouts, workloads, args.n, args.steps, args.json, args.repeat, args.launcher)
+    try:
+        check_template(args.launcher)
+        launch(layouts, workloads, args.n, args.steps, args.json, args.repeat, args.launcher)
+    except (LaunchError, ValueError) as exc:
+        _fail(comm, str(exc), code=1)
     if not args.no_start_up:
         from .bench import start_up
 
@@ -427,9 +461,7 @@ def build_parser():
     b.add_argument("--json", action="store_true", help="one JSON object per workload and layout")
     b.add_argument("--no-start-up", action="store_true",
                    help="skip the cold/warm start-up measurement of a 1,000-particle run")
-    b.add_argument("--launcher", default=None,
-                   help="how to start a worker of R ranks and T threads, {ranks} and {threads} filled in "
-                   "(default: mpiexec -n {ranks}; on a cluster e.g. 'srun -n {ranks} -c {threads}')")
+    b.add_argument("--launcher", default=None, help=LAUNCHER_HELP)
     b.set_defaults(func=cmd_bench)
     sy = sub.add_parser("study", help="a validation case at a ladder of resolutions: error against run time")
     sy.add_argument("case", help="couette-startup, poiseuille-startup, sphere-rotation-newtonian, "
@@ -438,7 +470,8 @@ def build_parser():
     sy.add_argument("--models", default="sphve",
                     help="comma-separated models, e.g. sphve,paper (default sphve)")
     sy.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key at every level")
-    sy.add_argument("--ranks", type=int, help="launch the study on N ranks (mpiexec -n N)")
+    sy.add_argument("--ranks", type=int, help="launch the study on N ranks (see --launcher)")
+    sy.add_argument("--launcher", default=None, help=LAUNCHER_HELP)
     sy.add_argument("--out", help="folder for the CSV and Markdown tables and the plot")
     sy.add_argument("--tag", help="suffix of the output names (e.g. the lever being varied)")
     sy.add_argument("--json", action="store_true", help="one JSON object per level and line")
@@ -472,7 +505,8 @@ def build_parser():
     po.add_argument("--slice", metavar="PNG", help="plot a 2D slice of --field on --plane at --frame")
     po.add_argument("--field", default="auto", choices=["auto", "trc", "speed"],
                     help="slice field: Tr(c), the speed |u|, or auto (Tr(c) with a polymer)")
-    po.add_argument("--plane", default="y", help="slice plane AXIS or AXIS=VALUE (default: the mid y plane)")
+    po.add_argument("--plane", default="y", help="slice plane AXIS or AXIS=VALUE, taken to the nearest "
+                    "lattice plane of the particles (default: the mid y plane)")
     po.add_argument("--frame", type=int, default=-1, help="frame index of the slice (default -1: the last)")
     po.set_defaults(func=cmd_post)
     pr = sub.add_parser("profile", help="plot u_x(z) of a channel run against the analytic solution")
@@ -483,8 +517,8 @@ def build_parser():
 
 
 def main(argv=None):
-    """Entry point of the `sphve` script: user errors end every rank with one line and exit 2; any other
-    exception on one rank prints its traceback and aborts the whole job (no rank waits for a failed one)."""
+    """Entry point of the `sphve` script: user errors end every rank with one line and exit 2, a closed stdout
+    quietly with 141; any other exception on one rank prints its traceback and aborts the whole job."""
     args = build_parser().parse_args(argv)
     comm = _comm()
     logs.configure(comm)
@@ -498,7 +532,9 @@ def main(argv=None):
     from .timestep import TimeStepError
 
     try:
-        return args.func(args, comm)
+        code = args.func(args, comm)
+        sys.stdout.flush()  # a closed pipe shows here, not in the interpreter's flush at exit
+        return code
     except (SceneError, TimeStepError, DecompositionError, OutputPathError, CheckpointError,
             ResourceError) as exc:
         _fail(comm, str(exc))
@@ -507,10 +543,24 @@ def main(argv=None):
         where = f"; last frame in {files[0]}, its state in {files[1]}" if files else ""
         logs.configure(comm).error(f"sphve: stopped: {exc}{where}")
         sys.exit(3)
+    except BrokenPipeError:  # stdout closed early (`sphve scenes | head -1`): no traceback
+        return closed_stdout(comm)
     except SystemExit:
         raise
     except BaseException as exc:  # a bug, a crash, a KeyboardInterrupt: end the job on every rank
         abort_job(comm, exc)
+
+
+def closed_stdout(comm):
+    """End a command whose reader has gone quietly with 141 (128 + SIGPIPE, as a process killed by the closed
+    pipe); stdout is pointed at /dev/null for the flush at exit, and several ranks end together."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (AttributeError, OSError, ValueError):  # no file descriptor (a captured stream): nothing to flush
+        pass
+    if comm.Get_size() > 1:
+        comm.Abort(141)
+    return 141
 
 
 def abort_job(comm, exc):

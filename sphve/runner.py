@@ -13,7 +13,7 @@ import numpy as np
 
 from decomposition import ranks_on_node
 
-from . import lattice, logs, state
+from . import lattice, logs, smoke, state
 from .guards import GuardViolation, StepGuards, TimeStepControl
 from .io.checkpoint import CheckpointError, write_checkpoint
 from .io.h5md import H5MDFile, OutputMeta, parallel_hdf5_available
@@ -388,7 +388,7 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
     else:
         sim = Simulation(scene, comm)
         sim.initialise()
-    nsteps = steps_to(sim, t_end, max_steps)
+    nsteps = smoke.cap_steps(sim, steps_to(sim, t_end, max_steps))
     if restart is not None and nsteps <= sim.step_count:
         raise CheckpointError(f"--restart {restart}: the checkpoint is at step {sim.step_count} "
                               f"(t = {sim.t:.6g}), already at the end (step {nsteps}): give a later --t-end "
@@ -445,7 +445,7 @@ def run_actions(sim, actions):
 
     sim.stop_requested = False
     due()
-    while sim.step_count < sim.end_step and not sim.stop_requested:
+    while sim.step_count < sim.end_step and not sim.stop_requested and not smoke.reached(sim):
         sim.step()
         due()
     for a in actions:

@@ -12,7 +12,7 @@ import numpy as np
 
 from decomposition import Decomposition, Halo, LeesEdwards, imbalance, migrate
 
-from . import lattice, state
+from . import lattice, smoke, state
 from .bodies.spheres import SphereGroup, SphereSet
 from .integrator import FluidGroup, VelocityVerlet
 from .model import Coefficients
@@ -23,7 +23,7 @@ from .scratch import Scratch
 from .terms import build_terms
 from .terms.work import PairWork
 from .timers import PhaseTimers
-from .timestep import choose_dt
+from .timestep import scene_timestep
 
 #: Steps between re-sorts of the owned particles into cell order (particles move << dx per step).
 RESORT_EVERY = 20
@@ -39,7 +39,7 @@ class Simulation:
         shear = LeesEdwards(scene.shear.rate, flow=0, gradient=2) if scene.shear is not None else None
         self.decomp = Decomposition(comm, lo, hi, scene.periodic, ghost_width=coef.r_cut,
                                     layout=scene.domain.layout, dims=scene.domain.dims, shear=shear)
-        self.timestep = choose_dt(scene, max_speed=coef.surface_speed)
+        self.timestep = scene_timestep(scene)  # the dt and steps `sphve plan` states
         self.dt = self.timestep.dt
         self.grid = self._cell_grid()
         self.timers = PhaseTimers()
@@ -173,11 +173,12 @@ class Simulation:
         """First rate evaluation; with an automatic dt, tighten dt if the initial accelerations demand it."""
         self.evaluate_rates()
         if self.scene.time.dt == 0 and self.acceleration_limit() < self.dt:
-            self.timestep = choose_dt(self.scene, max_speed=self.coef.surface_speed, max_accel=self.max_accel)
+            self.timestep = scene_timestep(self.scene, max_accel=self.max_accel)
             self.dt = self.timestep.dt
 
     def step(self):
         """Advance one time step (the integrator's modified velocity Verlet, physics.md 7.1)."""
+        smoke.check(self)  # a smoke run (SPHVE_SMOKE) stops here after its steps
         if not self._have_rates:
             self.evaluate_rates()
         self.integrator.step(self, self.dt)

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from . import smoke
 from .guards import GuardViolation, StepGuards, TimeStepControl
 from .physics.diagnostics import kinetic_energy, max_density_error, min_conformation_eigenvalue
 from .scene import SceneError, load_scene, scene_data
@@ -117,15 +118,15 @@ def run_cell(group, label, data, steps, comm):
         row.update(outcome="refused", reason=str(exc), steps=0, wall_s=time.perf_counter() - t0)
         return row
     sim.end = (scene.time.t_end, steps)
-    sim.end_step = steps_to(sim, *sim.end)
+    sim.end_step = smoke.cap_steps(sim, steps_to(sim, *sim.end))
     control, guards = TimeStepControl(sim, scene.time.t_end), StepGuards(sim)
     dt0 = sim.dt
     try:
-        while sim.step_count < sim.end_step:
+        while sim.step_count < sim.end_step and not smoke.reached(sim):
             sim.step()
             control(sim)
             guards(sim)
-        row.update(outcome="stable", reason="")
+        row.update(outcome="smoke" if smoke.active() else "stable", reason="")
     except GuardViolation as exc:
         row.update(outcome="stopped", reason=str(exc), guard=exc.guard)
     p = sim.p

@@ -19,7 +19,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from . import logs
+from . import logs, smoke
 from .resources import seconds_for
 
 
@@ -103,9 +103,10 @@ def richardson(res, values):
 
 def _against_extrapolate(rows):
     """Set each level's error to |f / f0 - 1| against the Richardson extrapolate f0 of the levels."""
-    f0, p, how = richardson([r["res"] for r in rows], [r["value"] for r in rows])
-    for r in rows:
-        r["error"] = abs(r["value"] / f0 - 1.0)
+    values = [r.get("value", math.nan) for r in rows]  # no value in a smoke run's rows (SPHVE_SMOKE)
+    f0, p, how = richardson([r["res"] for r in rows], values)
+    for r, v in zip(rows, values, strict=True):
+        r["error"] = abs(v / f0 - 1.0)
         r["reference"] = {"richardson_extrapolate": f0, "order": p, "how": how}
     return rows
 
@@ -142,19 +143,28 @@ def run_study(case, comm, levels=None, overrides=(), report=None):
     """Run ``case`` at each level; returns the rows (the same on every rank)."""
     st = STUDIES[case]
     rows = []
-    for res in levels or st.levels:
-        r = st.runner(comm, res, list(overrides))
+    levels = list(levels or st.levels)
+    if smoke.active() and len(levels) > 2:  # the shortened form: the two coarsest levels make a study
+        levels = levels[:2]
+    for res in levels:
+        t0 = time.perf_counter()
+        try:
+            r = st.runner(comm, res, list(overrides))
+        except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): it ran, nothing measured
+            r = smoke.result(exc, t0, case=case)
         row = {"case": case, "res": res, "res_name": st.res_name, "overrides": list(overrides),
                "n_particles": r["n_particles"], "steps": r["steps"], "dt": r["dt"], "wall_s": r["wall_s"],
                "core_s": r["wall_s"] * r["ranks"], "ranks": r["ranks"], "error": r["error"],
                "n_of_kinds": r["n_of_kinds"], "polymer": r["polymer"],
                "predicted_wall_s": seconds_for(r["n_of_kinds"], r["steps"], r["ranks"], 1, r["polymer"])}
-        for key in ("value", "signed_error", "gaps"):  # the quantity, its sign, the squeeze's per-gap errors
+        # the quantity, its sign, the squeeze's per-gap errors, "smoke" for a smoke run
+        for key in ("value", "signed_error", "gaps", "result"):
             if key in r:
                 row[key] = r[key]
         rows.append(row)
         if st.finish is not None:  # the errors come from all the levels: say where it stands meanwhile
-            logs.get().info(f"{case} [{' '.join(overrides)}] {st.res_name} = {res}: {r['value']:.6g} after "
+            value = r.get("value", math.nan)  # none in a smoke run's row
+            logs.get().info(f"{case} [{' '.join(overrides)}] {st.res_name} = {res}: {value:.6g} after "
                             f"{r['wall_s']:.1f} s ({r['n_particles']} particles, {r['steps']} steps)")
         else:
             if len(rows) > 1:

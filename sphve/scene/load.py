@@ -11,6 +11,7 @@ import dataclasses
 import difflib
 import math
 import os
+import re
 from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
@@ -372,6 +373,26 @@ def _is_index(part: str) -> bool:
     return part.isascii() and part.isdigit()
 
 
+#: a path part with list indices in brackets, as the errors name them: ``spheres[0]``, ``grid[1][2]``
+_INDEXED = re.compile(r"([^\[\]]+)((?:\[\s*[0-9]+\s*\])+)")
+
+
+def _override_path(dotted: str, item: str) -> list[str]:
+    """The path parts of override key ``dotted``: ``spheres[0].radius`` as ``spheres.0.radius`` (brackets at
+    any depth); a part with malformed brackets is refused."""
+    parts = []
+    for part in (p.strip() for p in dotted.split(".")):
+        if "[" not in part and "]" not in part:
+            parts.append(part)
+            continue
+        m = _INDEXED.fullmatch(part)
+        if not m:
+            raise SceneError(f"invalid override {item!r}: {part!r} is not NAME[INDEX] with a whole-number "
+                             "index, e.g. spheres[0].radius=1.2", dotted.strip())
+        parts += [m.group(1).strip(), *re.findall(r"[0-9]+", m.group(2))]
+    return parts
+
+
 def _override_slot(node: Any, part: str, item: str, where: str) -> str | int:
     """The key or index ``part`` of override ``item`` names in ``node``, the value at ``where``."""
     name = repr(where) if where else "the top level"
@@ -393,14 +414,14 @@ def _override_slot(node: Any, part: str, item: str, where: str) -> str | int:
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> None:
     """Apply ``dotted.key=value`` strings to a raw scene mapping in place, creating tables as needed.
 
-    A decimal path part indexes an existing list: ``spheres.0.radius=1.2`` sets the radius of the first
-    ``[[spheres]]`` entry. Lists are never created or extended.
+    A decimal path part indexes an existing list: ``spheres.0.radius=1.2`` (or ``spheres[0].radius=1.2``) sets
+    the radius of the first ``[[spheres]]`` entry. Lists are never created or extended.
     """
     if isinstance(overrides, str):  # a lone string would otherwise be applied character by character
         overrides = (overrides,)
     for item in overrides:
         dotted, sep, text = item.partition("=")
-        parts = [p.strip() for p in dotted.split(".")]
+        parts = _override_path(dotted, item)
         if not sep or not all(parts):
             raise SceneError(
                 f"invalid override {item!r}: expected 'dotted.key=value'", dotted.strip() or None
@@ -430,7 +451,21 @@ def load_scene(source: str | os.PathLike[str] | Mapping[str, Any], overrides: Se
     """
     data, default_name = _read_source(source)
     apply_overrides(data, overrides)
+    _smoke_coarsen(data)
     return _build(data, default_name)
+
+
+def _smoke_coarsen(data: dict[str, Any]) -> None:
+    """In a smoke run (`SPHVE_SMOKE`, sphve/smoke.py) coarsen a large scene's lattice, saying so once."""
+    from .. import smoke
+
+    before = data.get("domain", {}).get("dx") if isinstance(data.get("domain"), dict) else None
+    k = smoke.coarsen(data)
+    if k != 1.0:
+        import logging
+
+        logging.getLogger("sphve").info(f"smoke run: domain.dx {before!r} -> {data['domain']['dx']!r} "
+                                        f"(x{k:g}, at most {smoke.max_particles():,} lattice sites)")
 
 
 def builtin_scenes() -> dict[str, str]:

@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from .. import smoke
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
@@ -47,10 +48,10 @@ def _velocity_error(sim, u_exact, scale):
     return _global_max(sim, local)
 
 
-def _result(case, quantity, errors, tol, sim, t0, params):
+def _result(case, quantity, errors, tol, sim, t0, params, checks=True):
     """The largest error over the sample times, with each time's error listed."""
     return case_result(case, quantity, max(errors.values()), tol, sim, t0, params,
-                       {"errors_at_times": {f"{t:g}": e for t, e in errors.items()}})
+                       {"errors_at_times": {f"{t:g}": e for t, e in errors.items()}}, checks)
 
 
 def _startup_case(case, comm, quick, overrides, kind, nz=None):
@@ -92,17 +93,19 @@ def _startup_case(case, comm, quick, overrides, kind, nz=None):
     if kind == "couette":
         params["Wi"] = lam * 2 * p["V"]
     return _result(case, "max |u - u_exact| / " + ("V" if kind == "couette" else "U0"),
-                   errors, p["tol"], sim, t0, params)
+                   errors, p["tol_quick"] if quick else p["tol"], sim, t0, params)
 
 
+# tolerances of the default model at L/dx = 40 (issue 11); model = "paper" slips at its walls (README).
+# tol_quick = tol: the quick form is the same channel at the same L/dx = 40, sampled at the full form's
+# first times only, so the bound of that resolution holds for it (tests/validation/test_quick.py).
 STARTUP = {
-    # tolerances of the default model at L/dx = 40 (issue 11); model = "paper" slips at its walls (README)
-    "couette-startup": dict(nz=40, eta=1.0, beta=0.7, lam=0.5, c_s=10.0, V=1.0, tol=0.01,
+    "couette-startup": dict(nz=40, eta=1.0, beta=0.7, lam=0.5, c_s=10.0, V=1.0, tol=0.01, tol_quick=0.01,
                             times=[0.1, 0.2, 0.3, 0.5, 1.0], quick_times=[0.1, 0.2, 0.3]),
     "poiseuille-startup": dict(nz=40, eta=1.0, beta=0.9, lam=0.5, c_s=20.0, U0=1.0, tol=0.02,
-                               times=[0.1, 0.2, 0.4, 0.6, 1.0], quick_times=[0.1, 0.2]),
+                               tol_quick=0.02, times=[0.1, 0.2, 0.4, 0.6, 1.0], quick_times=[0.1, 0.2]),
     "poiseuille-newtonian": dict(nz=40, eta=1.0, beta=0.0, lam=0.0, c_s=20.0, U0=1.0, tol=0.01,
-                                 times=[0.02, 0.05, 0.1, 0.2, 0.5], quick_times=[0.02, 0.05]),
+                                 tol_quick=0.01, times=[0.02, 0.05, 0.1, 0.2, 0.5], quick_times=[0.02, 0.05]),
 }
 
 
@@ -171,13 +174,19 @@ def _couette_steady(case, comm, quick, overrides):
         params["error_at_core_Wi"] = _conformation_error(sim, core(), 1 + 2 * Wl**2, Wl)
         params["reference"] = "steady homogeneous shear at the imposed Wi = 2 V lambda / L, physics.md 8.3"
         quantity = "max rel. error of c_xx and c_xz in the core"
-    res = _result(case, quantity, errors, p["tol_quick"] if quick else p["tol"], sim, t0, params)
+    checks = True
     if not quick:  # no wall slip: the core shears at the imposed rate
-        res["core_shear_rate_error"] = abs(g / gamma - 1)
-        res["passed"] = bool(res["passed"] and res["core_shear_rate_error"] <= p["shear_rate_tol"])
+        rate_error = abs(g / gamma - 1)
+        checks = rate_error <= p["shear_rate_tol"]
+    res = _result(case, quantity, errors, p["tol_quick"] if quick else p["tol"], sim, t0, params, checks)
+    if not quick:
+        res["core_shear_rate_error"] = rate_error
     return res
 
 
+# tol_quick: the quick form's own reference (the start-up at the measured core rate, which no wall slip
+# enters) at L/dx = 20, a third of the full resolution: 1% relative on c, the bound the case held at
+# every resolution before issue 11 tightened the L/dx = 60 form to 0.5% (tests/validation/test_quick.py)
 STEADY = dict(nz=60, nz_quick=20, V=1.0, lam=0.25, beta=0.8, eta=1.0, c_s=10.0, tol=0.005, tol_quick=0.01,
               shear_rate_tol=0.002)
 
@@ -192,24 +201,10 @@ def _resolution_study(case, comm, quick, overrides):
         res = _startup_case("poiseuille-newtonian", comm, quick, overrides, "pois", nz=nz)
         rows.append({"L/dx": nz, "error": res["error"], "errors_at_times": res["errors_at_times"],
                      "n_particles": res["n_particles"], "steps": res["steps"], "wall_s": res["wall_s"]})
-    sim_like = _Summary(res, comm)
     params = dict(res["parameters"], resolution="L/dx = " + ", ".join(map(str, levels)))
-    out = case_result(case, "max |u - u_exact| / U0 at each L/dx (report only)", rows[-1]["error"], None,
-                      sim_like, t0, params, {"levels": rows, "report_only": True})
-    out["passed"] = True
-    return out
-
-
-class _Summary:
-    """The fields of a finished case's result that `case_result` reads from a simulation."""
-
-    def __init__(self, res, comm):
-        self._n, self.step_count, self.dt = res["n_particles"], res["steps"], res["dt"]
-        self.decomp = type("D", (), {"size": res["ranks"]})
-        self.timestep = type("T", (), {"binding": res["dt_limit"]})
-
-    def n_total(self):
-        return self._n
+    # the finest level's run stands for the case's particles, steps and dt (`report.run_fields`)
+    return case_result(case, "max |u - u_exact| / U0 at each L/dx (report only)", rows[-1]["error"], None,
+                       res, t0, params, {"levels": rows, "report_only": True})
 
 
 def _case(name, func, *extra):
@@ -235,7 +230,12 @@ def run_case(name, comm, quick=False, overrides=()):
     `overrides` ("key=value" scene overrides, e.g. walls.ratio_cap=1e9) are applied to the case's
     scene for sensitivity studies and recorded in the result.
     """
-    res = CASES[name](comm, quick, tuple(overrides))
+    t0 = time.perf_counter()
+    try:
+        res = CASES[name](comm, quick, tuple(overrides))
+    except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): the case ran, it judges nothing
+        res = smoke.result(exc, t0, case=name, quantity="smoke run (SPHVE_SMOKE)", tolerance=None,
+                           parameters={})
     if overrides:
         res["overrides"] = list(overrides)
     return res

@@ -105,6 +105,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--per-radius", type=float, default=12.0, help="grid cells per sphere radius")
     args = ap.parse_args()
+    from .. import smoke
+
+    args.per_radius = smoke.own_sizes(per_radius=(args.per_radius, 4.0))["per_radius"]  # SPHVE_SMOKE: coarse
     dilute, dense = 0.008, 0.125
     k_d, info = k_total(dilute, args.per_radius, 1.0)
     a_e = effective_radius(dilute, k_d)
