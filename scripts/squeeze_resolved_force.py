@@ -31,6 +31,8 @@ def main():
     ap.add_argument("--s0", type=float, default=1.5)
     ap.add_argument("--rho0", type=float, default=None, help="EOS reference density (default: 0.9 rho)")
     ap.add_argument("--cutoffs", default="0.5,1,1.5,2,2.5,3", help="cut-offs in units of dx")
+    ap.add_argument("--boundary-pressure", default=None, choices=("absolute", "balanced"),
+                    help="fluid.boundary_pressure (default: the model's)")
     args = ap.parse_args()
     d, F = squeeze_scene(args.res, args.box, s0=args.s0)
     eta = 1.0
@@ -41,6 +43,8 @@ def main():
         d["fluid"]["c_s"] = args.cs
     if args.rho0:
         d["fluid"]["rho0"] = args.rho0
+    if args.boundary_pressure:
+        d["fluid"]["boundary_pressure"] = args.boundary_pressure
     sim = Simulation(load_scene(d), MPI.COMM_WORLD)
     s = sim.spheres
 

@@ -63,6 +63,15 @@ def max_surface_speed(scene):
     return speed
 
 
+def solid_background(fluid, dx):
+    """P0 / d_0^2: the background pressure P0 = c^2 (rho - rho0) over the rest number density d_0 = 1/dx^3
+    squared, the pressure factor of the solid-solid pairs of fluid.boundary_pressure "balanced"
+    (`boundary.solid_background_pairs`); 0 for "absolute"."""
+    if fluid.boundary_pressure != "balanced":
+        return 0.0
+    return fluid.c_s**2 * (fluid.rho - fluid.rho0) * dx**6
+
+
 @dataclass(frozen=True)
 class Coefficients:
     """The constants of one run's discretisation, derived from its scene (see the module docstring)."""
@@ -82,6 +91,7 @@ class Coefficients:
     pair: PairCoef
     walls: WallTable | None
     surface_speed: float
+    solid_p0d2: float = 0.0  # P0/d_0^2 of the solid-solid background pairs (`solid_background`)
 
     @classmethod
     def from_scene(cls, scene):
@@ -95,7 +105,8 @@ class Coefficients:
                    inv_lam=1.0 / fl.relaxation_time if fl.polymer else 0.0,
                    body_force=np.asarray(fl.body_force, dtype=np.float64),
                    fluid_morris=fl.viscous_form == "morris", kernel=KernelCoef(r_cut, hinv, w_norm),
-                   pair=pair, walls=wall_table(scene), surface_speed=max_surface_speed(scene))
+                   pair=pair, walls=wall_table(scene), surface_speed=max_surface_speed(scene),
+                   solid_p0d2=solid_background(fl, dom.dx))
 
     @property
     def hinv(self):

@@ -34,7 +34,7 @@ def resolved_model(scene):
     fl = scene.fluid
     keys = {"model": scene.model, "fluid.viscous_form": fl.viscous_form,
             "fluid.boundary_viscous_form": fl.boundary_viscous_form,
-            "fluid.boundary_gradient": fl.boundary_gradient}
+            "fluid.boundary_gradient": fl.boundary_gradient, "fluid.boundary_pressure": fl.boundary_pressure}
     for i, w in enumerate(scene.walls):
         prefix = "walls" if len(scene.walls) == 1 else f"walls.{i}"
         keys[f"{prefix}.ratio_cap"] = w.ratio_cap

@@ -208,6 +208,22 @@ class SphereSet:
         self.force[:] = total[:, :3]
         self.torque[:] = total[:, 3:]
 
+    def near_other_solid(self, r_cut, walls=None):
+        """Per sphere: whether another sphere (any periodic or sheared image) or a wall plane comes within
+        r_cut of its surface, i.e. whether its boundary particles can see another solid's."""
+        near = np.zeros(self.n, dtype=np.bool_)
+        if self.n > 1:
+            dr = minimum_image(self.centre[None, :, :] - self.centre[:, None, :], self.box_length,
+                               self.periodic, self.offset)
+            gap = np.linalg.norm(dr, axis=-1) - self.radius[:, None] - self.radius[None, :]
+            np.fill_diagonal(gap, np.inf)
+            near |= (gap < r_cut).any(axis=1)
+        if walls is not None and len(walls.point):
+            rel = self.centre[:, None, :] - walls.point[None, :, :]
+            dist = np.abs((rel * walls.normal[None, :, :]).sum(-1))
+            near |= (dist - self.radius[:, None] < r_cut).any(axis=1)
+        return near
+
     def max_acceleration(self):
         """Largest |(F + F_ext)/M| over the free spheres (for the acceleration time-step limit)."""
         if not self.free.any():

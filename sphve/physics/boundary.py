@@ -259,3 +259,45 @@ def pair_force_parts(rv, u, q, pd2, idf, t2, polymer, coef):
     if polymer:
         fs = terms.polymer(t2[0], t2[1], t2[2], t2[3], t2[4], t2[5], gx, gy, gz)  # Eq. (1), polymer
     return fp, fv, fs, (gx, gy, gz)
+
+
+@njit(cache=True, parallel=True)
+def solid_background_pairs(sf0, cells, bs, near, coef, p0d2):
+    """The background pressure between two solids (fluid.boundary_pressure "balanced"): each owned sphere
+    particle of a sphere flagged ``near`` another solid is pushed from every boundary particle of another
+    body (a sphere, or a wall) within r_cut by -2 P0/d_0^2 W'(r) e (Eq. 1's pressure term with the partner
+    as fluid at rest, P = P0, d = d_0; ``p0d2`` = P0/d_0^2), added to sf0 (nb, 3), the reactions of one
+    thread. Where the fluid between two surfaces has been squeezed out, the partner's particles stand in
+    for it, so P0 no longer pulls the surfaces together; the pairs are equal and opposite (momentum) and
+    a single wetted sphere is unchanged."""
+    rc2 = coef.r_cut * coef.r_cut
+    bstart, k = cells.bstart, cells.k
+    nx, ny, nz = cells.ncell[0], cells.ncell[1], cells.ncell[2]
+    xb, bbody, flags = bs.xb, bs.body, bs.flags
+    for cell in prange(nx * ny * nz):
+        cx, cy, z0, z1 = cell_stencil(cell, ny, nz, k)
+        for kb in range(bstart[cell], bstart[cell + 1]):
+            b = bbody[kb]
+            if flags[kb] != 3 or not near[b]:
+                continue  # only owned sphere particles of a sphere near another solid
+            f0 = f1 = f2 = 0.0
+            for px in range(max(cx - k, 0), min(cx + k, nx - 1) + 1):
+                for py in range(max(cy - k, 0), min(cy + k, ny - 1) + 1):
+                    base = (px * ny + py) * nz
+                    for ku in range(bstart[base + z0], bstart[base + z1 + 1]):
+                        if flags[ku] >= 2 and bbody[ku] == b:
+                            continue  # the same sphere
+                        rx = xb[kb, 0] - xb[ku, 0]
+                        ry = xb[kb, 1] - xb[ku, 1]
+                        rz = xb[kb, 2] - xb[ku, 2]
+                        r2 = rx * rx + ry * ry + rz * rz
+                        if r2 >= rc2 or r2 == 0.0:
+                            continue
+                        r = np.sqrt(r2)
+                        sc = terms.pressure(p0d2, p0d2) * dw_quintic(r, coef.hinv, coef.dw_norm) / r
+                        f0 += sc * rx
+                        f1 += sc * ry
+                        f2 += sc * rz
+            sf0[kb, 0] += f0
+            sf0[kb, 1] += f1
+            sf0[kb, 2] += f2

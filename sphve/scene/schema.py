@@ -26,6 +26,11 @@ INF_ALLOWED = {"allow_inf": True}
 #: v_A - v_B of the artificial velocity ("full", default: a rigidly co-rotating fluid then has the rigid
 #: velocity gradient), or the pair velocity without the rigid rotation across the pair ("rotation-free").
 BOUNDARY_GRADIENTS = ("full", "rotation-free")
+#: How the background pressure P0 acts between solids (fluid.boundary_pressure): "absolute", the paper's:
+#: only through the fluid, so once the fluid between two surfaces is squeezed out P0 pulls them together;
+#: "balanced": the boundary particles of different solids within r_cut also push each other with P0 as if
+#: the other were fluid at rest (`physics.boundary.solid_background_pairs`)
+BOUNDARY_PRESSURES = ("absolute", "balanced")
 #: Placement of a sphere's boundary particles on each shell (`sphve.bodies.shells`): the authors' polar
 #: rings, or turned, isotropised Fibonacci spirals (no preferred axis: docs/validation.md).
 SHELL_PLACEMENTS = ("rings", "fibonacci")
@@ -37,13 +42,14 @@ SHELL_PLACEMENTS = ("rings", "fibonacci")
 #: "morris": Morris's form everywhere, uncapped, floor dx/4: for solvent-only flows (its pair forces are
 #: not central, so free spheres turn too fast). The sphve preset puts a sphere's boundary particles on
 #: turned Fibonacci shells (no preferred axis, so no static anisotropic stress); "paper" and "morris" keep
-#: the authors' polar rings (SHELL_PLACEMENTS).
+#: the authors' polar rings (SHELL_PLACEMENTS). "sphve" balances the background pressure between solids
+#: (BOUNDARY_PRESSURES), "paper" and "morris" keep the paper's "absolute" form.
 MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
-                    "d_floor": 0.5, "shells": "fibonacci"},
+                    "d_floor": 0.5, "shells": "fibonacci", "boundary_pressure": "balanced"},
           "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
-                    "d_floor": 0.0, "shells": "rings"},
+                    "d_floor": 0.0, "shells": "rings", "boundary_pressure": "absolute"},
           "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
-                     "d_floor": 0.25, "shells": "rings"}}
+                     "d_floor": 0.25, "shells": "rings", "boundary_pressure": "absolute"}}
 DEFAULT_MODEL = "sphve"
 #: Particle elements an output writer can store (``output.fields``; `sphve.io.h5md.ELEMENTS` writes them).
 OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
@@ -169,11 +175,13 @@ class Fluid:
     viscous_form: str = "hu-adams"  # fluid-fluid pairs; the model preset sets it when the scene does not
     boundary_viscous_form: str = "morris"  # fluid-boundary (wall, sphere) pairs; set by the model preset too
     boundary_gradient: str = "full"  # BOUNDARY_GRADIENTS
+    boundary_pressure: str = "balanced"  # BOUNDARY_PRESSURES; set by the model preset too
 
     def __post_init__(self) -> None:
         _tuple3(self, "body_force", "fluid.body_force")
         for key, allowed in (("viscous_form", VISCOUS_FORMS), ("boundary_viscous_form", VISCOUS_FORMS),
-                             ("boundary_gradient", BOUNDARY_GRADIENTS)):
+                             ("boundary_gradient", BOUNDARY_GRADIENTS),
+                             ("boundary_pressure", BOUNDARY_PRESSURES)):
             if getattr(self, key) not in allowed:
                 rule = "one of " + ", ".join(map(repr, allowed))
                 raise out_of_range(f"fluid.{key}", getattr(self, key), rule)

@@ -8,6 +8,7 @@ from ..physics.boundary import (
     Rows,
     SortedBoundary,
     boundary_pairs,
+    solid_background_pairs,
     sorted_boundary,
 )
 
@@ -34,4 +35,8 @@ class BoundaryPairs:
         work.wf = sim.scratch.array("wf", (sim.threads, 2 * len(sim.scene.walls), 3))
         boundary_pairs(work.pair_sums(), work.sf, work.wf, cells, ext, bs, work.fac, poly, coef.pair,
                        coef.walls, sph)
+        if spheres is not None and coef.solid_p0d2 != 0.0:  # fluid.boundary_pressure "balanced"
+            near = spheres.near_other_solid(coef.r_cut, coef.walls)
+            if near.any():
+                solid_background_pairs(work.sf[0], cells, bs, near, coef.pair, coef.solid_p0d2)
         work.release()

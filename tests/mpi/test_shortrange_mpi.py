@@ -1,6 +1,6 @@
 """Lubrication and repulsion on N ranks (issue 13): the replicated sphere state stays bit-identical on every
 rank (each runs the same serial sweeps on the same Allreduce-summed forces), and the N-rank run equals the
-1-rank run to 1e-10."""
+1-rank run to 1e-10, with the solid-solid background pairs across the rank boundary."""
 
 import numpy as np
 import pytest
@@ -38,3 +38,5 @@ def test_sphere_state_bit_identical_across_ranks_and_equal_to_one_rank():
     ref = np.concatenate([t.centre.ravel(), t.velocity.ravel(), t.omega.ravel()])
     assert np.max(np.abs(state - ref)) <= 1e-10 * np.max(np.abs(ref))
     assert 0 < gap < 5.0 / TAU  # the pair was inside the repulsion range, without overlap
+    # ... and the default model's solid-solid background pairs (fluid.boundary_pressure "balanced") acted
+    assert par.coef.solid_p0d2 > 0 and par.spheres.near_other_solid(par.coef.r_cut, par.coef.walls).all()

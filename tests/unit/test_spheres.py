@@ -228,3 +228,54 @@ def test_kernel_cache_key_covers_inlined_helpers(tmp_path):
     assert source_hash(tmp_path) == key
     helper.write_text("from numba import njit\n# edited\n")
     assert source_hash(tmp_path) != key
+
+
+
+def _pair_at_rest(boundary_pressure, steps, gap=0.05):
+    """Two fixed spheres (a = 1 = 4 dx) a gap of ``gap`` a apart in a periodic 6 x 4 x 4 box of a stiff fluid
+    at rest (c_s = 4, rho0 = 0.9 rho: P0 = 1.6), ``steps`` steps towards hydrostatic rest; returns the
+    simulation and P0 pi a^2."""
+    d = {"domain": {"size": [6.0, 4.0, 4.0], "dx": 0.25},
+         "fluid": {"eta": 1.0, "c_s": 4.0, "boundary_pressure": boundary_pressure},
+         "spheres": [{"centre": [2.0 - gap / 2, 2.0, 2.0], "radius": 1.0, "motion": "fixed"},
+                     {"centre": [4.0 + gap / 2, 2.0, 2.0], "radius": 1.0, "motion": "fixed"}],
+         "time": {"t_end": 100.0}}
+    sc = load_scene(d)
+    sim = Simulation(sc, MPI.COMM_SELF)
+    sim.initialise()
+    while sim.step_count < steps:
+        sim.step()
+    return sim, sc.fluid.c_s**2 * (sc.fluid.rho - sc.fluid.rho0) * np.pi
+
+
+def test_balanced_background_pressure_leaves_no_static_pull_across_a_dry_gap():
+    """Reference: a uniform pressure exerts no net force on a closed body, so two spheres at rest in a fluid
+    at rest feel none (hydrostatics; lubrication and repulsion act on motion and contact only). No fluid
+    particle fits in a 0.05 a (0.2 dx) gap: with the paper's "absolute" form the background pressure P0
+    acts on the wetted sides only and pulls the pair together (0.12 P0 pi a^2 after 300 steps, 0.099 after
+    900, 0.093 after 1500; docs/validation.md); fluid.boundary_pressure = "balanced" must bring it below
+    1e-2 P0 pi a^2 after 900 steps (measured 7.5e-3, falling: 1.9e-3 at 1500) and keep the total momentum
+    exact (the solid-solid pairs are equal and opposite)."""
+    sim, p0_area = _pair_at_rest("balanced", 900)
+    f = sim.spheres.force[:, 0] / p0_area
+    assert np.abs(f).max() < 1e-2, f
+    fluid = sim.fluid_mask()
+    total = sim.mass * sim.p["a"][fluid].sum(axis=0) + sim.spheres.force.sum(axis=0)
+    assert np.abs(total).max() < 1e-9 * sim.mass * np.abs(sim.p["a"][fluid]).sum()
+    ref, _ = _pair_at_rest("absolute", 300)
+    pull = ref.spheres.force[:, 0] / p0_area
+    assert pull[0] > 0.05 and pull[1] < -0.05, pull  # the paper's pull: the test tells the two apart
+
+
+def test_balanced_background_pressure_leaves_a_single_sphere_unchanged():
+    """With no other solid within r_cut of its surface a sphere's forces are the paper's, bit for bit (the
+    solid-solid pairs are only evaluated for spheres near another solid)."""
+    out = {}
+    for form in ("absolute", "balanced"):
+        sc = _scene({"centre": [2.0, 2.0, 2.0], "radius": 1.0, "motion": "fixed"},
+                    fluid={"eta": 1.0, "c_s": 10.0, "boundary_pressure": form})
+        sim = Simulation(sc, MPI.COMM_SELF)
+        sim.initialise()
+        sim.step()
+        out[form] = sim.spheres.force.copy()
+    assert np.array_equal(out["absolute"], out["balanced"])
