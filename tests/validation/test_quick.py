@@ -89,8 +89,8 @@ def test_quick_squeeze_pair_at_one_dx_cutoff():
     lubrication cut-off at 1 dx, the one the cut-off study picks (docs/validation.md), the approach speed at
     gaps 0.5, 0.2 and 0.1 a (from the gap's rate of change) is within 10% of the exact two-sphere
     resistance (physics.md 8.5), SPH far field and lubrication together (measured +1.7%, +9.3%, -8.9% with
-    the paper's "absolute" background pressure; +1.5%, +7.8%, -11.2% with the default "balanced"). Strict: an XPASS
-    fails the suite."""
+    the paper's "absolute" background pressure; +1.5%, +7.8%, -11.2% with the default "balanced"). Strict:
+    an XPASS fails the suite."""
     res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True, overrides=["lubrication.cutoff=1.0"])
     print(res["gaps"])
     assert res["passed"] and not res["missing_gaps"], res["gaps"]
