@@ -68,9 +68,9 @@ def reached(sim):
 def check(sim):
     """Raise SmokeStop when ``sim`` is to take a step beyond its smoke run's cap (`Simulation.step`)."""
     if reached(sim):
-        summary = {"n_particles": sim.n_total(), "n_of_kinds": sim.n_of_kinds(),
-                   "polymer": bool(sim.scene.fluid.polymer), "ranks": sim.decomp.size,
-                   "steps": sim.step_count, "dt": sim.dt, "dt_limit": sim.timestep.binding, "t": sim.t}
+        from .validation.report import run_fields  # what every result row states of its simulation
+
+        summary = {**run_fields(sim), "t": sim.t}
         raise SmokeStop(f"smoke run ({ENV_STEPS}={steps()}): stopped after {sim.step_count} steps at t = "
                         f"{sim.t:.6g}", summary)
 

@@ -67,12 +67,10 @@ def _scaled(key, factor, scene="couette-startup"):
 def _fixed_dt(factor):
     """couette-startup with a fixed dt of ``factor`` times the automatic limit (forced above it): the limit
     a run takes, with the wall speed in the sound limit, before the initial-acceleration check."""
-    from .model import Coefficients
-    from .timestep import choose_dt
+    from .timestep import scene_timestep
 
     d = scene_data("couette-startup")
-    scene = load_scene(d)
-    limit = min(choose_dt(scene, max_speed=Coefficients.from_scene(scene).surface_speed).limits.values())
+    limit = min(scene_timestep(load_scene(d)).limits.values())  # the run's own (plan = run)
     d["time"]["dt"] = factor * limit
     d["time"]["force_dt"] = factor > 1
     d["name"] = f"couette-startup fixed dt = {factor:g} x automatic"
