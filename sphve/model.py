@@ -26,10 +26,11 @@ PairCoef = namedtuple("PairCoef", "r_cut hinv dw_norm visc eta_s boundary_morris
 #: artificial velocity (physics.md 3.1).
 WallTable = namedtuple("WallTable", "point normal vel cap floor")
 #: The spheres (rows: sphere index): centre, radius, velocity, angular velocity, cap, floor (length),
-#: surface-point form flag, and the box length and periodic flags for minimum images (physics.md 3.2); under
+#: surface-point form flag, torque-arm code (0 boundary particle, 1 fluid partner, 2 surface point;
+#: `Sphere.torque_arm`), and the box length and periodic flags for minimum images (physics.md 3.2); under
 #: Lees-Edwards shear the image offset along x and velocity jump of an image one box up z (else 0, 0).
-SphereTable = namedtuple("SphereTable",
-                         "centre radius vel omega cap floor surface_point box_length periodic offset jump")
+SphereTable = namedtuple("SphereTable", "centre radius vel omega cap floor surface_point arm box_length "
+                         "periodic offset jump")
 
 
 def wall_table(scene):

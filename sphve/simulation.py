@@ -329,7 +329,7 @@ class Simulation:
         # no longer needs: a lower memory peak than allocating them here)
         shape = (self.threads, 12 if coef.polymer else 3, len(fcols.perm))
         return PairWork(halo=halo, rows=rows, fcols=fcols, bcols=bcols, fac=fac, taud2=taud2, sums=None,
-                        sums_shape=shape, scratch=self.scratch, sf=np.zeros((self.threads, 0, 3)),
+                        sums_shape=shape, scratch=self.scratch, sf=np.zeros((self.threads, 0, 6)),
                         wf=np.zeros((self.threads, 0, 3)), n=n)
 
     def _finish(self, work):
@@ -341,7 +341,7 @@ class Simulation:
             cdot = np.zeros((n, 6 if coef.polymer else 0))
             fin = FinishCoef(1.0 / coef.mass, coef.body_force, coef.inv_lam)
             finish_rates(work.sums, work.fcols.perm, n, fin, p.get("c"), acc, cdot)
-            solid_force = np.zeros((n if self.spheres is not None else 0, 3))
+            solid_force = np.zeros((n if self.spheres is not None else 0, 6))
             if self.spheres is not None:
                 solid_forces(work.sf, work.bcols.perm, n, p["kind"], solid_force)
         p["a"] = acc

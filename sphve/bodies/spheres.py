@@ -9,6 +9,7 @@ per-particle offset array is stored or migrated. They are placed from the state 
 import numpy as np
 
 from ..model import SphereTable
+from ..scene.schema import TORQUE_ARMS
 from ..state import SPHERE
 from .rigid import advance_orientation, body_positions, minimum_image, sphere_mass_inertia, surface_velocity
 from .shells import fluid_inside, sphere_shell_offsets
@@ -106,6 +107,7 @@ class SphereSet:
         self.cap = np.array([s.ratio_cap for s in sp], dtype=np.float64)
         self.floor = np.array([s.d_floor * scene.domain.dx for s in sp], dtype=np.float64)  # on d_A
         self.surface_point = np.array([s.noslip == "surface-point" for s in sp], dtype=np.bool_)
+        self.arm = np.array([TORQUE_ARMS.index(s.torque_arm) for s in sp], dtype=np.int64)
         mi = [sphere_mass_inertia(s.density, s.radius) for s in sp]
         self.mass = np.array([m for m, _ in mi], dtype=np.float64)
         self.inertia = np.array([i for _, i in mi], dtype=np.float64)
@@ -147,7 +149,8 @@ class SphereSet:
     def table(self):
         """The `model.SphereTable` the boundary pass reads (views of the current state)."""
         return SphereTable(self.centre, self.radius, self.velocity, self.omega, self.cap, self.floor,
-                           self.surface_point, self.box_length, self.periodic, self.offset, self.jump)
+                           self.surface_point, self.arm, self.box_length, self.periodic, self.offset,
+                           self.jump)
 
     def kick(self, dt_half):
         """V += dt/2 (F + F_ext)/M and Omega += dt/2 T/I for the free spheres."""
@@ -190,14 +193,18 @@ class SphereSet:
                                   self.periodic, self.offset, self.jump)
 
     def local_force_torque(self, x, force, body, sel):
-        """This rank's [F, T] (n, 6) from the forces on its owned boundary particles ``sel`` (Eq. 7)."""
+        """This rank's [F, T] (n, 6) from the forces on its owned boundary particles ``sel`` (Eq. 7):
+        ``force`` (rows, 3), or (rows, 6) with the moment that moves each reaction's lever arm from the
+        boundary particle to the point of `Sphere.torque_arm` in the last three columns."""
         out = np.zeros((self.n, 6))
         if not len(sel):
             return out
         b = body[sel]
-        f = force[sel]
+        f = force[sel, :3]
         rel = minimum_image(x[sel] - self.centre[b], self.box_length, self.periodic, self.offset)
         t = np.cross(rel, f)
+        if force.shape[1] == 6:
+            t += force[sel, 3:]
         for j in range(3):
             out[:, j] = np.bincount(b, weights=f[:, j], minlength=self.n)
             out[:, 3 + j] = np.bincount(b, weights=t[:, j], minlength=self.n)

@@ -70,7 +70,8 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
     the `model.SphereTable` (either may be None). Fills the per-thread sf (nt, nb, 3; no rows without
     spheres) with the reaction forces on the sorted boundary particles, and the per-thread wf (nt, wall
     planes, 3) with the force the owned fluid exerts on each wall plane (Eq. 7 for a wall: the sum of the
-    reactions, the rheometer's wall force).
+    reactions, the rheometer's wall force). sf's last three columns hold the moment that moves each
+    reaction's lever arm from the boundary particle to the point of ``sph.arm`` (`torque_arm_shift`).
     """
     rc2 = coef.r_cut * coef.r_cut
     fstart, fperm, bstart = cells.fstart, cells.fperm, cells.bstart
@@ -164,6 +165,14 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
                                 SF[kb, 0] -= fx
                                 SF[kb, 1] -= fy
                                 SF[kb, 2] -= fz
+                                if sph is not None and sph.arm[b] != 0:
+                                    lx, ly, lz = torque_arm_shift(rx, ry, rz, xb[kb], (c0, c1, c2),
+                                                                  (nx_, ny_, nz_), radius, inv_dist,
+                                                                  sph.arm[b])
+                                    # the reaction -f acting at the arm point, less at r_B: l x (-f)
+                                    SF[kb, 3] -= ly * fz - lz * fy
+                                    SF[kb, 4] -= lz * fx - lx * fz
+                                    SF[kb, 5] -= lx * fy - ly * fx
                             if not ghost:
                                 if not on_sphere and WF.shape[0] > 0:
                                     # the wall plane: the reaction on it, once per pair
@@ -203,6 +212,18 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
                         A[9, kf] += gs * k6
                         A[10, kf] += gs * k7
                         A[11, kf] += gs * k8
+
+
+@njit(inline="always", cache=True)
+def torque_arm_shift(rx, ry, rz, xb, c, n, radius, inv_dist, arm):
+    """From the boundary particle at xb to the point where its pair's reaction acts in the sphere's torque
+    (Eq. 7; `Sphere.torque_arm`): arm 1 the fluid partner (r_A - r_B = (rx, ry, rz), so the pair conserves
+    angular momentum whatever the force's direction), arm 2 the surface point R + a n_A facing the fluid
+    partner (n = r_A - R, c the centre image R)."""
+    if arm == 1:
+        return rx, ry, rz
+    s = radius * inv_dist
+    return c[0] + s * n[0] - xb[0], c[1] + s * n[1] - xb[1], c[2] + s * n[2] - xb[2]
 
 
 @njit(inline="always", cache=True)

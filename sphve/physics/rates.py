@@ -238,13 +238,15 @@ def finish_rates(sums, fperm, n_owned, fin, c, acc, cdot):
 @njit(cache=True)
 def solid_forces(sf, bperm, n_owned, kind, out):
     """Sum the per-thread reactions on the sorted boundary particles into the SPH force on each owned
-    sphere particle (Eq. 7), rows of ``out`` (n_owned, 3), zeroed by the caller."""
+    sphere particle (Eq. 7), rows of ``out`` (n_owned, 3 or 6: with the torque-arm moments of
+    `boundary.boundary_pairs`), zeroed by the caller."""
     nt = sf.shape[0]
+    nm = out.shape[1]
     for kb in range(sf.shape[1]):
         w = bperm[kb]
         if w < n_owned and kind[w] == SPHERE:
             for t in range(nt):
-                for m in range(3):
+                for m in range(nm):
                     out[w, m] += sf[t, kb, m]
 
 

@@ -252,6 +252,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         sphere_values.setdefault("ratio_cap", preset["ratio_cap"])
         sphere_values.setdefault("d_floor", preset["d_floor"])
         sphere_values.setdefault("shells", preset["shells"])
+        sphere_values.setdefault("torque_arm", preset["torque_arm"])
         spheres.append(Sphere(**sphere_values))
     suspension = None
     if "suspension" in tables:
@@ -301,7 +302,8 @@ def _suspension(values, fluid, domain, walls, spheres, preset):
         raise SceneError(f"suspension.phi = {sus.phi!r}: {err} (lower phi or min_gap)",
                          "suspension.phi") from None
     made = [Sphere(centre=tuple(float(v) for v in c), radius=sus.radius, density=sus.density,
-                   ratio_cap=preset["ratio_cap"], d_floor=preset["d_floor"], shells=preset["shells"])
+                   ratio_cap=preset["ratio_cap"], d_floor=preset["d_floor"], shells=preset["shells"],
+                   torque_arm=preset["torque_arm"])
             for c in centres]
     return sus, made
 

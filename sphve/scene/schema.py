@@ -17,6 +17,8 @@ BALANCE_BY = ("count", "time")
 SHEAR_STARTS = ("linear", "rest")
 MOTIONS = ("free", "fixed", "prescribed")
 NOSLIP_FORMS = ("rigid-frame", "surface-point")
+#: Where the reaction of a fluid-sphere pair acts for the sphere's torque (`Sphere.torque_arm`).
+TORQUE_ARMS = ("boundary", "fluid", "surface")
 #: Viscous term of Eq. 1: the paper's Hu-Adams central form (default) or Morris et al. (1997)'s full-vector
 #: form (an option: it conserves linear but not angular momentum; docs/validation.md compares them).
 VISCOUS_FORMS = ("hu-adams", "morris")
@@ -45,11 +47,14 @@ SHELL_PLACEMENTS = ("rings", "fibonacci")
 #: the authors' polar rings (SHELL_PLACEMENTS). "sphve" balances the background pressure between solids
 #: (BOUNDARY_PRESSURES), "paper" and "morris" keep the paper's "absolute" form.
 MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
-                    "d_floor": 0.5, "shells": "fibonacci", "boundary_pressure": "balanced"},
+                    "d_floor": 0.5, "shells": "fibonacci", "boundary_pressure": "balanced",
+                    "torque_arm": "fluid"},
           "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
-                    "d_floor": 0.0, "shells": "rings", "boundary_pressure": "absolute"},
+                    "d_floor": 0.0, "shells": "rings", "boundary_pressure": "absolute",
+                    "torque_arm": "boundary"},
           "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
-                     "d_floor": 0.25, "shells": "rings", "boundary_pressure": "absolute"}}
+                     "d_floor": 0.25, "shells": "rings", "boundary_pressure": "absolute",
+                     "torque_arm": "boundary"}}
 DEFAULT_MODEL = "sphve"
 #: Particle elements an output writer can store (``output.fields``; `sphve.io.h5md.ELEMENTS` writes them).
 OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
@@ -290,6 +295,10 @@ class Sphere:
     # relative to the surface point facing the fluid particle ("surface-point", physics.md 3.2); the latter
     # adds a spurious torque ~ r_cut/a on rotating spheres (docs/validation.md).
     noslip: str = "rigid-frame"
+    # the lever arm of a fluid-sphere pair's reaction in the torque (Eq. 7): at the boundary particle
+    # ("boundary", the paper's), at the fluid partner ("fluid": the pair conserves angular momentum) or
+    # at the surface point facing the fluid partner ("surface"); the loader takes it from the model preset
+    torque_arm: str = "fluid"
     # boundary particles on each shell (SHELL_PLACEMENTS); the loader takes it from the model preset
     shells: str = "fibonacci"
 
@@ -324,6 +333,9 @@ class Sphere:
             raise out_of_range(f"{key}.d_floor", self.d_floor, "in [0, 1] (fraction of dx)")
         if self.noslip not in NOSLIP_FORMS:
             raise out_of_range(f"{key}.noslip", self.noslip, "one of " + ", ".join(map(repr, NOSLIP_FORMS)))
+        if self.torque_arm not in TORQUE_ARMS:
+            raise out_of_range(f"{key}.torque_arm", self.torque_arm,
+                               "one of " + ", ".join(map(repr, TORQUE_ARMS)))
         if self.motion == "fixed":
             for name in ("velocity", "omega"):
                 value = getattr(self, name)

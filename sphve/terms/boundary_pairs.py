@@ -24,7 +24,7 @@ class BoundaryPairs:
         coef, rows, f, b = sim.coef, work.rows, work.fcols, work.bcols
         spheres = sim.spheres
         nb = len(b.perm)
-        work.sf = sim.scratch.array("sf", (sim.threads, nb if spheres is not None else 0, 3))
+        work.sf = sim.scratch.array("sf", (sim.threads, nb if spheres is not None else 0, 6))
         cells = BoundaryCells(f.start, f.perm, b.start, b.perm, sim.grid.ncell, sim.grid.k, work.n)
         ext = Rows(work.halo.x, rows["v"], rows["kind"], rows["body"])
         poly = PolymerRows(work.taud2, rows["c"]) if coef.polymer else None

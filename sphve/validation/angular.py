@@ -22,9 +22,9 @@ BLOB = 0.6
 DX = 0.1
 
 
-def blob_scene(model="sphve", polymer=False, sphere=False, jitter=0.3):
+def blob_scene(model="sphve", polymer=False, sphere=False, jitter=0.3, torque_arm=None):
     """The scene of an isolated blob (cut out after set-up by `blob_simulation`), optionally with a polymer
-    and a free sphere of radius 0.3 at the centre."""
+    and a free sphere of radius 0.3 at the centre (its torque_arm the model's unless given)."""
     fluid = {"eta": 0.5, "c_s": 10.0}
     if polymer:
         fluid.update(beta=0.5, relaxation_time=0.2)
@@ -33,6 +33,8 @@ def blob_scene(model="sphve", polymer=False, sphere=False, jitter=0.3):
          "fluid": fluid, "time": {"t_end": 1.0}}
     if sphere:
         d["spheres"] = [{"centre": [BOX / 2] * 3, "radius": 0.3}]
+        if torque_arm is not None:
+            d["spheres"][0]["torque_arm"] = torque_arm
     return d
 
 
@@ -41,11 +43,11 @@ def _random(gid, seed, k):
     return np.stack([splitmix_uniform(k * gid + m, seed) for m in range(k)], axis=1)
 
 
-def blob_simulation(comm, model="sphve", polymer=False, sphere=False, shear=None):
+def blob_simulation(comm, model="sphve", polymer=False, sphere=False, shear=None, torque_arm=None):
     """A simulation holding only the blob's particles (and the sphere), with random velocities (or, with
     ``shear`` = gamma, u_x = gamma (z - z_c) plus a small random part) and, with a polymer, a random SPD
     conformation field; rates not yet evaluated."""
-    sim = Simulation(load_scene(blob_scene(model, polymer, sphere)), comm)
+    sim = Simulation(load_scene(blob_scene(model, polymer, sphere, torque_arm=torque_arm)), comm)
     p = sim.p
     r = p["x"] - BOX / 2
     keep = (np.einsum("ij,ij->i", r, r) < BLOB**2) | (p["kind"] == SPHERE)
@@ -108,6 +110,9 @@ def report(comm):
         sim = blob_simulation(comm, model, sphere=True, shear=1.0)
         sim.evaluate_rates()
         out[f"{model}: sheared blob around a sphere"] = torque_residual(sim)
+    sim = blob_simulation(comm, "sphve", sphere=True, shear=1.0, torque_arm="boundary")
+    sim.evaluate_rates()
+    out["sphve, torque_arm boundary: sheared blob around a sphere"] = torque_residual(sim)
     return out
 
 

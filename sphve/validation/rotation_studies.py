@@ -58,7 +58,7 @@ def viscoelastic(comm, model="sphve", res=4, box=6, De=1.0, beta=0.385, lambdas=
             "dt": sim.dt, "wall_s": round(time.perf_counter() - t0, 1), "ranks": sim.decomp.size}
 
 
-def torque(comm, model="sphve", res=4, box=4, omega=0.1, re=0.05, t_end=4.0):
+def torque(comm, model="sphve", res=4, box=4, omega=0.1, re=0.05, t_end=4.0, arm=None):
     """Torque on a sphere (a = 1) turning at Omega about y in a quiescent periodic cube of side box a,
     over 8 pi eta a^3 Omega; Re = Omega a^2/nu; t_end in a^2/nu. The mean of the last 10% is reported with
     its change over the last 20% (``drift``)."""
@@ -70,6 +70,8 @@ def torque(comm, model="sphve", res=4, box=4, omega=0.1, re=0.05, t_end=4.0):
          "spheres": [{"centre": [L / 2] * 3, "radius": 1.0, "motion": "prescribed",
                       "omega": [0.0, omega, 0.0]}],
          "time": {"t_end": t_end / nu}}
+    if arm is not None:
+        d["spheres"][0]["torque_arm"] = arm
     scene = load_scene(d)
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
@@ -85,7 +87,8 @@ def torque(comm, model="sphve", res=4, box=4, omega=0.1, re=0.05, t_end=4.0):
     last = float(hist[int(0.9 * n):].mean())
     drift = float(abs(last / hist[int(0.8 * n)] - 1))
     phi = 4 * math.pi / 3 / L**3
-    return {"study": "prescribed-rotation-torque", "model": model, "a/dx": res, "box": box, "phi": phi,
+    return {"study": "prescribed-rotation-torque", "model": model, "torque_arm": scene.spheres[0].torque_arm,
+            "a/dx": res, "box": box, "phi": phi,
             "torque_ratio": last, "drift_last_20pct": drift, "t_end": f"{t_end} a^2/nu", "Re": re,
             "n_particles": sim.n_total(), "steps": sim.step_count,
             "wall_s": round(time.perf_counter() - t0, 1), "ranks": sim.decomp.size}
@@ -136,6 +139,8 @@ def main(argv=None):
     ap.add_argument("--model", default="sphve")
     ap.add_argument("--res", type=int, nargs="+", default=[4])
     ap.add_argument("--box", type=int, nargs="+", default=None)
+    ap.add_argument("--arm", default=None, help="spheres[0].torque_arm of the torque study (default: the "
+                    "model's)")
     args = ap.parse_args(argv)
     comm = MPI.COMM_WORLD
     for res in args.res:
@@ -144,7 +149,7 @@ def main(argv=None):
         elif args.study == "corotation":
             rows = [corotation(comm, g, res) for g in ("full", "rotation-free")]
         else:
-            rows = [torque(comm, args.model, res, box) for box in (args.box or [4, 6])]
+            rows = [torque(comm, args.model, res, box, arm=args.arm) for box in (args.box or [4, 6])]
             if len(rows) == 2:
                 for r in rows:
                     r["extrapolated_torque_ratio"] = extrapolate(rows)

@@ -6,6 +6,7 @@ sum m |r||a| is round-off for ~900 particles (measured 2e-17). Morris's full-vec
 central: the same check fails for it (measured 3e-4), which shows the test can fail.
 """
 
+import numpy as np
 import pytest
 from mpi4py import MPI
 
@@ -30,17 +31,21 @@ def test_morris_form_fails_the_same_check():
     assert res > 1e-6
 
 
-def test_paper_model_conserves_it_around_a_sphere_in_shear():
-    """Hu-Adams in the fluid-sphere pairs too (model = "paper"): the sphere's torque closes the balance to
-    round-off. The default's Morris form at the surface is not central: its residual is reported (1.7e-3,
-    docs/validation.md); the free rotation rate is its physical check (sphere-rotation-newtonian)."""
+def test_sphere_pairs_conserve_it_around_a_sphere_in_shear():
+    """Hu-Adams in the fluid-sphere pairs (model = "paper") is central, so the sphere's torque closes the
+    balance to round-off. The default's Morris form at the surface is not central: it closes it only
+    because the reaction's lever arm is the fluid partner's (spheres[].torque_arm = "fluid"); with the arm
+    at the boundary particle (the paper's Eq. 7) the same pairs leave a residual (1.7e-3,
+    docs/validation.md), the check that shows this one can fail."""
     res = {}
-    for model in ("paper", "sphve"):
-        sim = blob_simulation(MPI.COMM_SELF, model, sphere=True, shear=1.0)
+    for model, arm in (("paper", None), ("sphve", None), ("sphve", "boundary")):
+        sim = blob_simulation(MPI.COMM_SELF, model, sphere=True, shear=1.0, torque_arm=arm)
         sim.evaluate_rates()
-        res[model] = torque_residual(sim)[0]
+        res[(model, arm)] = torque_residual(sim)[0]
     print(f"sheared blob around a sphere: {res}")
-    assert res["paper"] <= 1e-12
+    assert res[("paper", None)] <= 1e-12
+    assert res[("sphve", None)] <= 1e-12
+    assert res[("sphve", "boundary")] > 1e-4
 
 
 def test_polymer_term_residual_is_reported():
@@ -51,3 +56,20 @@ def test_polymer_term_residual_is_reported():
     res, scale = polymer_residual(MPI.COMM_SELF)
     print(f"polymer term alone: residual {res:.3e} of {scale:.3e}")
     assert scale > 0 and res < 0.02
+
+
+def test_torque_arm_moves_the_torque_only():
+    """spheres[].torque_arm changes where the reactions act in the torque, never the forces (so drag and
+    settling are the same under every arm); the three arms give three different torques here."""
+    out = {}
+    for arm in ("boundary", "fluid", "surface"):
+        sim = blob_simulation(MPI.COMM_SELF, "sphve", sphere=True, shear=1.0, torque_arm=arm)
+        sim.evaluate_rates()
+        out[arm] = (sim.spheres.force[0].copy(), sim.spheres.torque[0].copy(), sim.p["a"].copy())
+    f0, t0, a0 = out["boundary"]
+    for arm in ("fluid", "surface"):
+        f, t, a = out[arm]
+        np.testing.assert_array_equal(f, f0)
+        np.testing.assert_array_equal(a, a0)
+        assert np.linalg.norm(t - t0) > 1e-3 * np.linalg.norm(t0)
+    assert np.linalg.norm(out["fluid"][1] - out["surface"][1]) > 1e-3 * np.linalg.norm(t0)

@@ -112,7 +112,8 @@ def _rel_both(form, xa, xb, va, V, W, cap=0.5, floor=0.0):
     """(v_A - v_B, rotation-free pair velocity) of the sphere no-slip rule, sphere of radius 1 at 0."""
     f = np.asarray
     sph = SphereTable(np.zeros((1, 3)), np.ones(1), f([V], float), f([W], float), np.array([cap], float),
-                      np.array([floor], float), np.array([form == "surface-point"]), np.full(3, 10.0),
+                      np.array([floor], float), np.array([form == "surface-point"]), np.ones(1, np.int64),
+                      np.full(3, 10.0),
                       np.ones(3, np.bool_), 0.0, 0.0)
     out = np.array(sphere_relative_velocity(f(xa, float), f(xb, float), f(va, float), sph, 0))
     return out[:3], out[3:]
