@@ -20,7 +20,7 @@ from sphve.bodies.shortrange import ShortRangeCoef, lubrication_sphere
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
 from sphve.validation import analytic
-from sphve.validation.shortrange_cases import GAPS, squeeze_scene
+from sphve.validation.shortrange_cases import GAPS, prescribed_squeeze_scene
 
 
 def main():
@@ -34,17 +34,9 @@ def main():
     ap.add_argument("--boundary-pressure", default=None, choices=("absolute", "balanced"),
                     help="fluid.boundary_pressure (default: the model's)")
     args = ap.parse_args()
-    d, F = squeeze_scene(args.res, args.box, s0=args.s0)
+    d, F = prescribed_squeeze_scene(args.res, args.box, args.s0, c_s=args.cs, rho0=args.rho0,
+                                    boundary_pressure=args.boundary_pressure)
     eta = 1.0
-    for sp in d["spheres"]:
-        sp.update(motion="prescribed", force=[0.0, 0.0, 0.0])
-    d["lubrication"] = {"enabled": False}
-    if args.cs:
-        d["fluid"]["c_s"] = args.cs
-    if args.rho0:
-        d["fluid"]["rho0"] = args.rho0
-    if args.boundary_pressure:
-        d["fluid"]["boundary_pressure"] = args.boundary_pressure
     sim = Simulation(load_scene(d), MPI.COMM_WORLD)
     s = sim.spheres
 

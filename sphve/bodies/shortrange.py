@@ -20,9 +20,13 @@ from numba import njit
 #: Lubrication and repulsion constants (lengths absolute): eta of the lubrication formulas, the normal
 #: and tangential cut-offs, the gap floor s_min as a fraction of the pair's mean radius, sphere-wall
 #: lubrication on/off; repulsion magnitude F_rep (0: none), tau, cut-off in units of 1/tau, its gap floor
-#: (fraction of the radius), sphere-wall repulsion on/off.
+#: (fraction of the radius), sphere-wall repulsion on/off; with ``calibrated`` (lubrication.form) the
+#: normal mode takes the effective cut-off sigma(s) of the pair and wall tables (gaps, sigmas) instead of
+#: cut_n, tapered to zero between taper0 and taper1 (`sphve.bodies.calibration`).
 ShortRangeCoef = namedtuple("ShortRangeCoef",
-                            "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls")
+                            "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls "
+                            "calibrated pair_s pair_sig wall_s wall_sig taper0 taper1",
+                            defaults=(False, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), 0.0, 0.0))
 #: Sphere centres (at the positions the kernel looks at), radii, the box for minimum images, and under
 #: Lees-Edwards shear the x offset and x velocity jump of the images one box up z (else 0, 0).
 Bodies = namedtuple("Bodies", "centre radius box_length periodic offset jump")
@@ -159,16 +163,54 @@ def wall_pairs(centre, radius, point, normal, reach):
 
 
 @njit(inline="always", cache=True)
+def effective_cutoff(s, gaps, sigmas):
+    """sigma(s) of a calibrated table: linear in s between its gaps, the first sigma below them (a constant
+    shift where SPH no longer resolves the gap), s itself above them (no correction)."""
+    n = gaps.shape[0]
+    if s <= gaps[0]:
+        return sigmas[0]
+    if s >= gaps[n - 1]:
+        return s
+    j = np.searchsorted(gaps, s)  # gaps[j - 1] < s <= gaps[j]
+    w = (s - gaps[j - 1]) / (gaps[j] - gaps[j - 1])
+    return max(sigmas[j - 1] + w * (sigmas[j] - sigmas[j - 1]), s)
+
+
+@njit(inline="always", cache=True)
+def taper(s, s0, s1):
+    """1 below s0, 0 above s1, a smoothstep between (the calibrated correction's fade-out)."""
+    if s <= s0:
+        return 1.0
+    if s >= s1:
+        return 0.0
+    x = (s1 - s) / (s1 - s0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+@njit(inline="always", cache=True)
+def normal_cutoff(s, k, wall):
+    """The normal mode's cut-off at gap s and its weight: (cut_n, 1) for the shifted law, (sigma(s), taper(s))
+    for the calibrated one (pair or ``wall`` table)."""
+    if not k.calibrated:
+        return k.cut_n, 1.0
+    if wall:
+        return effective_cutoff(s, k.wall_s, k.wall_sig), taper(s, k.taper0, k.taper1)
+    return effective_cutoff(s, k.pair_s, k.pair_sig), taper(s, k.taper0, k.taper1)
+
+
+@njit(inline="always", cache=True)
 def lubrication_sphere(s, a, b, k):
     """Normal and tangential resistances f(s), g(s) <= 0 of two spheres of radii a, b at gap s (Eq. 8,
-    Jeffrey & Onishi / Kim & Karrila leading terms, physics.md 4.1), each shifted to zero at its cut-off."""
+    Jeffrey & Onishi / Kim & Karrila leading terms, physics.md 4.1), each shifted to zero at its cut-off
+    (the normal one at the calibrated sigma(s), tapered, with ``k.calibrated``)."""
     s = max(s, k.s_min * 0.5 * (a + b))
     f = 0.0
     g = 0.0
-    if s < k.cut_n:
+    cut, weight = normal_cutoff(s, k, False)
+    if s < cut and weight > 0.0:
         lead = (a * b / (a + b)) ** 2
         clog = a * b * (a * a + 7.0 * a * b + b * b) / (5.0 * (a + b) ** 3)
-        f = -6.0 * math.pi * k.eta * (lead * (1.0 / s - 1.0 / k.cut_n) + clog * math.log(k.cut_n / s))
+        f = -6.0 * math.pi * k.eta * weight * (lead * (1.0 / s - 1.0 / cut) + clog * math.log(cut / s))
     if s < k.cut_t:
         ct = 4.0 * a * b * (2.0 * a * a + a * b + 2.0 * b * b) / (15.0 * (a + b) ** 3)
         g = -6.0 * math.pi * k.eta * ct * math.log(k.cut_t / s)
@@ -178,12 +220,14 @@ def lubrication_sphere(s, a, b, k):
 @njit(inline="always", cache=True)
 def lubrication_wall(s, a, k):
     """f(s), g(s) of a sphere of radius a at gap s from a plane wall (Brenner/Cox normal resistance, the
-    log tangential term; physics.md 4.4), each shifted to zero at its cut-off."""
+    log tangential term; physics.md 4.4), each shifted to zero at its cut-off (the normal one as in
+    `lubrication_sphere`)."""
     s = max(s, k.s_min * a)
     f = 0.0
     g = 0.0
-    if s < k.cut_n:
-        f = -6.0 * math.pi * k.eta * a * (a * (1.0 / s - 1.0 / k.cut_n) + 0.2 * math.log(k.cut_n / s))
+    cut, weight = normal_cutoff(s, k, True)
+    if s < cut and weight > 0.0:
+        f = -6.0 * math.pi * k.eta * a * weight * (a * (1.0 / s - 1.0 / cut) + 0.2 * math.log(cut / s))
     if s < k.cut_t:
         g = -6.0 * math.pi * k.eta * a * (8.0 / 15.0) * math.log(k.cut_t / s)
     return f, g

@@ -274,7 +274,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         fluid=fluid,
         walls=tuple(walls),
         spheres=tuple(spheres),
-        lubrication=Lubrication(**tables.get("lubrication", {})),
+        lubrication=Lubrication(**{"form": preset["lubrication_form"], **tables.get("lubrication", {})}),
         repulsion=Repulsion(**tables.get("repulsion", {})),
         time=time,
         output=output,

@@ -48,13 +48,13 @@ SHELL_PLACEMENTS = ("rings", "fibonacci")
 #: (BOUNDARY_PRESSURES), "paper" and "morris" keep the paper's "absolute" form.
 MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                     "d_floor": 0.5, "shells": "fibonacci", "boundary_pressure": "balanced",
-                    "torque_arm": "fluid"},
+                    "torque_arm": "fluid", "lubrication_form": "calibrated"},
           "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
                     "d_floor": 0.0, "shells": "rings", "boundary_pressure": "absolute",
-                    "torque_arm": "boundary"},
+                    "torque_arm": "boundary", "lubrication_form": "shifted"},
           "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                      "d_floor": 0.25, "shells": "rings", "boundary_pressure": "absolute",
-                     "torque_arm": "boundary"}}
+                     "torque_arm": "boundary", "lubrication_form": "shifted"}}
 DEFAULT_MODEL = "sphve"
 #: Particle elements an output writer can store (``output.fields``; `sphve.io.h5md.ELEMENTS` writes them).
 OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
@@ -344,6 +344,9 @@ class Sphere:
 
 
 LUBRICATION_VISCOSITIES = ("total", "solvent")
+#: The normal lubrication law: shifted to zero at the cut-off (the paper's), or completing what SPH resolves
+#: with the calibrated effective cut-off sigma(s/dx) (`sphve.bodies.calibration`).
+LUBRICATION_FORMS = ("calibrated", "shifted")
 CUTOFF_UNITS = ("dx", "radius")
 
 
@@ -364,6 +367,9 @@ class Lubrication:
     s_min: float = 1e-5  # gap floor, in units of the pair's mean radius
     viscosity: str = "total"
     walls: bool = False  # sphere-wall lubrication (Brenner's normal and the log tangential resistance)
+    # the normal law (LUBRICATION_FORMS): "shifted" at ``cutoff`` (the paper's) or "calibrated" (the
+    # table's sigma(s/dx); ``cutoff`` then sets only the tangential cut-off); the loader takes the preset's
+    form: str = "calibrated"
     tolerance: float = 1e-3  # relative change of the sphere velocities between successive sweeps
     max_sweeps: int = 1024
 
@@ -377,6 +383,9 @@ class Lubrication:
             raise out_of_range("lubrication.tangential_fraction", self.tangential_fraction, "in (0, 1]")
         if not 0 < self.s_min < 1:
             raise out_of_range("lubrication.s_min", self.s_min, "in (0, 1) (fraction of the radius)")
+        if self.form not in LUBRICATION_FORMS:
+            raise out_of_range("lubrication.form", self.form,
+                               "one of " + ", ".join(map(repr, LUBRICATION_FORMS)))
         if self.viscosity not in LUBRICATION_VISCOSITIES:
             raise out_of_range("lubrication.viscosity", self.viscosity,
                                "one of " + ", ".join(map(repr, LUBRICATION_VISCOSITIES)))

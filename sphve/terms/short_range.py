@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from ..bodies import calibration
 from ..bodies.shortrange import (
     Bodies,
     Pairs,
@@ -43,9 +44,19 @@ def coefficients(scene):
     unit = dx if lub.cutoff_unit == "dx" else a_mean
     cut_n = lub.cutoff * unit if lub.enabled else 0.0
     eta = fl.eta if lub.viscosity == "total" else fl.eta_s
-    return ShortRangeCoef(eta, cut_n, lub.tangential_fraction * cut_n, lub.s_min,
-                          bool(lub.walls and lub.enabled), rep.force, rep.tau, rep.cut, rep.s_min,
-                          bool(rep.walls and rep.force > 0))
+    k = ShortRangeCoef(eta, cut_n, lub.tangential_fraction * cut_n, lub.s_min,
+                       bool(lub.walls and lub.enabled), rep.force, rep.tau, rep.cut, rep.s_min,
+                       bool(rep.walls and rep.force > 0))
+    if lub.enabled and lub.form == "calibrated" and scene.spheres:
+        pair, wall = calibration.tables(scene)
+        k = k._replace(calibrated=True, pair_s=pair.s, pair_sig=pair.sigma, wall_s=wall.s,
+                       wall_sig=wall.sigma, taper0=pair.taper0, taper1=pair.taper1)
+    return k
+
+
+def lubrication_reach(k):
+    """The largest gap at which lubrication acts: the cut-offs, or the calibrated taper's end."""
+    return max(k.cut_n, k.cut_t, k.taper1 if k.calibrated else 0.0)
 
 
 def needed(scene):
@@ -72,7 +83,7 @@ class ShortRange:
         self.substeps_last = 1
         self.min_gap = np.inf
         self.walls = coef.walls
-        self.reach_lub = max(self.k.cut_n, self.k.cut_t)
+        self.reach_lub = lubrication_reach(self.k)
         self.reach_rep = self.k.rep_cut / self.k.tau if self.k.rep_force > 0 else 0.0
         self._rep = np.zeros((len(scene.spheres), 3))
         self._pair_cache = None

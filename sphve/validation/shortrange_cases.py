@@ -42,6 +42,21 @@ def squeeze_scene(res=5, box=10, s0=1.2, U=0.05, ma=0.05, eta=1.0, wall=False, f
     return d, F
 
 
+def prescribed_squeeze_scene(res, box, s0, wall=False, speed=1.0, c_s=None, rho0=None,
+                             boundary_pressure=None):
+    """`squeeze_scene` with the spheres in prescribed motion and lubrication off, for measuring what SPH alone
+    resists along a prescribed trajectory (scripts/lubrication_calibration.py, squeeze_resolved_force.py);
+    ``speed`` scales the driving force F (returned) and so the trajectory's speed at every gap."""
+    d, F = squeeze_scene(res, box, s0=s0, wall=wall, force_factor=speed)
+    for sp in d["spheres"]:
+        sp.update(motion="prescribed", force=[0.0, 0.0, 0.0])
+    d["lubrication"] = {"enabled": False}
+    for key, value in (("c_s", c_s), ("rho0", rho0), ("boundary_pressure", boundary_pressure)):
+        if value:
+            d["fluid"][key] = value
+    return d, F
+
+
 def _gap(sim, wall):
     """Current surface gap s: sphere-sphere, or sphere 0 to the z = 0 wall."""
     s = sim.spheres
@@ -111,8 +126,11 @@ def squeeze_errors(samples, F, eta, gaps, wall):
 # resistance: -12% at 0.1 a with the 1 dx cut-off, against -8.9% in the 8a box). tol_quick = tol: the
 # reference is exact and the 8a box keeps the images and the start within it (tests/validation/test_quick.py;
 # at the default 2 dx cut-off both forms read the same known shortfall, docs/validation.md)
+# tol 5%: issue 28's gate for the calibrated lubrication (every gap 0.5 a ... 0.01 a); s = 1 a (far field,
+# box, start) is reported, not judged (FAR_GAP).
 SQUEEZE = dict(res=5, box=10, s0=2.5, res_quick=4, box_quick=8, s0_quick=1.5, gaps_quick=(0.5, 0.2, 0.1),
-               tol=0.10, tol_quick=0.10)
+               tol=0.05, tol_quick=0.05)
+FAR_GAP = 1.0
 
 
 def _squeeze(case, comm, quick, overrides, wall=False, res=None):
@@ -129,13 +147,15 @@ def _squeeze(case, comm, quick, overrides, wall=False, res=None):
     eta = sim.scene.fluid.eta
     rows = squeeze_errors(samples, F, eta, gaps, wall)
     missing = [r["gap"] for r in rows if r["error"] is None]
-    err = max((abs(r["error"]) for r in rows if r["error"] is not None), default=math.inf)
+    err = max((abs(r["error"]) for r in rows if r["error"] is not None and r["gap"] < FAR_GAP),
+              default=math.inf)
     if missing:
         err = math.inf
     ref = "Brenner (1961) sphere-wall series" if wall else "two-sphere free-surface series"
     form = f", quick form ({box}a box from {s0} a)" if quick else ""
+    lub = sim.scene.lubrication
     params = {"Re": 0.05, "Ma": 0.05, "resolution": f"a/dx = {res}{form}", "box": f"{box}a",
-              "lubrication cut-off": f"{sim.scene.lubrication.cutoff} dx",
+              "lubrication": (f"{lub.form}" if lub.form == "calibrated" else f"shifted at {lub.cutoff} dx"),
               "reference": f"{ref}, physics.md 8.5"}
     extra = {"gaps": rows, "min_gap": float(samples[:, 1].min()), "missing_gaps": missing,
              "sweeps_last": next((t.sweeps for t in sim.terms if hasattr(t, "sweeps")), None)}

@@ -79,33 +79,43 @@ def test_quick_couette_steady_without_slip(model):
     assert abs(res["parameters"]["core_shear_rate"] / res["parameters"]["gamma_dot"] - 1) <= 2e-3, res
 
 
-@pytest.mark.slow  # ~3 min: the shortfall stays recorded (`pytest -m slow`), off the default suite
-@pytest.mark.xfail(strict=True, reason="measured shortfall: with the default model's balanced background "
-                   "pressure (issue 28, part 1) SPH resolves more of the squeeze and the shifted lubrication "
-                   "at 1 dx counts some of it twice: -11.2% at s = 0.1 a (docs/validation.md); the "
-                   "calibrated lubrication of issue 28 part 3 is what removes it")
-def test_quick_squeeze_pair_at_one_dx_cutoff():
-    """Two spheres squeezed together by constant forces (a/dx = 4, 8a periodic box, from s = 1.5 a): with the
-    lubrication cut-off at 1 dx, the one the cut-off study picks (docs/validation.md), the approach speed at
-    gaps 0.5, 0.2 and 0.1 a (from the gap's rate of change) is within 10% of the exact two-sphere
-    resistance (physics.md 8.5), SPH far field and lubrication together (measured +1.7%, +9.3%, -8.9% with
-    the paper's "absolute" background pressure; +1.5%, +7.8%, -11.2% with the default "balanced"). Strict:
-    an XPASS fails the suite."""
-    res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True, overrides=["lubrication.cutoff=1.0"])
+@pytest.mark.slow  # ~2 min on one core
+def test_quick_squeeze_pair_calibrated():
+    """Two spheres squeezed together by constant forces (a/dx = 4, 8a periodic box, from s = 1.5 a) with the
+    default calibrated lubrication (lubrication.form = "calibrated", issue 28): the approach speed at gaps
+    0.5, 0.2 and 0.1 a (from the gap's rate of change) within 5% of the exact two-sphere resistance
+    (physics.md 8.5), the issue's gate; measured +1.5%, +0.5%, +0.4% (docs/validation.md). a/dx = 4 is one of
+    the resolutions the table was fitted on; a/dx = 3 and 5 are the out-of-sample checks (scripts/
+    squeeze_free.py)."""
+    res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True)
     print(res["gaps"])
-    assert res["passed"] and not res["missing_gaps"], res["gaps"]
+    assert not res["missing_gaps"], res["gaps"]
+    assert all(abs(r["error"]) <= 0.05 for r in res["gaps"]), res["gaps"]
+
+
+@pytest.mark.slow  # ~3 min: the shortfall stays recorded (`pytest -m slow`), off the default suite
+@pytest.mark.xfail(strict=True, reason="measured shortfall of the paper's law: with the shifted lubrication "
+                   "at 1 dx SPH's resolved part is still counted twice at 0.1 a: -11.2% "
+                   "(docs/validation.md); the calibrated form is what removes it")
+def test_quick_squeeze_pair_shifted_at_one_dx():
+    """The same with the paper's shifted law at 1 dx, the cut-off the cut-off study picks
+    (docs/validation.md): within 10% at 0.5, 0.2, 0.1 a is the tolerance; measured +1.5%, +7.8%, -11.2%.
+    Strict: an XPASS fails the suite."""
+    res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True,
+                   overrides=["lubrication.form=shifted", "lubrication.cutoff=1.0"])
+    print(res["gaps"])
+    assert not res["missing_gaps"] and all(abs(r["error"]) <= 0.10 for r in res["gaps"]), res["gaps"]
 
 
 @pytest.mark.slow  # ~4 min: the known shortfall stays recorded (`pytest -m slow`), off the default suite
-@pytest.mark.xfail(strict=True, reason="measured shortfall: with the recommended cut-off 2 dx the "
-                   "SPH-resolved part of the squeeze is counted twice, -20% at s = 0.2 a (docs/validation)")
-def test_quick_squeeze_pair_at_the_default_cutoff():
-    """The same at the default cut-off 2 dx (physics.md 4.2's recommendation): 10% is the tolerance; the
-    measured errors are +1.5%, -20.0%, -21.5% (+1.5%, -19.1%, -19.6% with the paper's "absolute" background
-    pressure). Strict: an XPASS (the shortfall fixed) fails the suite."""
-    res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True)
+@pytest.mark.xfail(strict=True, reason="measured shortfall of the paper's law: with the shifted lubrication "
+                   "at 2 dx the SPH-resolved part of the squeeze is counted twice, -20% at s = 0.2 a")
+def test_quick_squeeze_pair_shifted_at_two_dx():
+    """The same with the shifted law at physics.md 4.2's recommended 2 dx (model = "paper"'s): measured
+    +1.5%, -20.0%, -21.5% against the 10% tolerance. Strict: an XPASS fails the suite."""
+    res = run_case("squeeze-pair", MPI.COMM_SELF, quick=True, overrides=["lubrication.form=shifted"])
     print(res["gaps"])
-    assert res["passed"] and not res["missing_gaps"], res["gaps"]
+    assert not res["missing_gaps"] and all(abs(r["error"]) <= 0.10 for r in res["gaps"]), res["gaps"]
 
 
 def test_quick_stiff_short_range():

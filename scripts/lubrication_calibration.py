@@ -1,0 +1,193 @@
+"""Calibrate the normal lubrication correction on what SPH resolves (issue 28, part 3).
+
+``measure``: two spheres (``--geometry pair``) or a sphere and the floor of a z-channel (``wall``) are moved
+along the exact quasi-steady squeeze trajectory of a constant force F (prescribed motion, U(s) =
+F / (6 pi eta a lambda(s)), physics.md 8.5) with lubrication off, and the SPH force on them (Eq. 7) is
+recorded; ``--speed`` scales F (and so U at every gap), so two speeds separate the resistance R_SPH from a
+velocity-independent residue. One JSON row per run: R_SPH(s) = F_SPH / (6 pi eta a U) and the exact
+lambda(s) at the gaps of ``GRID`` (s/dx), with the conditions (a/dx, Ma, P0 a/(eta U)).
+
+``fit``: from measured rows (a/dx 4 and 5 at speed 1), per geometry, the effective cut-off sigma(s/dx) at
+which the shifted law completes SPH exactly, R_SPH(s) + f(s; sigma) / (6 pi eta a) = lambda(s), averaged
+over the resolutions; written to sphve/data/lubrication.json (`sphve.bodies.calibration` reads it). With
+two speeds of one resolution it also prints the gates: R_SPH(U/2)/R_SPH(U) and the residue F_0/F.
+
+    NUMBA_NUM_THREADS=1 mpiexec.openmpi -n 2 .venv/bin/python scripts/lubrication_calibration.py measure \\
+        --geometry pair --res 4 [--speed 0.5] [--box 8] [--s0 1.5] >> docs/lubrication-calibration.jsonl
+    .venv/bin/python scripts/lubrication_calibration.py fit docs/lubrication-calibration.jsonl
+"""
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+#: Gaps s/dx of the table: dense where SPH stops resolving the gap (below ~1 dx), to 2.5 dx where the
+#: correction has tapered to zero.
+GRID = (0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5)
+S_MIN = 0.01  # the trajectory ends at s = 0.01 a (the smallest validation gap)
+DATA = Path(__file__).resolve().parents[1] / "sphve" / "data" / "lubrication.json"
+
+
+def exact_factor(gap, wall):
+    """lambda(s): the exact resistance over 6 pi eta a U (Brenner 1961 wall; the free mid-plane pair)."""
+    from sphve.validation import analytic
+
+    return analytic.squeeze_wall_factor(1.0 + gap) if wall else analytic.squeeze_pair_factor(1.0 + 0.5 * gap)
+
+
+def measure(args):
+    from mpi4py import MPI
+
+    from sphve import smoke
+    from sphve.scene import load_scene
+    from sphve.simulation import Simulation
+    from sphve.validation.shortrange_cases import prescribed_squeeze_scene
+
+    wall = args.geometry == "wall"
+    d, F = prescribed_squeeze_scene(args.res, args.box, args.s0, wall, args.speed, args.cs, args.rho0)
+    scene = load_scene(d)
+    sim = Simulation(scene, MPI.COMM_WORLD)
+    s = sim.spheres
+    eta = scene.fluid.eta
+    dx = scene.domain.dx
+
+    def gap_now():
+        return float(s.centre[0, 2] - 1.0) if wall else float(np.linalg.norm(s.centre[1] - s.centre[0]) - 2.0)
+
+    def set_speed(gap):
+        u = F / (6 * math.pi * eta * exact_factor(gap, wall))
+        if wall:
+            s.velocity[0] = [0.0, 0.0, -u]
+        else:
+            s.velocity[0] = [u, 0.0, 0.0]
+            s.velocity[1] = [-u, 0.0, 0.0]
+        return u
+
+    rows = []
+    sim.initialise()
+    gap = gap_now()
+    while gap > S_MIN and not smoke.reached(sim):  # (a SPHVE_SMOKE run stops at its cap)
+        u = set_speed(gap)
+        sim.step()
+        gap = gap_now()
+        # the SPH force resisting the approach (on the sphere moving +x, or down to the floor)
+        f = s.force[0, 2] if wall else 0.5 * (-s.force[0, 0] + s.force[1, 0])
+        rows.append((gap, set_speed(gap) if gap > 0 else u, f))
+    rows = np.array(rows)
+    order = np.argsort(rows[:, 0])
+    sg, su, sf = rows[order, 0], rows[order, 1], rows[order, 2]
+    p0 = scene.fluid.c_s**2 * (scene.fluid.rho - scene.fluid.rho0)
+    u_scale = F / (6 * math.pi * eta)
+    out = {"geometry": args.geometry, "res": args.res, "box": args.box, "s0": args.s0, "speed": args.speed,
+           "c_s": scene.fluid.c_s, "rho0": scene.fluid.rho0, "F": F, "U": u_scale,
+           "Ma": u_scale / scene.fluid.c_s, "P0_a_over_eta_U": p0 / (eta * u_scale),
+           "steps": sim.step_count, "n_particles": sim.n_total(), "ranks": sim.decomp.size, "gaps": []}
+    for g in GRID:
+        gap = g * dx
+        if gap < sg[0] or gap > sg[-1]:
+            continue
+        f_sph = float(np.interp(np.log(gap), np.log(sg), sf))
+        u = float(np.interp(np.log(gap), np.log(sg), su))
+        out["gaps"].append({"s_dx": g, "s_a": gap, "U": u, "F_sph": f_sph,
+                            "R_sph": f_sph / (6 * math.pi * eta * u), "lambda": exact_factor(gap, wall)})
+    if MPI.COMM_WORLD.rank == 0:
+        print(json.dumps(out), flush=True)
+
+
+def shifted(s, sigma, wall):
+    """The shifted normal law f(s; sigma) over 6 pi eta a U (a = 1; `bodies.shortrange`): on the relative
+    speed 2U of a pair, on U for a wall."""
+    if s >= sigma:
+        return 0.0
+    if wall:
+        return (1.0 / s - 1.0 / sigma) + 0.2 * math.log(sigma / s)
+    return 2.0 * (0.25 * (1.0 / s - 1.0 / sigma) + 0.225 * math.log(sigma / s))
+
+
+def effective_cutoff(s, deficit, wall):
+    """The sigma >= s with shifted(s, sigma) = deficit (bisection in log sigma); s where the deficit <= 0."""
+    if deficit <= 0.0:
+        return s
+    lo, hi = s, s * 1e6
+    for _ in range(200):
+        mid = math.sqrt(lo * hi)
+        if shifted(s, mid, wall) < deficit:
+            lo = mid
+        else:
+            hi = mid
+    return math.sqrt(lo * hi)
+
+
+def fit(args):
+    rows = [json.loads(line) for line in open(args.rows) if line.strip()]
+    table = {"source": "scripts/lubrication_calibration.py fit " + args.rows, "grid_s_dx": list(GRID),
+             "taper_dx": [2.0, 2.5], "conditions": []}
+    # a group: one geometry and fluid; its speed-1 rows set the condition (Ma, P0 a/(eta U)), its speed-1/2
+    # rows the gates
+    keys = sorted({(r["geometry"], r["c_s"], r["rho0"], r["box"]) for r in rows})
+    for geometry, c_s, rho0, box in keys:
+        wall = geometry == "wall"
+        sel = [r for r in rows
+               if (r["geometry"], r["c_s"], r["rho0"], r["box"]) == (geometry, c_s, rho0, box)]
+        fitrows = [r for r in sel if r["speed"] == 1.0 and r["res"] in (4, 5)]
+        if not fitrows:
+            continue
+        ma, p0 = round(fitrows[0]["Ma"], 6), round(fitrows[0]["P0_a_over_eta_U"], 4)
+        sig = {}
+        for r in fitrows:
+            dx = 1.0 / r["res"]
+            for g in r["gaps"]:
+                deficit = g["lambda"] - g["R_sph"]
+                sig.setdefault(g["s_dx"], []).append(effective_cutoff(g["s_a"], deficit, wall) / dx)
+        grid = [g for g in GRID if g in sig]
+        sigma = [float(np.mean(sig[g])) for g in grid]
+        spread = [float(np.ptp(sig[g])) for g in grid]
+        cond = {"geometry": geometry, "Ma": ma, "P0_a_over_eta_U": p0,
+                "resolutions": sorted({r["res"] for r in fitrows}), "s_dx": grid, "sigma_dx": sigma,
+                "spread_dx": spread}
+        table["conditions"].append(cond)
+        print(json.dumps(cond))
+        for res in sorted({r["res"] for r in sel}):
+            speeds = {r["speed"]: r for r in sel if r["res"] == res}
+            if 1.0 in speeds and 0.5 in speeds:
+                a, b = speeds[1.0], speeds[0.5]
+                gates = []
+                for ga in a["gaps"]:
+                    gb = next((g for g in b["gaps"] if g["s_dx"] == ga["s_dx"]), None)
+                    if gb is None:
+                        continue
+                    # F = R U + F0 at the two speeds (U_b = U_a / 2 at every gap)
+                    r_lin = (ga["F_sph"] - gb["F_sph"]) / (ga["U"] - gb["U"])
+                    f0 = ga["F_sph"] - r_lin * ga["U"]
+                    gates.append({"s_dx": ga["s_dx"], "R_half_over_R": gb["R_sph"] / ga["R_sph"],
+                                  "residue_over_F": f0 / a["F"]})
+                print(json.dumps({"geometry": geometry, "res": res, "gates": gates}))
+    if args.write:
+        DATA.write_text(json.dumps(table, indent=1) + "\n")
+        print(f"wrote {DATA}", file=sys.stderr)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    m = sub.add_parser("measure", help="one prescribed trajectory: R_SPH at the table's gaps")
+    m.add_argument("--geometry", choices=("pair", "wall"), default="pair")
+    m.add_argument("--res", type=int, default=4)
+    m.add_argument("--box", type=float, default=8.0)
+    m.add_argument("--s0", type=float, default=1.5)
+    m.add_argument("--speed", type=float, default=1.0, help="scales the driving force F and so U(s)")
+    m.add_argument("--cs", type=float, default=None, help="sound speed (default: the case's, U/Ma)")
+    m.add_argument("--rho0", type=float, default=None, help="EOS reference density (default: 0.9 rho)")
+    f = sub.add_parser("fit", help="the sigma(s/dx) table from measured rows, and the speed gates")
+    f.add_argument("rows")
+    f.add_argument("--write", action="store_true", help=f"write the table to {DATA}")
+    args = ap.parse_args()
+    measure(args) if args.command == "measure" else fit(args)
+
+
+if __name__ == "__main__":
+    main()
