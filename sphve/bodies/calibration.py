@@ -74,11 +74,9 @@ def tables(scene, data=None):
         rows = [c for c in data["conditions"] if c["geometry"] == geometry]
         if not rows:
             raise ValueError(f"sphve/data/lubrication.json has no {geometry} table")
-        if cond is None or not used[geometry]:
-            best = rows[0] if cond is None else min(rows, key=lambda c: _distance(c, *cond))
-        else:
+        best = rows[0] if cond is None else min(rows, key=lambda c: _distance(c, *cond))
+        if cond is not None and used[geometry]:
             ma, p0 = cond
-            best = min(rows, key=lambda c: _distance(c, ma, p0))
             far = (max(best["Ma"] / ma, ma / best["Ma"]) > RANGE_FACTOR
                    or max(best["P0_a_over_eta_U"] / p0, p0 / best["P0_a_over_eta_U"]) > RANGE_FACTOR)
             if far:

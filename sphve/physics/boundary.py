@@ -67,7 +67,7 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
     offset from the centre image, distance to the surface, velocity relative to the rigid body) is computed
     once per run of partners on that sphere. ``fac`` holds the `rates.Factors`, ``poly`` the
     `PolymerRows` (or None), ``coef`` the `model.PairCoef`, ``walls`` the `model.WallTable` and ``sph``
-    the `model.SphereTable` (either may be None). Fills the per-thread sf (nt, nb, 3; no rows without
+    the `model.SphereTable` (either may be None). Fills the per-thread sf (nt, nb, 6; no rows without
     spheres) with the reaction forces on the sorted boundary particles, and the per-thread wf (nt, wall
     planes, 3) with the force the owned fluid exerts on each wall plane (Eq. 7 for a wall: the sum of the
     reactions, the rheometer's wall force). sf's last three columns hold the moment that moves each
