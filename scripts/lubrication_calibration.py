@@ -1,4 +1,4 @@
-"""Calibrate the normal lubrication correction on what SPH resolves (issue 28, part 3).
+"""Calibrate the lubrication corrections on what SPH resolves (issue 28, part 3): normal and tangential.
 
 ``measure``: two spheres (``--geometry pair``) or a sphere and the floor of a z-channel (``wall``) are moved
 along the exact quasi-steady squeeze trajectory of a constant force F (prescribed motion, U(s) =
@@ -11,10 +11,15 @@ lambda(s) at the gaps of ``GRID`` (s/dx), with the conditions (a/dx, Ma, P0 a/(e
 which the shifted law completes SPH exactly, R_SPH(s) + f(s; sigma) / (6 pi eta a) = lambda(s), averaged
 over the resolutions; written to sphve/data/lubrication.json (`sphve.bodies.calibration` reads it). With
 two speeds of one resolution it also prints the gates: R_SPH(U/2)/R_SPH(U) and the residue F_0/F.
+``--geometry slide`` rows (a sphere sliding along the floor without rotating, one gap per run) give with
+``fit --slide`` the tangential table sigma_t(s/dx) (`fit_slide`).
 
     NUMBA_NUM_THREADS=1 mpiexec.openmpi -n 2 .venv/bin/python scripts/lubrication_calibration.py measure \\
         --geometry pair --res 4 [--speed 0.5] [--box 8] [--s0 1.5] >> docs/lubrication-calibration.jsonl
-    .venv/bin/python scripts/lubrication_calibration.py fit docs/lubrication-calibration.jsonl
+    NUMBA_NUM_THREADS=1 mpiexec.openmpi -n 2 .venv/bin/python scripts/lubrication_calibration.py measure \\
+        --geometry slide --res 4 --gap 0.2 --box 10 --t-end 16 >> docs/lubrication-slide.jsonl
+    .venv/bin/python scripts/lubrication_calibration.py fit docs/lubrication-calibration.jsonl \\
+        --slide docs/lubrication-slide.jsonl [--write]
 """
 
 import argparse
@@ -98,6 +103,21 @@ def measure(args):
         print(json.dumps(out), flush=True)
 
 
+def measure_slide(args):
+    """Steady SPH force and torque on the sphere sliding along the floor at one gap
+    (`shortrange_cases.slide_run`): one JSON row."""
+    from mpi4py import MPI
+
+    from sphve.validation import analytic
+    from sphve.validation.shortrange_cases import slide_run
+
+    out, sim = slide_run(MPI.COMM_WORLD, args.res, args.box, args.height, args.gap, args.t_end, args.speed)
+    out = {"geometry": "slide", **out, "F_exact": analytic.sliding_wall_force(args.gap) if args.gap <= 0.6
+           else None, "n_particles": sim.n_total(), "ranks": sim.decomp.size}
+    if MPI.COMM_WORLD.rank == 0:
+        print(json.dumps(out), flush=True)
+
+
 def shifted(s, sigma, wall):
     """The shifted normal law f(s; sigma) over 6 pi eta a U (a = 1; `bodies.shortrange`): on the relative
     speed 2U of a pair, on U for a wall."""
@@ -122,9 +142,81 @@ def effective_cutoff(s, deficit, wall):
     return math.sqrt(lo * hi)
 
 
+def box_factors(rows, box, big):
+    """F_inf/F_box of the sliding sphere at each (res, gap) measured in both periodic boxes (box, big):
+    the periodic images enter as 1/L^2 (the mean flow a square array drags, docs/validation.md)."""
+    from sphve.validation.shortrange_cases import extrapolate_box
+
+    out = {}
+    for r in rows:
+        if r["box"] != box:
+            continue
+        b = next((q for q in rows
+                  if q["box"] == big and q["res"] == r["res"] and q["gap_a"] == r["gap_a"]), None)
+        if b is not None:
+            out[(r["res"], r["gap_a"])] = extrapolate_box(r["F_sph"], b["F_sph"], box, big) / r["F_sph"]
+    return out
+
+
+def fit_slide(rows, box=10.0, big=20.0):
+    """The tangential table sigma_t(s/dx): where SPH (box-extrapolated) plus (8/15) ln(sigma_t/s) equals
+    Goldman-Cox-Brenner's F*_t (the Chaoui-Feuillebois series, `analytic.sliding_wall_force`), from the
+    sliding rows of the production box at a/dx 4 and 5; the box factor at a gap is interpolated linearly in
+    s between the gaps where both boxes were measured (held beyond them)."""
+    from sphve.validation import analytic
+
+    factors = box_factors(rows, box, big)
+    fg = sorted({g for _, g in factors})
+    fm = [float(np.mean([v for (_, g2), v in factors.items() if g2 == g])) for g in fg]
+
+    def m_at(gap):
+        return float(np.interp(gap, fg, fm))
+
+    sig = {}
+    for r in rows:
+        if r["box"] != box or r["res"] not in (4, 5) or r["gap_a"] > 0.6:
+            continue
+        deficit = analytic.sliding_wall_force(r["gap_a"]) - m_at(r["gap_a"]) * r["F_sph"]
+        sigma = r["gap_a"] * math.exp(15.0 / 8.0 * deficit) if deficit > 0 else r["gap_a"]
+        sig.setdefault(round(r["s_dx"], 6), []).append(sigma * r["res"])
+    grid = sorted(sig)
+    first = next(r for r in rows if r["box"] == box)
+    cond = {"geometry": "slide", "Ma": round(first["Ma"], 6),
+            "P0_a_over_eta_U": round(first["P0_a_over_eta_U"], 4),
+            "resolutions": sorted({r["res"] for r in rows if r["box"] == box and r["res"] in (4, 5)}),
+            "box_factor_gaps_a": fg, "box_factors": fm,
+            "s_dx": grid, "sigma_dx": [float(np.mean(sig[g])) for g in grid],
+            "spread_dx": [float(np.ptp(sig[g])) for g in grid]}
+    print(json.dumps(cond))
+    for r in sorted((r for r in rows if r["box"] == box), key=lambda r: (r["res"], r["gap_a"])):
+        if r["gap_a"] <= 0.6:
+            print(json.dumps({"check": "slide", **slide_check(r, cond, m_at(r["gap_a"]))}))
+    return cond
+
+
+def slide_check(row, cond, m, taper_dx=(2.0, 2.5)):
+    """One sliding row completed by the fitted tangential law (`bodies.shortrange.lubrication_wall` with the
+    table at the row's dx): the box-corrected SPH force plus the lubrication, against GCB."""
+    from sphve.bodies.shortrange import ShortRangeCoef, lubrication_wall
+    from sphve.validation import analytic
+
+    dx = 1.0 / row["res"]
+    z = np.zeros(0)
+    k = ShortRangeCoef(1.0, 0.0, 0.0, 1e-5, True, 0.0, 1.0, 5.0, 1e-6, False, True, z, z,
+                       np.array([1e-9, 2e-9]), np.array([1e-9, 2e-9]), taper_dx[0] * dx, taper_dx[1] * dx,
+                       np.asarray(cond["s_dx"]) * dx, np.asarray(cond["sigma_dx"]) * dx)
+    f_lub = -lubrication_wall(row["gap_a"], 1.0, k)[1] / (6 * math.pi)
+    f = m * row["F_sph"] + f_lub
+    f_ref = analytic.sliding_wall_force(row["gap_a"])
+    return {"res": row["res"], "gap_a": row["gap_a"], "s_dx": row["s_dx"], "share": m * row["F_sph"] / f_ref,
+            "F_lub": f_lub, "error": f / f_ref - 1, "T_sph": row["T_sph"]}
+
+
 def fit(args):
     rows = [json.loads(line) for line in open(args.rows) if line.strip()]
-    table = {"source": "scripts/lubrication_calibration.py fit " + args.rows, "grid_s_dx": list(GRID),
+    source = "scripts/lubrication_calibration.py fit " + args.rows
+    source += f" --slide {args.slide}" if args.slide else ""
+    table = {"source": source, "grid_s_dx": list(GRID),
              "taper_dx": [2.0, 2.5], "conditions": []}
     # a group: one geometry and fluid; its speed-1 rows set the condition (Ma, P0 a/(eta U)), its speed-1/2
     # rows the gates
@@ -166,6 +258,8 @@ def fit(args):
                     gates.append({"s_dx": ga["s_dx"], "R_half_over_R": gb["R_sph"] / ga["R_sph"],
                                   "residue_over_F": f0 / a["F"]})
                 print(json.dumps({"geometry": geometry, "res": res, "gates": gates}))
+    if args.slide:
+        table["conditions"].append(fit_slide([json.loads(x) for x in open(args.slide) if x.strip()]))
     if args.write:
         DATA.write_text(json.dumps(table, indent=1) + "\n")
         print(f"wrote {DATA}", file=sys.stderr)
@@ -175,18 +269,28 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
     m = sub.add_parser("measure", help="one prescribed trajectory: R_SPH at the table's gaps")
-    m.add_argument("--geometry", choices=("pair", "wall"), default="pair")
+    m.add_argument("--geometry", choices=("pair", "wall", "slide"), default="pair",
+                   help="slide: a sphere sliding along the floor at one --gap (the tangential mode)")
     m.add_argument("--res", type=int, default=4)
     m.add_argument("--box", type=float, default=8.0)
     m.add_argument("--s0", type=float, default=1.5)
     m.add_argument("--speed", type=float, default=1.0, help="scales the driving force F and so U(s)")
     m.add_argument("--cs", type=float, default=None, help="sound speed (default: the case's, U/Ma)")
     m.add_argument("--rho0", type=float, default=None, help="EOS reference density (default: 0.9 rho)")
+    m.add_argument("--gap", type=float, default=0.2, help="slide: the surface gap s/a")
+    m.add_argument("--height", type=float, default=10.0, help="slide: the channel height / a")
+    m.add_argument("--t-end", type=float, default=20.0, help="slide: run time (a^2/nu units)")
     f = sub.add_parser("fit", help="the sigma(s/dx) table from measured rows, and the speed gates")
     f.add_argument("rows")
+    f.add_argument("--slide", default=None, help="sliding rows (measure --geometry slide): sigma_t")
     f.add_argument("--write", action="store_true", help=f"write the table to {DATA}")
     args = ap.parse_args()
-    measure(args) if args.command == "measure" else fit(args)
+    if args.command == "fit":
+        fit(args)
+    elif args.geometry == "slide":
+        measure_slide(args)
+    else:
+        measure(args)
 
 
 if __name__ == "__main__":

@@ -72,7 +72,8 @@ def short_range_line(sim):
     if k.cut_n > 0:
         normal = (f"calibrated sigma(s) tapered to 0 by {k.taper1:.4g} (normal)" if k.calibrated
                   else f"cut-offs {k.cut_n:.4g} (normal)")
-        parts.append(f"lubrication {normal}, {k.cut_t:.4g} (tangential), "
+        tangential = ("calibrated sigma_t(s)" if k.calibrated and k.tan_s.shape[0] else f"{k.cut_t:.4g}")
+        parts.append(f"lubrication {normal}, {tangential} (tangential), "
                      f"eta {k.eta:.4g}" + (", with the walls" if k.lub_walls else ""))
     if k.rep_force > 0:
         parts.append(f"repulsion F_rep {k.rep_force:.4g}, tau {k.tau:.4g}, cut at {k.rep_cut / k.tau:.4g}"

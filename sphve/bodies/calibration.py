@@ -61,17 +61,23 @@ def _distance(cond, ma, p0):
 
 
 def tables(scene, data=None):
-    """(pair, wall) `Table` of the scene at its dx, each from the calibrated condition nearest to the scene's
-    (in log Ma and log P0 a/(eta U)); warns, for a table the scene uses (two spheres; lubricated walls), when
-    the nearest is more than `RANGE_FACTOR` away in either."""
+    """(pair, wall, tangential) `Table` of the scene at its dx, each from the calibrated condition nearest
+    to the scene's (in log Ma and log P0 a/(eta U)); tangential (sigma_t, from a sphere sliding along a wall,
+    geometry "slide") is None where the file has none (the tangential mode then keeps its shifted cut-off).
+    Warns, for a table the scene uses (two spheres; lubricated walls), when the nearest is more than
+    `RANGE_FACTOR` away in either."""
     data = load() if data is None else data
     dx = scene.domain.dx
     cond = conditions(scene)
     taper0, taper1 = (t * dx for t in data["taper_dx"])
     used = {"pair": len(scene.spheres) >= 2, "wall": bool(scene.walls) and scene.lubrication.walls}
+    used["slide"] = used["pair"] or used["wall"]
     out = []
-    for geometry in ("pair", "wall"):
+    for geometry in ("pair", "wall", "slide"):
         rows = [c for c in data["conditions"] if c["geometry"] == geometry]
+        if not rows and geometry == "slide":
+            out.append(None)
+            continue
         if not rows:
             raise ValueError(f"sphve/data/lubrication.json has no {geometry} table")
         best = rows[0] if cond is None else min(rows, key=lambda c: _distance(c, *cond))

@@ -22,11 +22,14 @@ from numba import njit
 #: lubrication on/off; repulsion magnitude F_rep (0: none), tau, cut-off in units of 1/tau, its gap floor
 #: (fraction of the radius), sphere-wall repulsion on/off; with ``calibrated`` (lubrication.form) the
 #: normal mode takes the effective cut-off sigma(s) of the pair and wall tables (gaps, sigmas) instead of
-#: cut_n, tapered to zero between taper0 and taper1 (`sphve.bodies.calibration`).
+#: cut_n, tapered to zero between taper0 and taper1 (`sphve.bodies.calibration`), and the tangential mode
+#: its sigma_t(s) table (tan_s, tan_sig; calibrated on a sphere sliding along a wall, used for pairs and
+#: walls) instead of cut_t where that table is given.
 ShortRangeCoef = namedtuple("ShortRangeCoef",
                             "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls "
-                            "calibrated pair_s pair_sig wall_s wall_sig taper0 taper1",
-                            defaults=(False, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), 0.0, 0.0))
+                            "calibrated pair_s pair_sig wall_s wall_sig taper0 taper1 tan_s tan_sig",
+                            defaults=(False, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), 0.0, 0.0,
+                                      np.zeros(0), np.zeros(0)))
 #: Sphere centres (at the positions the kernel looks at), radii, the box for minimum images, and under
 #: Lees-Edwards shear the x offset and x velocity jump of the images one box up z (else 0, 0).
 Bodies = namedtuple("Bodies", "centre radius box_length periodic offset jump")
@@ -199,10 +202,19 @@ def normal_cutoff(s, k, wall):
 
 
 @njit(inline="always", cache=True)
+def tangential_cutoff(s, k):
+    """The tangential mode's cut-off at gap s and its weight: (cut_t, 1), or with a calibrated tangential
+    table (sigma_t(s), taper(s))."""
+    if not k.calibrated or k.tan_s.shape[0] == 0:
+        return k.cut_t, 1.0
+    return effective_cutoff(s, k.tan_s, k.tan_sig), taper(s, k.taper0, k.taper1)
+
+
+@njit(inline="always", cache=True)
 def lubrication_sphere(s, a, b, k):
     """Normal and tangential resistances f(s), g(s) <= 0 of two spheres of radii a, b at gap s (Eq. 8,
     Jeffrey & Onishi / Kim & Karrila leading terms, physics.md 4.1), each shifted to zero at its cut-off
-    (the normal one at the calibrated sigma(s), tapered, with ``k.calibrated``)."""
+    (at the calibrated sigma(s) and sigma_t(s), tapered, with ``k.calibrated``)."""
     s = max(s, k.s_min * 0.5 * (a + b))
     f = 0.0
     g = 0.0
@@ -211,9 +223,10 @@ def lubrication_sphere(s, a, b, k):
         lead = (a * b / (a + b)) ** 2
         clog = a * b * (a * a + 7.0 * a * b + b * b) / (5.0 * (a + b) ** 3)
         f = -6.0 * math.pi * k.eta * weight * (lead * (1.0 / s - 1.0 / cut) + clog * math.log(cut / s))
-    if s < k.cut_t:
+    cut, weight = tangential_cutoff(s, k)
+    if s < cut and weight > 0.0:
         ct = 4.0 * a * b * (2.0 * a * a + a * b + 2.0 * b * b) / (15.0 * (a + b) ** 3)
-        g = -6.0 * math.pi * k.eta * ct * math.log(k.cut_t / s)
+        g = -6.0 * math.pi * k.eta * weight * ct * math.log(cut / s)
     return f, g
 
 
@@ -228,8 +241,9 @@ def lubrication_wall(s, a, k):
     cut, weight = normal_cutoff(s, k, True)
     if s < cut and weight > 0.0:
         f = -6.0 * math.pi * k.eta * a * weight * (a * (1.0 / s - 1.0 / cut) + 0.2 * math.log(cut / s))
-    if s < k.cut_t:
-        g = -6.0 * math.pi * k.eta * a * (8.0 / 15.0) * math.log(k.cut_t / s)
+    cut, weight = tangential_cutoff(s, k)
+    if s < cut and weight > 0.0:
+        g = -6.0 * math.pi * k.eta * a * weight * (8.0 / 15.0) * math.log(cut / s)
     return f, g
 
 

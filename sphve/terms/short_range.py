@@ -48,9 +48,11 @@ def coefficients(scene):
                        bool(lub.walls and lub.enabled), rep.force, rep.tau, rep.cut, rep.s_min,
                        bool(rep.walls and rep.force > 0))
     if lub.enabled and lub.form == "calibrated" and scene.spheres:
-        pair, wall = calibration.tables(scene)
+        pair, wall, tan = calibration.tables(scene)
         k = k._replace(calibrated=True, pair_s=pair.s, pair_sig=pair.sigma, wall_s=wall.s,
                        wall_sig=wall.sigma, taper0=pair.taper0, taper1=pair.taper1)
+        if tan is not None:
+            k = k._replace(tan_s=tan.s, tan_sig=tan.sigma)
     return k
 
 

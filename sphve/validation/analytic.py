@@ -325,3 +325,32 @@ def squeeze_pair_factor(d: float, a: float = 1.0) -> float:
                 / (2 * math.sinh((2 * n + 1) * al) - (2 * n + 1) * math.sinh(2 * al)))
 
     return _brenner_sum(al, term)
+
+
+#: Goldman, Cox & Brenner (1967) Tables 1-2 (O'Neill's exact series) for a sphere translating parallel to a
+#: plane wall without rotating: (gap/a, F*_t, T*_t), F = 6 pi eta a U F*_t (magnitude), T = 8 pi eta a^2 U
+#: T*_t (docs/references.md; the 0.5431 row has F only).
+GCB_SLIDING = ((0.003202, 4.0223, 0.38494), (0.005004, 3.7863, 0.34187), (0.0453, 2.6475, 0.14552),
+               (0.1276, 2.1514, 0.073718), (0.5431, 1.5675, None))
+
+
+def sliding_wall_force(gap: float, a: float = 1.0) -> float:
+    """|F*_t| of a sphere translating parallel to a plane wall without rotating, at surface gap ``gap``:
+    Chaoui & Feuillebois (2003)'s near-contact series -(8/15) ln e + 0.954294 + e(-(64/375) ln e + 0.42945),
+    e = gap/a; it matches Goldman-Cox-Brenner's exact values to 0.03% at e = 0.1276 and 0.14% at 0.5431
+    (`GCB_SLIDING`), so it is refused above e = 0.6."""
+    e = gap / a
+    if not 0 < e <= 0.6:
+        raise ValueError(f"gap/a = {e!r} is outside (0, 0.6], where the series is checked against GCB")
+    le = math.log(e)
+    return -(8.0 / 15.0) * le + 0.954294 + e * (-(64.0 / 375.0) * le + 0.42945)
+
+
+def sliding_wall_torque(gap: float, a: float = 1.0) -> float:
+    """T*_t of the same sphere (Chaoui & Feuillebois's series -(1/10) ln e - 0.192953 + e(-(43/250) ln e
+    + 0.10058)); 3.8% below GCB at e = 0.1276 and worse above, so it is refused above e = 0.13."""
+    e = gap / a
+    if not 0 < e <= 0.13:
+        raise ValueError(f"gap/a = {e!r} is outside (0, 0.13], where the torque series holds to ~4%")
+    le = math.log(e)
+    return -0.1 * le - 0.192953 + e * (-(43.0 / 250.0) * le + 0.10058)

@@ -163,6 +163,115 @@ def _squeeze(case, comm, quick, overrides, wall=False, res=None):
                        sim, t0, params, extra)
 
 
+# --- slide-wall ---------------------------------------------------------------------------------------------
+
+# Issue 28's tangential mode: a sphere translating parallel to the floor without rotating, at a/dx 4 in the
+# calibration's 10a x 10a x 10a channel; the periodic images drag a mean flow that enters as 1/L^2, so the
+# row measures it itself at BOX_GAPS in a 20a box and extrapolates, interpolating the factor linearly in s
+# (docs/validation.md). tol 5%: the issue's gate on the force at s = 0.1-0.5 a; tol_quick = tol (the same
+# a/dx and reference at one gap). The torque is reported: the tangential lubrication has no torque yet
+# (issue 29), and Chaoui & Feuillebois's torque series holds to ~4% only below 0.13 a.
+SLIDE = dict(res=4, box=10.0, big=20.0, height=10.0, t_end=16.0, gaps=(0.1, 0.2, 0.3, 0.5), gaps_quick=(0.2,),
+             box_gaps=(0.2, 0.5), box_gaps_quick=(0.2,), tol=0.05, tol_quick=0.05)
+
+
+def slide_scene(res, box, height, gap, speed=1.0, U=0.05, ma=0.05):
+    """A sphere of radius 1 translating along x at ``speed`` U without rotating (prescribed motion) at surface
+    gap ``gap`` above the floor of a z-channel ``height`` tall, periodic in x and y with period ``box``;
+    lubrication off (what SPH alone resists; Re = U a/nu = 0.05, Ma 0.05 as the squeezes)."""
+    d = {"name": "slide-wall", "domain": {"size": [box, box, height], "dx": 1.0 / res},
+         "fluid": {"eta": 1.0, "c_s": U / ma}, "walls": {"normal": "z"}, "time": {"t_end": 1e9},
+         "lubrication": {"enabled": False},
+         "spheres": [{"centre": [box / 2, box / 2, 1.0 + gap], "radius": 1.0, "motion": "prescribed",
+                      "velocity": [speed * U, 0.0, 0.0]}]}
+    return d, speed * U
+
+
+def slide_run(comm, res, box, height, gap, t_end, speed=1.0, overrides=()):
+    """The SPH force and torque on the sliding sphere: means of F_x/(6 pi eta a U), T_y/(8 pi eta a^2 U)
+    and F_z/(6 pi eta a U) over the last fifth of t_end, with the fifth before (the drift); (dict, sim)."""
+    d, u = slide_scene(res, box, height, gap, speed)
+    scene = load_scene(d, overrides)
+    sim = Simulation(scene, comm)
+    s = sim.spheres
+    sim.initialise()
+    rows = []
+    while sim.t < t_end:  # (a SPHVE_SMOKE run stops at its cap: SmokeStop, a smoke row)
+        sim.step()
+        rows.append((sim.t, -s.force[0, 0] / (6 * math.pi * u), s.torque[0, 1] / (8 * math.pi * u),
+                     s.force[0, 2] / (6 * math.pi * u)))
+    rows = np.array(rows)
+    t = rows[:, 0]
+    late = t > 0.8 * t_end
+    prev = (t > 0.6 * t_end) & ~late
+    fl = scene.fluid
+    out = {"res": res, "box": box, "height": height, "gap_a": gap, "s_dx": gap * res, "speed": speed,
+           "t_end": t_end, "c_s": fl.c_s, "rho0": fl.rho0, "Ma": u / fl.c_s,
+           "P0_a_over_eta_U": fl.c_s**2 * (fl.rho - fl.rho0) / (fl.eta * u),
+           "F_sph": float(rows[late, 1].mean()), "F_sph_prev": float(rows[prev, 1].mean()),
+           "T_sph": float(rows[late, 2].mean()), "T_sph_prev": float(rows[prev, 2].mean()),
+           "Fz_sph": float(rows[late, 3].mean()), "steps": sim.step_count}
+    return out, sim
+
+
+def extrapolate_box(small, big, box, box_big):
+    """The L -> infinity value of a quantity measured in square periodic boxes box < box_big, taking the
+    images' effect as 1/L^2 (the mean flow a square array drags)."""
+    return big + (big - small) / ((box_big / box) ** 2 - 1)
+
+
+def _slide(case, comm, quick, overrides):
+    """A sphere sliding along a wall without rotating (prescribed motion): the SPH force, box-extrapolated,
+    plus the tangential lubrication of the scene's model at each gap, against Goldman, Cox & Brenner
+    (1967) (the Chaoui-Feuillebois series, within 0.14% of GCB at 0.13 and 0.54 a; physics.md 4.4)."""
+    from ..bodies.shortrange import lubrication_wall
+    from ..terms.short_range import coefficients
+
+    p = SLIDE
+    t0 = time.perf_counter()
+    gaps = p["gaps_quick"] if quick else p["gaps"]
+    box_gaps = p["box_gaps_quick"] if quick else p["box_gaps"]
+    small = {}
+    sim = None
+    for g in gaps:
+        small[g], sim = slide_run(comm, p["res"], p["box"], p["height"], g, p["t_end"], overrides=overrides)
+    big = {g: slide_run(comm, p["res"], p["big"], p["height"], g, p["t_end"], overrides=overrides)[0]
+           for g in box_gaps}
+    m_f = [extrapolate_box(small[g]["F_sph"], big[g]["F_sph"], p["box"], p["big"]) / small[g]["F_sph"]
+           for g in box_gaps]
+    d_t = [extrapolate_box(small[g]["T_sph"], big[g]["T_sph"], p["box"], p["big"]) - small[g]["T_sph"]
+           for g in box_gaps]
+    # the lubrication of the scene's own model (the calibrated sigma_t by default), at a lubricated copy
+    d, _ = slide_scene(p["res"], p["box"], p["height"], box_gaps[0])
+    d["lubrication"] = {"enabled": True, "walls": True}
+    lubricated = load_scene(d, overrides)
+    k = coefficients(lubricated)
+    rows = []
+    for g in gaps:
+        r = small[g]
+        f_lub = -lubrication_wall(g, 1.0, k)[1] / (6 * math.pi * k.eta)
+        m = float(np.interp(g, box_gaps, m_f))
+        f = m * r["F_sph"] + f_lub
+        f_ref = analytic.sliding_wall_force(g)
+        t_ref = analytic.sliding_wall_torque(g) if g <= 0.13 else None
+        torque = r["T_sph"] + float(np.interp(g, box_gaps, d_t))
+        rows.append({"gap": g, "F_sph": r["F_sph"], "F_sph_box_corrected": m * r["F_sph"], "F_lub": f_lub,
+                     "F": f, "F_ref": f_ref, "error": f / f_ref - 1, "T": torque, "T_ref": t_ref,
+                     "T_error": (torque / t_ref - 1) if t_ref else None,
+                     "drift": r["F_sph"] / r["F_sph_prev"] - 1})
+    err = max(abs(r["error"]) for r in rows)
+    params = {"Re": 0.05, "Ma": 0.05, "resolution": f"a/dx = {p['res']}",
+              "box": f"{p['box']:g}a x {p['box']:g}a periodic, {p['height']:g}a channel; {p['big']:g}a at "
+                     f"s = {', '.join(map(str, box_gaps))} a for the 1/L^2 box extrapolation",
+              "lubrication": lubricated.lubrication.form,
+              "reference": "Goldman, Cox & Brenner (1967) via Chaoui & Feuillebois (2003), physics.md 4.4"}
+    extra = {"gaps": rows, "box_gaps": list(box_gaps), "box_factor_F": m_f, "box_shift_T": d_t,
+             "big_box": list(big.values()),
+             "torque_note": "report only: the tangential lubrication exerts no torque (issue 29)"}
+    return case_result(case, "max |F/F_GCB - 1| over the gaps", err, p["tol_quick"] if quick else p["tol"],
+                       sim, t0, params, extra)
+
+
 # --- settle-floor ------------------------------------------------------------------------------------------
 
 # tau = 8: the equilibrium gap (0.27 a) leaves about one particle spacing between sphere and floor at a/dx = 4
@@ -439,6 +548,7 @@ def _case(name, func, **kw):
 SHORTRANGE_CASES = {
     "squeeze-pair": _case("squeeze-pair", _squeeze),
     "squeeze-wall": _case("squeeze-wall", _squeeze, wall=True),
+    "slide-wall": _case("slide-wall", _slide),
     "settle-floor": _case("settle-floor", _settle),
     "stiff-short-range": _case("stiff-short-range", _stiff),
     "pair-shear-newtonian": _case("pair-shear-newtonian", _pair_shear),

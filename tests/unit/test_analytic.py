@@ -301,3 +301,20 @@ def test_cubic_array_drag_dilute_limit_and_range():
     assert analytic.cubic_array_drag(phi) == pytest.approx(1 / (1 - 1.7601 * phi ** (1 / 3)), rel=1e-5)
     with pytest.raises(ValueError, match="phi"):
         analytic.cubic_array_drag(0.3)
+
+
+def test_sliding_wall_series_against_goldman_cox_brenner():
+    """Chaoui & Feuillebois's near-contact series for a sphere sliding along a wall without rotating against
+    Goldman, Cox & Brenner's exact table (O'Neill's series; docs/references.md): the force within 0.15% at
+    every tabulated gap up to 0.5431 a, the torque within 0.3% up to 0.0453 a and 4% at 0.1276 a; refused
+    where it has not been checked."""
+    from sphve.validation.analytic import GCB_SLIDING, sliding_wall_force, sliding_wall_torque
+
+    for gap, force, torque in GCB_SLIDING:
+        assert abs(sliding_wall_force(gap) / force - 1) < 1.5e-3
+        if torque is not None:
+            assert abs(sliding_wall_torque(gap) / torque - 1) < (3e-3 if gap < 0.05 else 0.04)
+    with pytest.raises(ValueError, match="gap/a"):
+        sliding_wall_force(0.7)
+    with pytest.raises(ValueError, match="gap/a"):
+        sliding_wall_torque(0.2)

@@ -54,11 +54,29 @@ def test_calibrated_law_is_the_shifted_law_at_sigma():
         fw, _ = lubrication_wall(s, a, K)
         fw_ref = -6 * math.pi * 2.0 * a * w * (a * (1 / s - 1 / sig_w) + 0.2 * math.log(sig_w / s))
         assert fw == pytest.approx(fw_ref, rel=1e-12) and fw <= 0.0
-    # the tangential mode keeps its shifted cut-off
+    # without a tangential table the tangential mode keeps its shifted cut-off
     s = 0.05
     g_ref = -6 * math.pi * 2.0 * a / 6 * math.log(0.125 / s)
     assert lubrication_sphere(s, a, a, K)[1] == pytest.approx(g_ref, rel=1e-13)
     assert lubrication_sphere(2.6 * DX, a, a, K) == (0.0, 0.0)  # beyond the taper
+
+
+def test_calibrated_tangential_law_is_the_log_law_at_sigma_t():
+    """With a sigma_t table both the pair and the wall tangential resistances are the shifted log laws of
+    physics.md 4.1/4.4 at sigma_t(s), under the normal mode's taper."""
+    kt = K._replace(tan_s=GAPS, tan_sig=SIGMAS * 2.0)
+    a = 1.0
+    for s in (0.001, 0.01, 0.05, 0.2, 0.55):
+        sig = effective_cutoff(s, GAPS, SIGMAS * 2.0)
+        w = taper(s, K.taper0, K.taper1)
+        g = lubrication_sphere(s, a, a, kt)[1]
+        gw = lubrication_wall(s, a, kt)[1]
+        assert g == pytest.approx(-6 * math.pi * 2.0 * w * a / 6 * math.log(sig / s), rel=1e-12, abs=1e-300)
+        assert gw == pytest.approx(-6 * math.pi * 2.0 * a * w * 8 / 15 * math.log(sig / s), rel=1e-12,
+                                   abs=1e-300)
+        assert g <= 0.0 and gw <= 0.0
+        assert lubrication_sphere(s, a, a, kt)[0] == lubrication_sphere(s, a, a, K)[0]  # normal unchanged
+    assert lubrication_wall(2.6 * DX, a, kt) == (0.0, 0.0)
 
 
 def _pair_scene(form=None, model="sphve", cs=1.0):
@@ -85,6 +103,8 @@ def test_coefficients_take_the_shipped_table_and_reach_its_taper():
     assert k.calibrated and k.taper1 == pytest.approx(data["taper_dx"][1] * DX)
     assert lubrication_reach(k) == pytest.approx(max(k.taper1, k.cut_n))
     assert np.all(np.diff(k.pair_s) > 0) and np.all(k.pair_sig >= k.pair_s - 1e-15)
+    # the shipped tangential table (a sphere sliding along a wall): sigma_t >= s, increasing gaps
+    assert k.tan_s.shape[0] >= 5 and np.all(np.diff(k.tan_s) > 0) and np.all(k.tan_sig >= k.tan_s - 1e-15)
     assert not coefficients(_pair_scene("shifted")).calibrated
 
 

@@ -109,6 +109,7 @@ QUICK_BOUNDS = {
     "sphere-settling": (sphere_cases.SETTLING["tol_quick"], 0.04),
     "squeeze-pair": (shortrange_cases.SQUEEZE["tol_quick"], 0.05),
     "squeeze-wall": (shortrange_cases.SQUEEZE["tol_quick"], 0.05),
+    "slide-wall": (shortrange_cases.SLIDE["tol_quick"], 0.05),
     "settle-floor": (shortrange_cases.SETTLE["tol_quick"], 0.10),
     "stiff-short-range": (shortrange_cases.STIFF_TOL, 1e-10),
     "pair-shear-newtonian": (shortrange_cases.PAIR_SHEAR["tol_quick"], SMOKE),
@@ -129,4 +130,5 @@ def test_every_quick_form_declares_its_bound():
     assert cases.STEADY["tol"] == 0.005 and cases.STEADY["shear_rate_tol"] == 0.002
     assert sphere_cases.SETTLING["tol"] == 0.02 and sphere_cases.ROTATION["tol"] == 0.01
     assert shortrange_cases.PAIR_SHEAR["tol"] == 0.02 and suspension_cases.TOL == 0.10
+    assert shortrange_cases.SLIDE["tol"] == 0.05
     assert shear_cases.TOL == 0.01 and sphere_cases.DRAG["tols"] == (0.04, 0.02, 0.02)
