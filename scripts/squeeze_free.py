@@ -30,6 +30,8 @@ def main():
     ap.add_argument("--form", default=None, choices=("calibrated", "shifted"),
                     help="lubrication.form (default: the model's)")
     ap.add_argument("--cutoff", type=float, default=None, help="lubrication cut-off in dx (default: 2)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="scene overrides, e.g. fluid.c_s=2 (repeatable)")
     ap.add_argument("--samples", help="also write the (t, gap, approach speed) samples to this .npy file")
     args = ap.parse_args()
     over = []
@@ -37,6 +39,7 @@ def main():
         over.append(f"lubrication.cutoff={args.cutoff}")
     if args.form is not None:
         over.append(f"lubrication.form={args.form}")
+    over.extend(args.set)
     dx = 1.0 / args.res
     extra = tuple(round(g * dx, 6) for g in DX_GAPS)
     gaps = tuple(sorted(set(GAPS) | set(extra), reverse=True))
@@ -50,7 +53,9 @@ def main():
             np.save(args.samples, samples)
         lub = sim.scene.lubrication
         print(json.dumps({"case": case, "res": args.res, "box": args.box, "s0": args.s0, "form": lub.form,
-                          "cutoff_dx": lub.cutoff, "steps": sim.step_count, "n_particles": n_particles,
+                          "cutoff_dx": lub.cutoff, "c_s": sim.scene.fluid.c_s,
+                          "rho0": sim.scene.fluid.rho0, "overrides": args.set, "steps": sim.step_count,
+                          "n_particles": n_particles,
                           "ranks": sim.decomp.size, "min_gap": float(samples[:, 1].min()),
                           "errors": {str(r["gap"]): (None if r["error"] is None else round(r["error"], 4))
                                      for r in rows},
