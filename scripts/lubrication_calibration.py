@@ -165,6 +165,8 @@ def fit_slide(rows, box=10.0, big=20.0):
     s between the gaps where both boxes were measured (held beyond them)."""
     from sphve.validation import analytic
 
+    half = [r for r in rows if r["speed"] == 0.5]
+    rows = [r for r in rows if r["speed"] == 1.0]
     factors = box_factors(rows, box, big)
     fg = sorted({g for _, g in factors})
     fm = [float(np.mean([v for (_, g2), v in factors.items() if g2 == g])) for g in fg]
@@ -191,6 +193,14 @@ def fit_slide(rows, box=10.0, big=20.0):
     for r in sorted((r for r in rows if r["box"] == box), key=lambda r: (r["res"], r["gap_a"])):
         if r["gap_a"] <= 0.6:
             print(json.dumps({"check": "slide", **slide_check(r, cond, m_at(r["gap_a"]))}))
+    for h in half:  # the speed gates: F = R U + F_0 from the two speeds at one gap (same box; the run time
+        # of the speed-1 row may differ: the force moves by < 0.5% between the last two fifths)
+        key = (h["res"], h["box"], h["gap_a"])
+        a = next((r for r in rows if (r["res"], r["box"], r["gap_a"]) == key), None)
+        if a is not None:
+            print(json.dumps({"gate": "slide", "res": h["res"], "gap_a": h["gap_a"],
+                              "R_half_over_R": h["F_sph"] / a["F_sph"],
+                              "residue_over_F": (h["F_sph"] - a["F_sph"]) / a["F_sph"]}))
     return cond
 
 
