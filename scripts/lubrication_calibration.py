@@ -33,6 +33,8 @@ import numpy as np
 #: Gaps s/dx of the table: dense where SPH stops resolving the gap (below ~1 dx), to 2.5 dx where the
 #: correction has tapered to zero.
 GRID = (0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5)
+#: The gaps (s/dx) between which every calibrated correction is tapered to zero (`bodies.shortrange.taper`).
+TAPER_DX = (2.0, 2.5)
 S_MIN = 0.01  # the trajectory ends at s = 0.01 a (the smallest validation gap)
 DATA = Path(__file__).resolve().parents[1] / "sphve" / "data" / "lubrication.json"
 
@@ -204,17 +206,19 @@ def fit_slide(rows, box=10.0, big=20.0):
     return cond
 
 
-def slide_check(row, cond, m, taper_dx=(2.0, 2.5)):
+def slide_check(row, cond, m):
     """One sliding row completed by the fitted tangential law (`bodies.shortrange.lubrication_wall` with the
     table at the row's dx): the box-corrected SPH force plus the lubrication, against GCB."""
     from sphve.bodies.shortrange import ShortRangeCoef, lubrication_wall
     from sphve.validation import analytic
 
     dx = 1.0 / row["res"]
-    z = np.zeros(0)
-    k = ShortRangeCoef(1.0, 0.0, 0.0, 1e-5, True, 0.0, 1.0, 5.0, 1e-6, False, True, z, z,
-                       np.array([1e-9, 2e-9]), np.array([1e-9, 2e-9]), taper_dx[0] * dx, taper_dx[1] * dx,
-                       np.asarray(cond["s_dx"]) * dx, np.asarray(cond["sigma_dx"]) * dx)
+    tiny = np.array([1e-9, 2e-9])  # a normal table that ends below every gap: no normal force (unused here)
+    k = ShortRangeCoef(eta=1.0, cut_n=0.0, cut_t=0.0, s_min=1e-5, lub_walls=True, rep_force=0.0, tau=1.0,
+                       rep_cut=5.0, rep_s_min=1e-6, rep_walls=False, calibrated=True, pair_s=tiny,
+                       pair_sig=tiny, wall_s=tiny, wall_sig=tiny, taper0=TAPER_DX[0] * dx,
+                       taper1=TAPER_DX[1] * dx, tan_s=np.asarray(cond["s_dx"]) * dx,
+                       tan_sig=np.asarray(cond["sigma_dx"]) * dx)
     f_lub = -lubrication_wall(row["gap_a"], 1.0, k)[1] / (6 * math.pi)
     f = m * row["F_sph"] + f_lub
     f_ref = analytic.sliding_wall_force(row["gap_a"])
@@ -227,7 +231,7 @@ def fit(args):
     source = "scripts/lubrication_calibration.py fit " + args.rows
     source += f" --slide {args.slide}" if args.slide else ""
     table = {"source": source, "grid_s_dx": list(GRID),
-             "taper_dx": [2.0, 2.5], "conditions": []}
+             "taper_dx": list(TAPER_DX), "conditions": []}
     # a group: one geometry and fluid; its speed-1 rows set the condition (Ma, P0 a/(eta U)), its speed-1/2
     # rows the gates
     keys = sorted({(r["geometry"], r["c_s"], r["rho0"], r["box"]) for r in rows})
