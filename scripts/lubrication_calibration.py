@@ -12,7 +12,8 @@ which the shifted law completes SPH exactly, R_SPH(s) + f(s; sigma) / (6 pi eta 
 over the resolutions; written to sphve/data/lubrication.json (`sphve.bodies.calibration` reads it). With
 two speeds of one resolution it also prints the gates: R_SPH(U/2)/R_SPH(U) and the residue F_0/F.
 ``--geometry slide`` rows (a sphere sliding along the floor without rotating, one gap per run) give with
-``fit --slide`` the tangential table sigma_t(s/dx) (`fit_slide`).
+``fit --slide`` the tangential table sigma_t(s/dx) (`fit_slide`); ``--geometry slide-pair`` (two spheres
+sliding past each other) checks that table on a pair against Jeffrey & Onishi's Y^A (``check-pair``).
 
     NUMBA_NUM_THREADS=1 mpiexec.openmpi -n 2 .venv/bin/python scripts/lubrication_calibration.py measure \\
         --geometry pair --res 4 [--speed 0.5] [--box 8] [--s0 1.5] >> docs/lubrication-calibration.jsonl
@@ -20,6 +21,9 @@ two speeds of one resolution it also prints the gates: R_SPH(U/2)/R_SPH(U) and t
         --geometry slide --res 4 --gap 0.2 --box 10 --t-end 16 >> docs/lubrication-slide.jsonl
     .venv/bin/python scripts/lubrication_calibration.py fit docs/lubrication-calibration.jsonl \\
         --slide docs/lubrication-slide.jsonl [--write]
+    NUMBA_NUM_THREADS=1 mpiexec.openmpi -n 2 .venv/bin/python scripts/lubrication_calibration.py measure \\
+        --geometry slide-pair --res 4 --gap 0.2 --box 10 --t-end 16 >> docs/lubrication-slide-pair.jsonl
+    .venv/bin/python scripts/lubrication_calibration.py check-pair docs/lubrication-slide-pair.jsonl
 """
 
 import argparse
@@ -113,9 +117,12 @@ def measure_slide(args):
     from sphve.validation import analytic
     from sphve.validation.shortrange_cases import slide_run
 
-    out, sim = slide_run(MPI.COMM_WORLD, args.res, args.box, args.height, args.gap, args.t_end, args.speed)
-    out = {"geometry": "slide", **out, "F_exact": analytic.sliding_wall_force(args.gap) if args.gap <= 0.6
-           else None, "n_particles": sim.n_total(), "ranks": sim.decomp.size}
+    pair = args.geometry == "slide-pair"
+    out, sim = slide_run(MPI.COMM_WORLD, args.res, args.box, args.height, args.gap, args.t_end, args.speed,
+                         pair=pair)
+    exact = analytic.sliding_pair_force if pair else analytic.sliding_wall_force
+    out = {"geometry": args.geometry, **out, "F_exact": exact(args.gap) if args.gap <= 0.6 else None,
+           "n_particles": sim.n_total(), "ranks": sim.decomp.size}
     if MPI.COMM_WORLD.rank == 0:
         print(json.dumps(out), flush=True)
 
@@ -206,24 +213,51 @@ def fit_slide(rows, box=10.0, big=20.0):
     return cond
 
 
+def tangential_coef(cond, dx):
+    """Short-range coefficients with only the fitted tangential law of ``cond`` at spacing ``dx`` (the normal
+    table ends below every gap: no normal force)."""
+    from sphve.bodies.shortrange import ShortRangeCoef
+
+    tiny = np.array([1e-9, 2e-9])
+    return ShortRangeCoef(eta=1.0, cut_n=0.0, cut_t=0.0, s_min=1e-5, lub_walls=True, rep_force=0.0, tau=1.0,
+                          rep_cut=5.0, rep_s_min=1e-6, rep_walls=False, calibrated=True, pair_s=tiny,
+                          pair_sig=tiny, wall_s=tiny, wall_sig=tiny, taper0=TAPER_DX[0] * dx,
+                          taper1=TAPER_DX[1] * dx, tan_s=np.asarray(cond["s_dx"]) * dx,
+                          tan_sig=np.asarray(cond["sigma_dx"]) * dx)
+
+
 def slide_check(row, cond, m):
     """One sliding row completed by the fitted tangential law (`bodies.shortrange.lubrication_wall` with the
     table at the row's dx): the box-corrected SPH force plus the lubrication, against GCB."""
-    from sphve.bodies.shortrange import ShortRangeCoef, lubrication_wall
+    from sphve.bodies.shortrange import lubrication_wall
     from sphve.validation import analytic
 
-    dx = 1.0 / row["res"]
-    tiny = np.array([1e-9, 2e-9])  # a normal table that ends below every gap: no normal force (unused here)
-    k = ShortRangeCoef(eta=1.0, cut_n=0.0, cut_t=0.0, s_min=1e-5, lub_walls=True, rep_force=0.0, tau=1.0,
-                       rep_cut=5.0, rep_s_min=1e-6, rep_walls=False, calibrated=True, pair_s=tiny,
-                       pair_sig=tiny, wall_s=tiny, wall_sig=tiny, taper0=TAPER_DX[0] * dx,
-                       taper1=TAPER_DX[1] * dx, tan_s=np.asarray(cond["s_dx"]) * dx,
-                       tan_sig=np.asarray(cond["sigma_dx"]) * dx)
+    k = tangential_coef(cond, 1.0 / row["res"])
     f_lub = -lubrication_wall(row["gap_a"], 1.0, k)[1] / (6 * math.pi)
     f = m * row["F_sph"] + f_lub
     f_ref = analytic.sliding_wall_force(row["gap_a"])
     return {"res": row["res"], "gap_a": row["gap_a"], "s_dx": row["s_dx"], "share": m * row["F_sph"] / f_ref,
             "F_lub": f_lub, "error": f / f_ref - 1, "T_sph": row["T_sph"]}
+
+
+def check_pair(args):
+    """The tangential table (the slide condition of the written table) on a pair: each ``slide-pair`` row's
+    SPH force plus the pair's tangential lubrication on the relative speed 2U
+    (`bodies.shortrange.lubrication_sphere`) against Jeffrey & Onishi's Y11A - Y12A; no box correction (the
+    rows of two boxes at one gap show its size)."""
+    from sphve.bodies.shortrange import lubrication_sphere
+    from sphve.validation import analytic
+
+    cond = next(c for c in json.loads(DATA.read_text())["conditions"] if c["geometry"] == "slide")
+    for r in (json.loads(x) for x in open(args.rows) if x.strip()):
+        k = tangential_coef(cond, 1.0 / r["res"])
+        f_lub = -2.0 * lubrication_sphere(r["gap_a"], 1.0, 1.0, k)[1] / (6 * math.pi)
+        f_ref = analytic.sliding_pair_force(r["gap_a"])
+        print(json.dumps({"check": "slide-pair", "res": r["res"], "box": r["box"], "gap_a": r["gap_a"],
+                          "s_dx": r["s_dx"], "F_sph": r["F_sph"], "F_lub": f_lub, "F": r["F_sph"] + f_lub,
+                          "F_ref": f_ref, "share": r["F_sph"] / f_ref,
+                          "error": (r["F_sph"] + f_lub) / f_ref - 1,
+                          "drift": r["F_sph"] / r["F_sph_prev"] - 1, "T_sph": r["T_sph"]}))
 
 
 def fit(args):
@@ -283,8 +317,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
     m = sub.add_parser("measure", help="one prescribed trajectory: R_SPH at the table's gaps")
-    m.add_argument("--geometry", choices=("pair", "wall", "slide"), default="pair",
-                   help="slide: a sphere sliding along the floor at one --gap (the tangential mode)")
+    m.add_argument("--geometry", choices=("pair", "wall", "slide", "slide-pair"), default="pair",
+                   help="slide: a sphere sliding along the floor at one --gap (the tangential mode); "
+                        "slide-pair: two spheres sliding past each other (its check on a pair)")
     m.add_argument("--res", type=int, default=4)
     m.add_argument("--box", type=float, default=8.0)
     m.add_argument("--s0", type=float, default=1.5)
@@ -298,10 +333,14 @@ def main():
     f.add_argument("rows")
     f.add_argument("--slide", default=None, help="sliding rows (measure --geometry slide): sigma_t")
     f.add_argument("--write", action="store_true", help=f"write the table to {DATA}")
+    c = sub.add_parser("check-pair", help="the tangential table on slide-pair rows, against Jeffrey-Onishi")
+    c.add_argument("rows")
     args = ap.parse_args()
     if args.command == "fit":
         fit(args)
-    elif args.geometry == "slide":
+    elif args.command == "check-pair":
+        check_pair(args)
+    elif args.geometry in ("slide", "slide-pair"):
         measure_slide(args)
     else:
         measure(args)

@@ -346,6 +346,28 @@ def sliding_wall_force(gap: float, a: float = 1.0) -> float:
     return -(8.0 / 15.0) * le + 0.954294 + e * (-(64.0 / 375.0) * le + 0.42945)
 
 
+#: Jeffrey & Onishi (1984)'s Y^A_11 and Y^A_12 for two equal spheres (normalised by 6 pi eta a), at surface
+#: gap/a: (gap/a, Y11A, Y12A). From Pecnut/stokesian-dynamics `scalars_general_resistance.txt` (Wilson's
+#: Lamb's-method code, tolerance 1e-8), checked for sphve against a 200-term sum of Jeffrey & Onishi's
+#: twin-multipole series to 1e-8 (docs/references.md).
+JO_YA_EQUAL = ((0.05, 1.50311680, -0.77418245), (0.1, 1.39300628, -0.65987526),
+               (0.2, 1.28803765, -0.54675096), (0.3, 1.23065676, -0.48153973), (0.5, 1.16486469, -0.40107891),
+               (1.0, 1.09210175, -0.29717586))
+
+
+def sliding_pair_force(gap: float, a: float = 1.0) -> float:
+    """Y^A_11 - Y^A_12: the force on each of two equal spheres sliding past each other at -+U perpendicular
+    to their line of centres without rotating, over 6 pi eta a U, at surface gap ``gap``. Between the
+    tabulated gaps (`JO_YA_EQUAL`) the smooth remainder Y - (1/3) ln(a/gap) is interpolated linearly in
+    gap (it moves by 0.11 over 0.05-1 a); refused outside [0.05, 1] a."""
+    e = gap / a
+    g = [row[0] for row in JO_YA_EQUAL]
+    if not g[0] <= e <= g[-1]:
+        raise ValueError(f"gap/a = {e!r} is outside [{g[0]}, {g[-1]}], the tabulated Jeffrey-Onishi range")
+    rest = [y11 - y12 - math.log(1.0 / x) / 3.0 for x, y11, y12 in JO_YA_EQUAL]
+    return float(np.interp(e, g, rest)) + math.log(1.0 / e) / 3.0
+
+
 def sliding_wall_torque(gap: float, a: float = 1.0) -> float:
     """T*_t of the same sphere (Chaoui & Feuillebois's series -(1/10) ln e - 0.192953 + e(-(43/250) ln e
     + 0.10058)); 3.8% below GCB at e = 0.1276 and worse above, so it is refused above e = 0.13."""

@@ -318,3 +318,28 @@ def test_sliding_wall_series_against_goldman_cox_brenner():
         sliding_wall_force(0.7)
     with pytest.raises(ValueError, match="gap/a"):
         sliding_wall_torque(0.2)
+
+
+def test_sliding_pair_table_against_jeffrey_onishi_forms():
+    """Y11A - Y12A of two equal spheres (Wilson's Lamb's-method values, docs/references.md): the interpolant
+    returns the table at its gaps; leaving a row out, the linear rule for the remainder Y - (1/3) ln(a/gap)
+    predicts it within 0.1% (so it is good to that between rows); at 0.05 a the table sits within 0.5% of
+    Jeffrey & Onishi's near-contact form (1/3) ln(a/gap) + 0.9983171 + 0.2736520 (Townsend's constants: its
+    neglected terms are O(gap ln gap)); refused outside 0.05-1 a."""
+    import math
+
+    from sphve.validation.analytic import JO_YA_EQUAL, sliding_pair_force
+
+    for gap, y11, y12 in JO_YA_EQUAL:
+        assert sliding_pair_force(gap) == pytest.approx(y11 - y12, rel=1e-12)
+    rest = {g: y11 - y12 - math.log(1 / g) / 3 for g, y11, y12 in JO_YA_EQUAL}
+    for left, mid, right in ((0.1, 0.2, 0.3), (0.2, 0.3, 0.5)):
+        slope = (rest[right] - rest[left]) / (right - left)
+        guess = rest[left] + slope * (mid - left) + math.log(1 / mid) / 3
+        assert abs(guess / sliding_pair_force(mid) - 1) < 1e-3
+    near = math.log(1 / 0.05) / 3 + 0.9983171 + 0.2736520
+    assert abs(near / sliding_pair_force(0.05) - 1) < 5e-3
+    with pytest.raises(ValueError, match="gap/a"):
+        sliding_pair_force(0.02)
+    with pytest.raises(ValueError, match="gap/a"):
+        sliding_pair_force(1.5)

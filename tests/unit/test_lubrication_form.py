@@ -111,3 +111,28 @@ def test_coefficients_take_the_shipped_table_and_reach_its_taper():
 def test_outside_the_calibrated_range_warns():
     with pytest.warns(UserWarning, match="outside the calibrated conditions"):
         coefficients(_pair_scene(cs=100.0))  # Ma and P0 a/(eta U) far from every table's
+
+
+@pytest.mark.parametrize("pair", [False, True])
+def test_slide_scenes_put_the_gap_and_the_motion_where_the_references_assume(pair):
+    """The sliding scenes of the tangential calibration and its pair check (shortrange_cases.slide_scene):
+    the surface gap is the requested one, the motion is along x perpendicular to the line of centres (the
+    wall normal z), without rotation, and the pair's velocities are opposite (Y11A - Y12A;
+    GCB for the wall)."""
+    from sphve.validation.shortrange_cases import slide_scene
+
+    d, u = slide_scene(4, 10.0, 10.0, 0.2, pair=pair)
+    scene = load_scene(d)
+    sp = scene.spheres
+    if pair:
+        assert scene.walls == ()  # a periodic cube
+        (c0, c1) = (np.asarray(s.centre) for s in sp)
+        assert np.linalg.norm(c1 - c0) - 2.0 == pytest.approx(0.2)
+        assert np.allclose((c1 - c0)[:2], 0.0)  # the line of centres is z
+        assert np.allclose(sp[0].velocity, [u, 0, 0]) and np.allclose(sp[1].velocity, [-u, 0, 0])
+    else:
+        assert [w.normal for w in scene.walls] == ["z"]
+        assert len(sp) == 1 and sp[0].centre[2] - 1.0 == pytest.approx(0.2)
+        assert np.allclose(sp[0].velocity, [u, 0, 0])
+    assert all(s.motion == "prescribed" and not np.any(s.omega) for s in sp)
+    assert not scene.lubrication.enabled  # what SPH alone resists
