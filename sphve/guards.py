@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from . import logs, state
+from .bodies.rigid import minimum_image
 from .physics.diagnostics import SCAN, guard_scan, sym3_min_eigenvalue
 from .timestep import steps_to
 from .triggers import Every
@@ -121,9 +122,8 @@ def sphere_overlap(sim):
         return None
     c, r = s.centre, s.radius
     if s.n > 1:
-        d = c[:, None, :] - c[None, :, :]
-        per = s.periodic
-        d[..., per] -= s.box_length[per] * np.round(d[..., per] / s.box_length[per])
+        # the minimum image with the Lees-Edwards offset (the image one box up z slides along x)
+        d = minimum_image(c[:, None, :] - c[None, :, :], s.box_length, s.periodic, s.offset)
         gap = np.sqrt(np.einsum("ijk,ijk->ij", d, d)) - (r[:, None] + r[None, :])
         np.fill_diagonal(gap, np.inf)
         i, j = np.unravel_index(np.argmin(gap), gap.shape)

@@ -112,6 +112,20 @@ def test_sphere_overlap():
     assert exc.guard == "overlap" and "spheres 0 and 1 overlap by 0.1" in str(exc)
 
 
+def test_sphere_overlap_across_the_sheared_boundary():
+    """Under Lees-Edwards shear the image of a sphere one box up z is displaced by the offset along x: two
+    spheres that touch only through that image overlap (the guard must wrap with the offset)."""
+    sim = _sim(dict(TWO_SPHERES, shear={"rate": 1.0}))
+    s = sim.spheres
+    s.set_time(1.0 / 3.0)
+    off = s.offset
+    assert 0.5 < off % 3.0 < 2.5  # large enough that the plain periodic wrap sees no contact
+    s.centre[0] = [2.0, 1.5, 2.7]
+    s.centre[1] = [(2.0 - off) % 3.0, 1.5, 0.2]  # the image of 1 one box up: right above 0, 0.5 apart
+    exc = _fire(sim)
+    assert exc.guard == "overlap" and "spheres 0 and 1 overlap by 0.5" in str(exc)
+
+
 def test_automatic_dt_adapts_and_still_reaches_t_end():
     """max|a| above what dt allows: the automatic dt shrinks to an integer division of the time left."""
     sim = _sim(CHANNEL)
