@@ -24,7 +24,7 @@ from .scene import scene_to_dict
 from .scene.schema import CHECKPOINT_FILE, GUARD_CHECKPOINT
 from .signals import CAUGHT, StopSignals, name_of
 from .simulation import Simulation
-from .timestep import steps_to
+from .timestep import TimeStepError, overshoot, steps_to
 from .triggers import Every
 
 
@@ -392,6 +392,11 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
         sim = Simulation(scene, comm)
         sim.initialise()
     nsteps = smoke.cap_steps(sim, steps_to(sim, t_end, max_steps))
+    past = overshoot(sim, t_end, nsteps)
+    if past is not None and nsteps - sim.step_count == 1:
+        raise TimeStepError(f"time.dt = {sim.dt:.6g} is longer than the time left, t_end - t = "
+                            f"{t_end - sim.t:.6g} (time.t_end = {t_end:.6g}): the one step would end "
+                            f"{past:.4g} past it; give a smaller time.dt or a later time.t_end")
     if restart is not None and nsteps <= sim.step_count:
         raise CheckpointError(f"--restart {restart}: the checkpoint is at step {sim.step_count} "
                               f"(t = {sim.t:.6g}), already at the end (step {nsteps}): give a later --t-end "
@@ -409,6 +414,9 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
             log_.info(short_range_line(sim))
         for note in scene_warnings(scene):
             log_.warning(note)
+        if past is not None:
+            log_.warning(f"time.dt = {sim.dt:.6g} does not divide the time left to time.t_end = {t_end:.6g}: "
+                         f"the last step ends at t = {t_end + past:.6g}, {past:.4g} past it")
     sim.end_step = nsteps
     sim.end = (t_end, max_steps)
     with StopSignals() as signals:

@@ -96,6 +96,13 @@ def count_steps(dt, t_end, max_steps=None, t=0.0, step=0):
     return nsteps if max_steps is None else min(nsteps, max_steps)
 
 
+def overshoot(sim, t_end, nsteps):
+    """How far past ``t_end`` the run's step ``nsteps`` ends at the simulation's dt (None when it ends at
+    t_end within a millionth of a step, before it, or when a step cap ends it first)."""
+    past = sim.t + (nsteps - sim.step_count) * sim.dt - t_end
+    return past if past > 1e-6 * sim.dt else None
+
+
 def steps_to(sim, t_end, max_steps):
     """`count_steps` from the simulation's present state (time, step count, dt)."""
     return count_steps(sim.dt, t_end, max_steps, sim.t, sim.step_count)

@@ -125,6 +125,9 @@ def _convert(key: str, value: Any, kind: str, allow_inf: bool = False) -> Any:
     if kind == "int":
         if not isinstance(value, int) or isinstance(value, bool):
             raise wrong("an integer")
+        if not -(2**63) <= value < 2**63:  # every integer key ends in numpy / HDF5 as a 64-bit integer
+            raise SceneError(f"{key} = {value} is out of range: an integer key must fit in 64 bits "
+                             "(|value| < 2**63)", key)
         return value
     if kind == "bool":
         if not isinstance(value, bool):
@@ -149,6 +152,9 @@ def _convert(key: str, value: Any, kind: str, allow_inf: bool = False) -> Any:
             or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)
         ):
             raise SceneError(f"{key} = {format_value(value)} must be a list of 3 integers", key)
+        if not all(-(2**63) <= v < 2**63 for v in value):
+            raise SceneError(f"{key} = {format_value(value)} is out of range: each integer must fit in "
+                             "64 bits", key)
         return tuple(value)
     raise AssertionError(f"no loader for field kind {kind!r} ({key})")
 
@@ -328,6 +334,9 @@ def _parse_toml(text: str, label: str) -> dict[str, Any]:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise SceneError(f"scene file {label!r}: invalid TOML: {exc}") from None
+    except RecursionError:  # the parser recurses per level of nested arrays or inline tables
+        raise SceneError(f"scene file {label!r}: invalid TOML: arrays or inline tables nested too deeply "
+                         "for the parser") from None
 
 
 def _read_resource(resource: Traversable | Path, label: str) -> dict[str, Any]:
@@ -368,6 +377,8 @@ def _parse_override_value(text: str) -> Any:
         parsed = tomllib.loads(f"v = {text}")
     except tomllib.TOMLDecodeError:
         return text
+    except RecursionError:
+        raise SceneError(f"--set value {text[:40]!r}...: nested too deeply for the TOML parser") from None
     return parsed["v"] if len(parsed) == 1 else text
 
 

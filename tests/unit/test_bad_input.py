@@ -56,6 +56,10 @@ SETS = [
     ("zero lubrication cut-off", ["lubrication.cutoff=0"], "lubrication.cutoff"),
     ("override without a value", ["fluid.eta"], "fluid.eta"),
     ("too many particles", ["domain.dx=0.0005"], "particles"),
+    ("seed beyond 64 bits", ["domain.seed=123456789012345678901234567890"], "domain.seed"),
+    ("negative seed beyond 64 bits", ["domain.seed=-9223372036854775809"], "domain.seed"),
+    ("forced dt longer than t_end", ["time.t_end=1e-4", "time.dt=1e-3"], "time.dt"),
+    ("an override nested too deeply", ["fluid.eta=" + "[" * 2000 + "]" * 2000], "nested too deeply"),
 ]
 
 # (case id, the scene file text, expected fragment)
@@ -71,6 +75,7 @@ FILES = [
      "outside the fluid region"),
     ("zero radius", GOOD.replace("radius = 0.5", "radius = 0.0"), "spheres[0].radius"),
     ("spheres not an array", GOOD.replace("[[spheres]]", "[spheres]"), "spheres"),
+    ("arrays nested too deeply", GOOD + "deep = " + "[" * 2000 + "]" * 2000 + "\n", "nested too deeply"),
 ]
 
 # (case id, argv after `run`, expected fragment) with OUT replaced by a fresh folder

@@ -46,3 +46,19 @@ def test_initial_acceleration_tightens_automatic_dt():
     assert sim.timestep.binding == "acceleration"
     assert sim.dt < before
     assert sim.dt <= 0.25 * (sim.coef.h / sim.max_accel) ** 0.5 * (1 + 1e-12)
+
+
+def test_overshoot_of_a_fixed_dt_is_measured_not_hidden():
+    """A fixed dt that does not divide the time left ends the run past t_end: `overshoot` says by how much
+    (run_scene warns, and refuses when the one step is longer than all the time left); a dividing dt, an
+    automatic one and a step cap end at or before t_end (None)."""
+    from types import SimpleNamespace
+
+    from sphve.timestep import count_steps, overshoot
+
+    sim = SimpleNamespace(t=0.0, step_count=0, dt=1e-3)
+    assert overshoot(sim, 2.5e-3, count_steps(1e-3, 2.5e-3)) == pytest.approx(5e-4)
+    assert overshoot(sim, 3e-3, count_steps(1e-3, 3e-3)) is None
+    assert overshoot(sim, 2.5e-3, count_steps(1e-3, 2.5e-3, max_steps=2)) is None
+    sim = SimpleNamespace(t=1.0, step_count=10, dt=1e-3)  # a restart: the time left counts, not t_end
+    assert overshoot(sim, 1.0001, count_steps(1e-3, 1.0001, None, 1.0, 10)) == pytest.approx(9e-4)
