@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The default test suite: the 2-rank MPI run, then the serial run (its closing line is the one CI reads).
-# pytest's exit code 5 (no tests collected) counts as success only for the MPI run's selection.
+# pytest's exit code 5 (no tests collected) counts as success only for the MPI runs' selections (a build
+# without MPI tests may legitimately select none); the serial suite may not be empty.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 source scripts/mpi-env.sh
@@ -22,7 +23,6 @@ rc_mpi4=$?
 unset NUMBA_NUM_THREADS
 NUMBA_NUM_THREADS=2 timeout 1800 $V -m pytest -q --color=no -p no:cacheprovider --durations=15 tests
 rc_ser=$?
-[ $rc_ser -eq 5 ] && rc_ser=0
 [ $rc_mpi -eq 0 ] || echo "ERROR: the 2-rank MPI suite failed (rc=$rc_mpi)" >&2
 [ $rc_mpi4 -eq 0 ] || echo "ERROR: the 4-rank MPI test failed (rc=$rc_mpi4)" >&2
 [ $rc_mpi -eq 0 ] && [ $rc_mpi4 -eq 0 ] && [ $rc_ser -eq 0 ]

@@ -20,7 +20,8 @@ WORKLOADS = {
     "couette-cell": ["walls.normal='z'", "walls.velocity_low=[-1.0, 0.0, 0.0]",
                      "walls.velocity_high=[1.0, 0.0, 0.0]"],
     # 125 free spheres on a 5^3 grid in the Oldroyd-B box (radius 0.3 of the grid spacing, >= 2 dx),
-    # settling under a small force (the paper's sedimentation set-up, without lubrication yet)
+    # settling under a small force (the paper's sedimentation set-up); lubrication and repulsion are on (the
+    # scene defaults) but find no pair in reach while the gaps 0.2 - 2 r stay above 2.5 dx (n >= 40)
     "sphere-suspension": [],
     # the same two with a Newtonian fluid (no conformation work): `sphve plan` times Newtonian scenes by them
     "newtonian-couette": ["fluid.beta=0.0", "walls.normal='z'", "walls.velocity_low=[-1.0, 0.0, 0.0]",

@@ -1,5 +1,5 @@
-"""Command line: `sphve run | scenes | info | validate | bench | post | profile`; runs unchanged under
-`mpiexec -n N`."""
+"""Command line: `sphve run | scenes | warm | info | validate | bench | study | plan | stability | post |
+profile`; runs unchanged under `mpiexec -n N`."""
 
 import argparse
 import os

@@ -98,13 +98,13 @@ def model_warning(scene):
     """A warning line when the scene combines Morris's viscous form with spheres free to rotate, else None.
 
     Morris's pair force is not central, so it puts a spurious torque on a rotating sphere (free rotation
-    38% too fast at a = 5 dx, docs/validation.md).
+    35% too fast at a = 5 dx: the model = "morris" row of sphere-rotation-newtonian, docs/validation.md).
     """
     free = [i for i, s in enumerate(scene.spheres) if s.motion == "free"]
     if scene.fluid.viscous_form != "morris" or not free:
         return None
     return (f"warning: fluid.viscous_form = 'morris' with free spheres {free}: its non-central pair forces "
-            "turn free spheres too fast (38% at a = 5 dx); the paper's 'hu-adams' form conserves angular "
+            "turn free spheres too fast (35% at a = 5 dx); the paper's 'hu-adams' form conserves angular "
             "momentum (docs/validation.md)")
 
 

@@ -2,7 +2,7 @@
 # A benchmark's cases are the lines of jobs/sweeps/<benchmark>-<size>.txt: NAME followed by the
 # `sphve run` arguments of its first start (--set KEY=VALUE ..., --t-end T). Each case runs into
 # OUT_ROOT/<benchmark>-<size>/NAME and is restartable: a folder with checkpoint.h5 and no .done marker
-# is continued (only --t-end is passed again: a restart keeps the checkpointed physics); one with .done
+# is continued (only --t-end and --max-steps are passed again: a restart keeps the checkpointed physics); one with .done
 # is skipped. A run stopped by SIGUSR1/SIGTERM (exit 138/143) leaves a checkpoint for the next piece; one
 # stopped by a guard (exit 3) is marked .guard (its state is in checkpoint-guard.h5) and skipped from then on.
 

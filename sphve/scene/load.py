@@ -483,7 +483,7 @@ def _smoke_coarsen(data: dict[str, Any]) -> None:
 
 
 def builtin_scenes() -> dict[str, str]:
-    """Built-in scene name -> first line of its description, for listings such as ``sphve run --list``."""
+    """Built-in scene name -> first line of its description, for listings such as ``sphve scenes``."""
     result = {}
     for name, resource in _builtin_files().items():
         description = _read_resource(resource, f"{name}.toml").get("description", "")
