@@ -16,7 +16,7 @@ import numpy as np
 
 from . import logs, state
 from .bodies.rigid import minimum_image
-from .physics.diagnostics import SCAN, guard_scan, sym3_min_eigenvalue
+from .physics.diagnostics import SCAN, GuardScale, guard_scan, sym3_min_eigenvalue
 from .timestep import steps_to
 from .triggers import Every
 
@@ -60,7 +60,9 @@ class StepGuards:
     def __init__(self, sim):
         g = sim.scene.guards
         self.trigger = Every(steps=1, at_start=False)
-        self.lo, self.hi = fluid_box(sim.scene)
+        self.box = np.array(fluid_box(sim.scene))
+        coef = sim.coef
+        self.scale = GuardScale(state.FLUID, coef.mass, coef.mass / coef.dx**3, math.sqrt(coef.c_s2))
         dx = sim.scene.domain.dx
         # a guard fires when its scan value exceeds its bound
         self.bounds = np.array([0.5, 0.0, g.density_error, g.wall_margin * dx, g.mach])
@@ -69,10 +71,10 @@ class StepGuards:
         self.no_c = np.zeros((0, 6))
 
     def __call__(self, sim):
-        p, coef = sim.p, sim.coef
+        p = sim.p
         c = p["c"] if sim.polymer else self.no_c  # the scan reads c only with a polymer
-        guard_scan(p["x"], p["v"], c, p["d"], p["kind"], state.FLUID, coef.mass, sim.scene.fluid.rho,
-                   sim.scene.fluid.c_s, self.lo, self.hi, sim.polymer, self.out, self.where)
+        guard_scan(p["x"], p["v"], c, p["d"], p["kind"], self.scale, self.box, sim.polymer, self.out,
+                   self.where)
         excess = np.where(np.isfinite(self.out), self.out - self.bounds, -np.inf)
         worst = sim.decomp.max_each(excess)  # one small Allreduce per step
         fired = [k for k in range(len(SCAN)) if worst[k] > 0]

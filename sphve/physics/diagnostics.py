@@ -1,6 +1,7 @@
 """Global diagnostics of the per-body writer, one pass each over this rank's rows (reduced by the caller)."""
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit, prange
@@ -60,12 +61,18 @@ def min_conformation_eigenvalue(c, select):
 SCAN = ("non-finite", "conformation", "density", "wall", "mach")
 
 
+#: The scales of `guard_scan`: the fluid's kind code, the particle mass, the density the error is taken
+#: against and the sound speed.
+GuardScale = namedtuple("GuardScale", "fluid_code mass rho c_s")
+
+
 @njit(cache=True)
-def guard_scan(x, v, c, d, kind, fluid_code, mass, rho_ref, c_s, lo, hi, polymer, out, where):
+def guard_scan(x, v, c, d, kind, scale, box, polymer, out, where):
     """One pass over this rank's rows for the step guards: ``out`` gets, per entry of `SCAN`, the worst
     value (1 for a non-finite row; -smallest leading minor of c, > 0 when c is not positive definite; the
-    density error |m d - rho|/rho; the depth beyond a wall plane [lo, hi] in length units; max|v|/c_s),
-    ``where`` the row of each worst value (-1 if none)."""
+    density error |m d - rho|/rho; the depth beyond a wall plane, box[0] and box[1] the fluid region's
+    bounds, in length units; max|v|/c_s), ``where`` the row of each worst value (-1 if none)."""
+    fluid_code, mass, rho_ref, c_s = scale.fluid_code, scale.mass, scale.rho, scale.c_s
     for k in range(out.shape[0]):
         out[k] = -np.inf
         where[k] = -1
@@ -100,7 +107,7 @@ def guard_scan(x, v, c, d, kind, fluid_code, mass, rho_ref, c_s, lo, hi, polymer
             where[2] = i
         depth = 0.0
         for m in range(3):
-            depth = max(depth, max(lo[m] - x[i, m], x[i, m] - hi[m]))
+            depth = max(depth, max(box[0, m] - x[i, m], x[i, m] - box[1, m]))
         if depth > out[3]:
             out[3] = depth
             where[3] = i
