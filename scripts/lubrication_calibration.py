@@ -120,8 +120,10 @@ def measure_slide(args):
     pair = args.geometry == "slide-pair"
     out, sim = slide_run(MPI.COMM_WORLD, args.res, args.box, args.height, args.gap, args.t_end, args.speed,
                          pair=pair)
-    exact = analytic.sliding_pair_force if pair else analytic.sliding_wall_force
-    out = {"geometry": args.geometry, **out, "F_exact": exact(args.gap) if args.gap <= 0.6 else None,
+    # each reference where it is checked (`analytic`): the pair's table 0.05-1 a, the wall's series to 0.6 a
+    exact, (lo, hi) = ((analytic.sliding_pair_force, (0.05, 1.0)) if pair
+                       else (analytic.sliding_wall_force, (0.0, 0.6)))
+    out = {"geometry": args.geometry, **out, "F_exact": exact(args.gap) if lo <= args.gap <= hi else None,
            "n_particles": sim.n_total(), "ranks": sim.decomp.size}
     if MPI.COMM_WORLD.rank == 0:
         print(json.dumps(out), flush=True)

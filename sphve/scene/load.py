@@ -125,7 +125,7 @@ def _convert(key: str, value: Any, kind: str, allow_inf: bool = False) -> Any:
     if kind == "int":
         if not isinstance(value, int) or isinstance(value, bool):
             raise wrong("an integer")
-        if not -(2**63) <= value < 2**63:  # every integer key ends in numpy / HDF5 as a 64-bit integer
+        if not _fits_int64(value):
             raise SceneError(f"{key} = {value} is out of range: an integer key must fit in 64 bits "
                              "(|value| < 2**63)", key)
         return value
@@ -152,7 +152,7 @@ def _convert(key: str, value: Any, kind: str, allow_inf: bool = False) -> Any:
             or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)
         ):
             raise SceneError(f"{key} = {format_value(value)} must be a list of 3 integers", key)
-        if not all(-(2**63) <= v < 2**63 for v in value):
+        if not all(map(_fits_int64, value)):
             raise SceneError(f"{key} = {format_value(value)} is out of range: each integer must fit in "
                              "64 bits", key)
         return tuple(value)
@@ -326,6 +326,11 @@ def _builtin_files() -> dict[str, Traversable]:
         return {}
     entries = [e for e in root.iterdir() if e.name.endswith(".toml") and e.is_file()]
     return {e.name.removesuffix(".toml"): e for e in sorted(entries, key=lambda e: e.name)}
+
+
+def _fits_int64(value: int) -> bool:
+    """Whether an integer key fits in 64 bits (every one ends in numpy or HDF5 as an int64)."""
+    return -(2**63) <= value < 2**63
 
 
 def _parse_toml(text: str, label: str) -> dict[str, Any]:
