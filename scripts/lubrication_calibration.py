@@ -119,11 +119,12 @@ def measure_slide(args):
 
     pair = args.geometry == "slide-pair"
     out, sim = slide_run(MPI.COMM_WORLD, args.res, args.box, args.height, args.gap, args.t_end, args.speed,
-                         pair=pair)
+                         pair=pair, spin=args.spin)
     # each reference where it is checked (`analytic`): the pair's table 0.05-1 a, the wall's series to 0.6 a
     exact, (lo, hi) = ((analytic.sliding_pair_force, (0.05, 1.0)) if pair
                        else (analytic.sliding_wall_force, (0.0, 0.6)))
-    out = {"geometry": args.geometry, **out, "F_exact": exact(args.gap) if lo <= args.gap <= hi else None,
+    ok = lo <= args.gap <= hi and not args.spin  # a rolling row's reference is `wall_resistance`'s
+    out = {"geometry": args.geometry, **out, "F_exact": exact(args.gap) if ok else None,
            "n_particles": sim.n_total(), "ranks": sim.decomp.size}
     if MPI.COMM_WORLD.rank == 0:
         print(json.dumps(out), flush=True)
@@ -331,6 +332,8 @@ def main():
     m.add_argument("--gap", type=float, default=0.2, help="slide: the surface gap s/a")
     m.add_argument("--height", type=float, default=10.0, help="slide: the channel height / a")
     m.add_argument("--t-end", type=float, default=20.0, help="slide: run time (a^2/nu units)")
+    m.add_argument("--spin", type=float, default=0.0, help="slide: the sphere also turns at spin U/a about y "
+                   "(1: rolling without slipping on the floor)")
     f = sub.add_parser("fit", help="the sigma(s/dx) table from measured rows, and the speed gates")
     f.add_argument("rows")
     f.add_argument("--slide", default=None, help="sliding rows (measure --geometry slide): sigma_t")

@@ -24,12 +24,13 @@ from numba import njit
 #: normal mode takes the effective cut-off sigma(s) of the pair and wall tables (gaps, sigmas) instead of
 #: cut_n, tapered to zero between taper0 and taper1 (`sphve.bodies.calibration`), and the tangential mode
 #: its sigma_t(s) table (tan_s, tan_sig; calibrated on a sphere sliding along a wall, used for pairs and
-#: walls) instead of cut_t where that table is given.
+#: walls) instead of cut_t where that table is given; ``torques``: the tangential mode on the surface
+#: velocities and as torques (`sphve.bodies.spin_lubrication`).
 ShortRangeCoef = namedtuple("ShortRangeCoef",
                             "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls "
-                            "calibrated pair_s pair_sig wall_s wall_sig taper0 taper1 tan_s tan_sig",
+                            "calibrated pair_s pair_sig wall_s wall_sig taper0 taper1 tan_s tan_sig torques",
                             defaults=(False, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), 0.0, 0.0,
-                                      np.zeros(0), np.zeros(0)))
+                                      np.zeros(0), np.zeros(0), False))
 #: Sphere centres (at the positions the kernel looks at), radii, the box for minimum images, and under
 #: Lees-Edwards shear the x offset and x velocity jump of the images one box up z (else 0, 0).
 Bodies = namedtuple("Bodies", "centre radius box_length periodic offset jump")

@@ -372,6 +372,9 @@ class Lubrication:
     form: str = "calibrated"
     tolerance: float = 1e-3  # relative change of the sphere velocities between successive sweeps
     max_sweeps: int = 1024
+    # the tangential resistance on the surface velocities (rotation included) and as torques (issue 29,
+    # `bodies.spin_lubrication`); off: on the translation only, no torques (the paper's, physics.md 4.5)
+    torques: bool = False
 
     def __post_init__(self) -> None:
         if not self.cutoff > 0:

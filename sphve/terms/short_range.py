@@ -29,6 +29,7 @@ from ..bodies.shortrange import (
     repulsion_virial,
     wall_pairs,
 )
+from ..bodies.spin_lubrication import lubrication_solve_spin, pair_arms
 
 #: The repulsion sub-step resolves the fastest pair oscillation by this fraction of a period / 2 pi.
 SUBSTEP_OMEGA = 0.1
@@ -46,7 +47,7 @@ def coefficients(scene):
     eta = fl.eta if lub.viscosity == "total" else fl.eta_s
     k = ShortRangeCoef(eta, cut_n, lub.tangential_fraction * cut_n, lub.s_min,
                        bool(lub.walls and lub.enabled), rep.force, rep.tau, rep.cut, rep.s_min,
-                       bool(rep.walls and rep.force > 0))
+                       bool(rep.walls and rep.force > 0), torques=bool(lub.torques))
     if lub.enabled and lub.form == "calibrated" and scene.spheres:
         pair, wall, tan = calibration.tables(scene)
         k = k._replace(calibrated=True, pair_s=pair.s, pair_sig=pair.sigma, wall_s=wall.s,
@@ -133,8 +134,13 @@ class ShortRange:
             self.min_gap = min(self.min_gap, gap.min() if len(gap) else np.inf,
                                wgap.min() if len(wgap) else np.inf)
             J = np.zeros((len(pi), 3))
-            self.sweeps = lubrication_solve(s.velocity, geo, s.mass, s.free, h, self.tolerance,
-                                            self.max_sweeps, J)
+            if self.k.torques:
+                self.sweeps = lubrication_solve_spin(
+                    s.velocity, s.omega, geo, pair_arms(s.radius, pi, pj, gap), (s.mass, s.inertia, s.radius),
+                    s.free, (h, self.tolerance, self.max_sweeps), (J, np.zeros_like(J), np.zeros_like(J)))
+            else:
+                self.sweeps = lubrication_solve(s.velocity, geo, s.mass, s.free, h, self.tolerance,
+                                                self.max_sweeps, J)
             if self._virial:  # r_ij = e (gap + a_i + a_j) across j's nearest image; J the impulse on i over h
                 r = e * (gap + s.radius[pi] + s.radius[pj])[:, None]
                 self._lub_virial += r.T @ J

@@ -175,10 +175,11 @@ SLIDE = dict(res=4, box=10.0, big=20.0, height=10.0, t_end=16.0, gaps=(0.1, 0.2,
              box_gaps=(0.2, 0.5), box_gaps_quick=(0.2,), tol=0.05, tol_quick=0.05)
 
 
-def slide_scene(res, box, height, gap, speed=1.0, U=0.05, ma=0.05, pair=False):
+def slide_scene(res, box, height, gap, speed=1.0, U=0.05, ma=0.05, pair=False, spin=0.0):
     """A sphere of radius 1 translating along x at ``speed`` U without rotating (prescribed motion) at surface
     gap ``gap`` above the floor of a z-channel ``height`` tall, periodic in x and y with period ``box``;
-    lubrication off (what SPH alone resists; Re = U a/nu = 0.05, Ma 0.05 as the squeezes). With ``pair``,
+    lubrication off (what SPH alone resists; Re = U a/nu = 0.05, Ma 0.05 as the squeezes). ``spin`` turns
+    it about y at spin U/a as well (1: rolling, the surface point nearest the floor at rest). With ``pair``,
     two spheres one above the other (line of centres along z) sliding past each other at -+U along x in a
     periodic cube of side ``box`` (``height`` unused): the pair's tangential mode, no net force."""
     d = {"name": "slide-pair" if pair else "slide-wall", "fluid": {"eta": 1.0, "c_s": U / ma},
@@ -193,15 +194,15 @@ def slide_scene(res, box, height, gap, speed=1.0, U=0.05, ma=0.05, pair=False):
         d["domain"] = {"size": [box, box, height], "dx": 1.0 / res}
         d["walls"] = {"normal": "z"}
         d["spheres"] = [{"centre": [box / 2, box / 2, 1.0 + gap], "radius": 1.0, "motion": "prescribed",
-                         "velocity": [u, 0.0, 0.0]}]
+                         "velocity": [u, 0.0, 0.0], "omega": [0.0, spin * u, 0.0]}]
     return d, u
 
 
-def slide_run(comm, res, box, height, gap, t_end, speed=1.0, overrides=(), pair=False):
-    """The SPH force and torque on the sliding sphere (with ``pair``, the lower one, moving at +U): means of
-    F_x/(6 pi eta a U), T_y/(8 pi eta a^2 U) and F_z/(6 pi eta a U) over the last fifth of t_end, with the
-    fifth before (the drift); (dict, sim)."""
-    d, u = slide_scene(res, box, height, gap, speed, pair=pair)
+def slide_run(comm, res, box, height, gap, t_end, speed=1.0, overrides=(), pair=False, spin=0.0):
+    """The SPH force and torque on the sliding (``spin`` 1: rolling) sphere (with ``pair``, the lower one,
+    moving at +U): means of F_x/(6 pi eta a U), T_y/(8 pi eta a^2 U) and F_z/(6 pi eta a U) over the last
+    fifth of t_end, with the fifth before (the drift); (dict, sim)."""
+    d, u = slide_scene(res, box, height, gap, speed, pair=pair, spin=spin)
     scene = load_scene(d, overrides)
     sim = Simulation(scene, comm)
     s = sim.spheres
@@ -216,7 +217,8 @@ def slide_run(comm, res, box, height, gap, t_end, speed=1.0, overrides=(), pair=
     late = t > 0.8 * t_end
     prev = (t > 0.6 * t_end) & ~late
     fl = scene.fluid
-    out = {"res": res, "box": box, "height": box if pair else height, "pair": pair, "gap_a": gap,
+    out = {"res": res, "box": box, "height": box if pair else height, "pair": pair, "spin": spin,
+           "gap_a": gap,
            "s_dx": gap * res, "speed": speed, "t_end": t_end, "c_s": fl.c_s, "rho0": fl.rho0,
            "Ma": u / fl.c_s,
            "P0_a_over_eta_U": fl.c_s**2 * (fl.rho - fl.rho0) / (fl.eta * u),

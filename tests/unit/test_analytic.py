@@ -320,6 +320,35 @@ def test_sliding_wall_series_against_goldman_cox_brenner():
         sliding_wall_torque(0.2)
 
 
+def test_wall_resistance_series_against_goldman_cox_brenner():
+    """O'Neill's and Dean & O'Neill's series (`wall_resistance`) against Goldman, Cox & Brenner's Tables 1-2
+    (tabulated at round alpha, h/a = cosh alpha; 5 digits, so within 2e-4), reciprocity F*_r = (4/3) T*_t
+    (the two come from separate solutions), Faxen's far field to O((a/h)^5) and the near-contact constants of
+    Chaoui & Feuillebois (F*_t - (8/15) ln e -> -0.954294, T*_t + (1/10) ln e -> -0.192953)."""
+    import math
+
+    from sphve.validation.wall_resistance import translation, wall_resistance
+
+    gcb = ((0.08, -4.0223, 0.38494, 0.51326, -2.6793), (0.1, -3.7863, 0.34187, 0.45582, -2.5056),
+           (0.3, -2.6475, 0.14552, 0.19403, -1.6996), (0.5, -2.1514, 0.073718, 0.098291, -1.3877))
+    for alpha, *ref in gcb:
+        got = wall_resistance(math.cosh(alpha) - 1.0)
+        for x, r in zip(got, ref, strict=True):
+            assert x == pytest.approx(r, rel=2e-4)
+    for gap in (0.003, 0.1, 0.5, 2.0):
+        ft, tt, fr, tr = wall_resistance(gap)
+        assert fr == pytest.approx(4.0 * tt / 3.0, rel=1e-10)
+    s = 1.0 / 20.0
+    faxen = -1 / (1 - 9 / 16 * s + s**3 / 8 - 45 / 256 * s**4 - s**5 / 16)
+    assert translation(20.0)[0] == pytest.approx(faxen, rel=1e-6)
+    e = 1e-4
+    ft, tt, _, _ = wall_resistance(e)
+    assert ft - 8 / 15 * math.log(e) == pytest.approx(-0.954294, abs=3e-3)
+    assert tt + 0.1 * math.log(e) == pytest.approx(-0.192953, abs=3e-3)
+    with pytest.raises(ValueError, match="h/a"):
+        translation(1.0)
+
+
 def test_sliding_pair_table_against_jeffrey_onishi_forms():
     """Y11A - Y12A of two equal spheres (Wilson's Lamb's-method values, docs/references.md): the interpolant
     returns the table at its gaps; leaving a row out, the linear rule for the remainder Y - (1/3) ln(a/gap)
