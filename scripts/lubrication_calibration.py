@@ -263,6 +263,56 @@ def check_pair(args):
                           "drift": r["F_sph"] / r["F_sph_prev"] - 1, "T_sph": r["T_sph"]}))
 
 
+def roll_check(slide, roll, cond, big=20.0):
+    """Sliding and rolling rows (``measure --geometry slide`` with --spin 0 and 1, a/dx 4, box 10 and where
+    measured 20) completed by the tangential law of ``cond``, without and with ``lubrication.torques``
+    (`bodies.spin_lubrication.mode_forces`), against O'Neill's exact series (`validation.wall_resistance`):
+    force F*/(6 pi eta a U) and torque T*/(8 pi eta a^2 U), GCB's convention. The SPH value of each is
+    box-extrapolated (1/L^2) where the same row exists at L = ``big``, else the force takes the written
+    sliding box factor and the torque none (said in the row)."""
+    from sphve.bodies.shortrange import lubrication_wall
+    from sphve.bodies.spin_lubrication import mode_forces
+    from sphve.validation.shortrange_cases import extrapolate_box
+    from sphve.validation.wall_resistance import wall_resistance
+
+    rows = [dict(r, spin=r.get("spin", 0.0)) for r in slide + roll if r["speed"] == 1.0 and r["res"] == 4]
+    out = []
+    for r in sorted((r for r in rows if r["box"] == 10.0), key=lambda r: (r["spin"], r["gap_a"])):
+        b = next((q for q in rows if q["box"] == big and q["gap_a"] == r["gap_a"] and q["spin"] == r["spin"]),
+                 None)
+        if b is not None:
+            f_sph = extrapolate_box(r["F_sph"], b["F_sph"], r["box"], big)
+            t_sph = extrapolate_box(r["T_sph"], b["T_sph"], r["box"], big)
+            box = f"extrapolated from {r['box']:g} and {big:g}"
+        else:
+            f_sph = r["F_sph"] * float(np.interp(r["gap_a"], cond["box_factor_gaps_a"], cond["box_factors"]))
+            t_sph = r["T_sph"]
+            box = "force: the sliding box factor; torque: none"
+        ft, tt, fr, tr = wall_resistance(r["gap_a"])
+        spin = r["spin"]
+        f_ref, t_ref = -(ft + spin * fr), tt + spin * tr
+        k = tangential_coef(cond, 1.0 / r["res"])
+        g = lubrication_wall(r["gap_a"], 1.0, k)[1]
+        fa, ta, _ = mode_forces(g, (1.0, 0.0, -0.5, 1.0), np.array([1.0, 0.0, 0.0]),
+                                np.array([0.0, spin, 0.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]))
+        row = {"check": "roll" if spin else "slide", "res": r["res"], "gap_a": r["gap_a"], "box": box,
+               "F_ref": f_ref, "T_ref": t_ref, "F_sph": f_sph, "T_sph": t_sph,
+               "F_drift": r["F_sph"] / r["F_sph_prev"] - 1, "T_drift": r["T_sph"] / r["T_sph_prev"] - 1,
+               "off": {"F_err": (f_sph - g / (6 * math.pi)) / f_ref - 1, "T_err": t_sph / t_ref - 1},
+               "torques": {"F_err": (f_sph - fa[0] / (6 * math.pi)) / f_ref - 1,
+                           "T_err": (t_sph + ta[1] / (8 * math.pi)) / t_ref - 1}}
+        out.append(row)
+        print(json.dumps(row))
+    return out
+
+
+def check_roll(args):
+    """`roll_check` of the written slide condition."""
+    cond = next(c for c in json.loads(DATA.read_text())["conditions"] if c["geometry"] == "slide")
+    read = [[json.loads(x) for x in open(f) if x.strip()] for f in (args.slide, args.roll)]
+    roll_check(read[0], read[1], cond)
+
+
 def fit(args):
     rows = [json.loads(line) for line in open(args.rows) if line.strip()]
     source = "scripts/lubrication_calibration.py fit " + args.rows
@@ -340,11 +390,17 @@ def main():
     f.add_argument("--write", action="store_true", help=f"write the table to {DATA}")
     c = sub.add_parser("check-pair", help="the tangential table on slide-pair rows, against Jeffrey-Onishi")
     c.add_argument("rows")
+    r = sub.add_parser("check-roll", help="sliding and rolling rows, with and without lubrication torques, "
+                       "against O'Neill's series")
+    r.add_argument("slide")
+    r.add_argument("roll")
     args = ap.parse_args()
     if args.command == "fit":
         fit(args)
     elif args.command == "check-pair":
         check_pair(args)
+    elif args.command == "check-roll":
+        check_roll(args)
     elif args.geometry in ("slide", "slide-pair"):
         measure_slide(args)
     else:

@@ -196,3 +196,19 @@ def lubrication_solve_spin(V, W, geo, arms, body, free, control, J):
         if n >= 2 and change <= tol * tol * max(norm, 1e-300):
             break
     return n
+
+
+def mode_forces(g, geom, u, wa, wb, e):
+    """The force on a and the torques on a and b (three 3-vectors) of the two modes at relative velocity
+    u = U_a - U_b and spins wa, wb (the rates `spin_update` integrates; numpy, for checks and diagnostics);
+    g and geom as there (a wall: geom (a, 0, -1/2, a), wb = 0)."""
+    la, lb, c, a_star = geom
+    ks, kv = mode_stiffness(g, a_star, c)
+    e = np.asarray(e, dtype=np.float64)
+    ut = np.asarray(u, dtype=np.float64) - np.dot(u, e) * e
+    xa, xb = np.cross(wa, e), np.cross(wb, e)
+    slip = ut - la * xa - lb * xb
+    press = c * ut - 0.5 * la * xa + 0.5 * lb * xb
+    force = -ks * slip - kv * c * press
+    ta = la * np.cross(e, ks * slip + 0.5 * kv * press)
+    return force, ta, lb * np.cross(e, ks * slip - 0.5 * kv * press)

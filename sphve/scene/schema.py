@@ -45,16 +45,18 @@ SHELL_PLACEMENTS = ("rings", "fibonacci")
 #: not central, so free spheres turn too fast). The sphve preset puts a sphere's boundary particles on
 #: turned Fibonacci shells (no preferred axis, so no static anisotropic stress); "paper" and "morris" keep
 #: the authors' polar rings (SHELL_PLACEMENTS). "sphve" balances the background pressure between solids
-#: (BOUNDARY_PRESSURES), "paper" and "morris" keep the paper's "absolute" form.
+#: (BOUNDARY_PRESSURES), "paper" and "morris" keep the paper's "absolute" form. "sphve" lets the tangential
+#: lubrication act on the surface velocities and as torques (``lubrication.torques``, issue 29), the others
+#: on the translation only (the paper's, physics.md 4.5).
 MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                     "d_floor": 0.5, "shells": "fibonacci", "boundary_pressure": "balanced",
-                    "torque_arm": "fluid", "lubrication_form": "calibrated"},
+                    "torque_arm": "fluid", "lubrication_form": "calibrated", "lubrication_torques": True},
           "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
                     "d_floor": 0.0, "shells": "rings", "boundary_pressure": "absolute",
-                    "torque_arm": "boundary", "lubrication_form": "shifted"},
+                    "torque_arm": "boundary", "lubrication_form": "shifted", "lubrication_torques": False},
           "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                      "d_floor": 0.25, "shells": "rings", "boundary_pressure": "absolute",
-                     "torque_arm": "boundary", "lubrication_form": "shifted"}}
+                     "torque_arm": "boundary", "lubrication_form": "shifted", "lubrication_torques": False}}
 DEFAULT_MODEL = "sphve"
 #: Particle elements an output writer can store (``output.fields``; `sphve.io.h5md.ELEMENTS` writes them).
 OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
@@ -373,7 +375,8 @@ class Lubrication:
     tolerance: float = 1e-3  # relative change of the sphere velocities between successive sweeps
     max_sweeps: int = 1024
     # the tangential resistance on the surface velocities (rotation included) and as torques (issue 29,
-    # `bodies.spin_lubrication`); off: on the translation only, no torques (the paper's, physics.md 4.5)
+    # `bodies.spin_lubrication`); off: on the translation only, no torques (the paper's, physics.md 4.5);
+    # the loader takes the preset's (MODELS: on for "sphve")
     torques: bool = False
 
     def __post_init__(self) -> None:

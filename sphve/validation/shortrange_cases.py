@@ -234,12 +234,16 @@ def extrapolate_box(small, big, box, box_big):
     return big + (big - small) / ((box_big / box) ** 2 - 1)
 
 
-def _slide(case, comm, quick, overrides):
-    """A sphere sliding along a wall without rotating (prescribed motion): the SPH force, box-extrapolated,
-    plus the tangential lubrication of the scene's model at each gap, against Goldman, Cox & Brenner
-    (1967) (the Chaoui-Feuillebois series, within 0.14% of GCB at 0.13 and 0.54 a; physics.md 4.4)."""
+def _slide(case, comm, quick, overrides, spin=0.0):
+    """A sphere sliding along a wall without rotating (prescribed motion; with ``spin`` 1 rolling without
+    slipping, Omega = U/a): the SPH force and torque, box-extrapolated, plus the tangential lubrication of
+    the scene's model at each gap (with ``lubrication.torques`` its torque and the rotation's share), against
+    Goldman, Cox & Brenner (1967): O'Neill's exact series (`wall_resistance`), F* = F*_t + spin F*_r and
+    T* = T*_t + spin T*_r. The error is the larger of the force's and the torque's at each gap."""
     from ..bodies.shortrange import lubrication_wall
+    from ..bodies.spin_lubrication import mode_forces
     from ..terms.short_range import coefficients
+    from .wall_resistance import wall_resistance
 
     p = SLIDE
     t0 = time.perf_counter()
@@ -248,42 +252,50 @@ def _slide(case, comm, quick, overrides):
     small = {}
     sim = None
     for g in gaps:
-        small[g], sim = slide_run(comm, p["res"], p["box"], p["height"], g, p["t_end"], overrides=overrides)
-    big = {g: slide_run(comm, p["res"], p["big"], p["height"], g, p["t_end"], overrides=overrides)[0]
-           for g in box_gaps}
+        small[g], sim = slide_run(comm, p["res"], p["box"], p["height"], g, p["t_end"], overrides=overrides,
+                                  spin=spin)
+    big = {g: slide_run(comm, p["res"], p["big"], p["height"], g, p["t_end"], overrides=overrides,
+                        spin=spin)[0] for g in box_gaps}
     m_f = [extrapolate_box(small[g]["F_sph"], big[g]["F_sph"], p["box"], p["big"]) / small[g]["F_sph"]
            for g in box_gaps]
     d_t = [extrapolate_box(small[g]["T_sph"], big[g]["T_sph"], p["box"], p["big"]) - small[g]["T_sph"]
            for g in box_gaps]
     # the lubrication of the scene's own model (the calibrated sigma_t by default), at a lubricated copy
-    d, _ = slide_scene(p["res"], p["box"], p["height"], box_gaps[0])
+    d, _ = slide_scene(p["res"], p["box"], p["height"], box_gaps[0], spin=spin)
     d["lubrication"] = {"enabled": True, "walls": True}
     lubricated = load_scene(d, overrides)
     k = coefficients(lubricated)
     rows = []
     for g in gaps:
         r = small[g]
-        f_lub = -lubrication_wall(g, 1.0, k)[1] / (6 * math.pi * k.eta)
+        lub = lubrication_wall(g, 1.0, k)[1]  # on U = 1 (the rows are per unit U, a = eta = 1)
+        if k.torques:
+            fa, ta, _ = mode_forces(lub, (1.0, 0.0, -0.5, 1.0), np.array([1.0, 0.0, 0.0]),
+                                    np.array([0.0, spin, 0.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]))
+            f_lub, t_lub = -fa[0] / (6 * math.pi * k.eta), ta[1] / (8 * math.pi * k.eta)
+        else:
+            f_lub, t_lub = -lub / (6 * math.pi * k.eta), 0.0
         m = float(np.interp(g, box_gaps, m_f))
         f = m * r["F_sph"] + f_lub
-        f_ref = analytic.sliding_wall_force(g)
-        t_ref = analytic.sliding_wall_torque(g) if g <= 0.13 else None
-        torque = r["T_sph"] + float(np.interp(g, box_gaps, d_t))
+        ft, tt, fr, tr = wall_resistance(g)
+        f_ref, t_ref = -(ft + spin * fr), tt + spin * tr
+        torque = r["T_sph"] + float(np.interp(g, box_gaps, d_t)) + t_lub
         rows.append({"gap": g, "F_sph": r["F_sph"], "F_sph_box_corrected": m * r["F_sph"], "F_lub": f_lub,
-                     "F": f, "F_ref": f_ref, "error": f / f_ref - 1, "T": torque, "T_ref": t_ref,
-                     "T_error": (torque / t_ref - 1) if t_ref else None,
-                     "drift": r["F_sph"] / r["F_sph_prev"] - 1})
-    err = max(abs(r["error"]) for r in rows)
+                     "F": f, "F_ref": f_ref, "F_error": f / f_ref - 1, "T_sph": r["T_sph"], "T_lub": t_lub,
+                     "T": torque, "T_ref": t_ref, "T_error": torque / t_ref - 1,
+                     "error": max(abs(f / f_ref - 1), abs(torque / t_ref - 1)),
+                     "drift": r["F_sph"] / r["F_sph_prev"] - 1, "T_drift": r["T_sph"] / r["T_sph_prev"] - 1})
+    err = max(r["error"] for r in rows)
     params = {"Re": 0.05, "Ma": 0.05, "resolution": f"a/dx = {p['res']}",
+              "motion": "rolling without slipping" if spin else "sliding without rotating",
               "box": f"{p['box']:g}a x {p['box']:g}a periodic, {p['height']:g}a channel; {p['big']:g}a at "
                      f"s = {', '.join(map(str, box_gaps))} a for the 1/L^2 box extrapolation",
-              "lubrication": lubricated.lubrication.form,
-              "reference": "Goldman, Cox & Brenner (1967) via Chaoui & Feuillebois (2003), physics.md 4.4"}
+              "lubrication": f"{lubricated.lubrication.form}, torques {'on' if k.torques else 'off'}",
+              "reference": "Goldman, Cox & Brenner (1967): O'Neill's series (validation.wall_resistance)"}
     extra = {"gaps": rows, "box_gaps": list(box_gaps), "box_factor_F": m_f, "box_shift_T": d_t,
-             "big_box": list(big.values()),
-             "torque_note": "report only: the tangential lubrication exerts no torque (issue 29)"}
-    return case_result(case, "max |F/F_GCB - 1| over the gaps", err, p["tol_quick"] if quick else p["tol"],
-                       sim, t0, params, extra)
+             "big_box": list(big.values())}
+    return case_result(case, "max over the gaps of |F/F_GCB - 1| and |T/T_GCB - 1|", err,
+                       p["tol_quick"] if quick else p["tol"], sim, t0, params, extra)
 
 
 # --- settle-floor ------------------------------------------------------------------------------------------
@@ -485,6 +497,88 @@ def _pair_shear(case, comm, quick, overrides):
                        p["tol_quick"] if quick else p["tol"], sim, t0, params, extra)
 
 
+# --- pair-le-newtonian -----------------------------------------------------------------------------------
+
+# Two free spheres in Lees-Edwards shear (no walls, so no wall-induced swapping; issue 29): box 20a x 10a x
+# 10a, Re = gamma a^2/nu = 0.05 (reversal is irreversible at O(Re)), Ma 0.1 of the images' speed gamma L_z/2,
+# starting at X = -+5 a with gradient offsets 0.8 a (passes) and 0.2 a (comes within ~0.1 a). Each run
+# stops once the outgoing branch is past the measuring point |X| = 0.8 X0 (strain cap `strain`).
+PAIR_LE = dict(res=4, box=(20.0, 10.0, 10.0), offsets=(0.8, 0.2), re=0.05, ma=0.1, strain=150.0, tol=0.02,
+               res_quick=2, strain_quick=0.1, tol_quick=SMOKE)
+
+
+def pair_le_scene(res, offset, box=PAIR_LE["box"], re=PAIR_LE["re"], ma=PAIR_LE["ma"], strain=150.0):
+    """Two equal free spheres (a = 1) under Lees-Edwards shear at rate 1 (flow x, gradient z) in a periodic
+    ``box``, at x = L_x/2 -+ 5 and z = L_z/2 +- offset/2 (the upper one behind, so they approach), started on
+    the linear profile (`Shear.start`); Re = 1/nu."""
+    Lx, Ly, Lz = box
+    return {"name": "pair-le-newtonian", "domain": {"size": [Lx, Ly, Lz], "dx": 1.0 / res},
+            "fluid": _fluid(1.0 / re, 0.5 * Lz / ma), "shear": {"rate": 1.0},
+            "spheres": [{"centre": [0.5 * Lx - 5.0, 0.5 * Ly, 0.5 * Lz + 0.5 * offset], "radius": 1.0},
+                        {"centre": [0.5 * Lx + 5.0, 0.5 * Ly, 0.5 * Lz - 0.5 * offset], "radius": 1.0}],
+            "time": {"t_end": strain}}
+
+
+def pair_separation(s, box):
+    """The minimum-image separation (X, Z) of sphere 1 from sphere 0 (the pair is near mid-z: no sheared
+    image between them)."""
+    d = s.centre[1] - s.centre[0]
+    d[0] -= box[0] * np.round(d[0] / box[0])
+    return float(d[0]), float(d[2]), float(np.linalg.norm(d))
+
+
+def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every=10):
+    """One Lees-Edwards pair trajectory: rows (t, X, Z) every ``every`` steps until the outgoing branch has
+    passed |X| = 0.85 X0 (or ``strain``), and its `fore_aft_asymmetry` at 0.8 X0; (dict, sim)."""
+    d = pair_le_scene(res, offset, strain=strain)
+    scene = load_scene(d, overrides)
+    box = scene.domain.size
+    sim = Simulation(scene, comm)
+    sim.initialise()
+    s = sim.spheres
+    x0, z0, _ = pair_separation(s, box)
+    x0 = abs(x0)
+    path, min_gap, turned = [], np.inf, False
+    nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
+    while sim.step_count < nsteps:
+        sim.step()
+        X, Z, r = pair_separation(s, box)
+        min_gap = min(min_gap, r - 2.0)
+        if sim.step_count % every == 0:
+            path.append((sim.t, X, Z))
+        turned = turned or abs(X) < 0.5 * x0
+        if turned and abs(X) > 0.85 * x0:
+            break
+    path.append((sim.t, *pair_separation(s, box)[:2]))
+    kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
+    out = {"res": res, "offset": offset, "box": list(box), "Re": scene.fluid.rho * 1.0 / scene.fluid.eta,
+           "torques": scene.lubrication.torques, "strain": sim.t, "steps": sim.step_count,
+           "trajectory": kind, "asymmetry": err, "offset_in": z_in, "offset_out": z_out,
+           "offset_initial": z0, "offset_final": path[-1][2], "min_gap": min_gap,
+           "path": path[:: max(1, len(path) // 400)]}
+    return out, sim
+
+
+def _pair_le(case, comm, quick, overrides):
+    """Two spheres passing in unbounded (Lees-Edwards) Newtonian shear at Re 0.05: Stokes flow is reversible,
+    so the trajectory is fore-aft symmetric (Batchelor & Green 1972, physics.md 8.7); the error is the
+    largest `fore_aft_asymmetry` over the two offsets. The quick form (a/dx 2, strain 0.1) runs the code path
+    only."""
+    p = PAIR_LE
+    t0 = time.perf_counter()
+    res, strain = (p["res_quick"], p["strain_quick"]) if quick else (p["res"], p["strain"])
+    runs, sim = [], None
+    for off in p["offsets"]:
+        row, sim = pair_le_run(comm, res, off, strain, overrides)
+        runs.append({k: v for k, v in row.items() if k != "path"} | {"path": row["path"]})
+    errs = [r["asymmetry"] for r in runs]
+    worst = math.inf if any(e is None for e in errs) else max(errs)
+    params = {"Re": p["re"], "Ma": p["ma"], "resolution": f"a/dx = {res}", "box": f"{p['box']}",
+              "offsets": f"{p['offsets']}", "reference": "fore-aft symmetry of Stokes flow (reversibility)"}
+    return case_result(case, "fore-aft asymmetry of the offset / a", worst,
+                       p["tol_quick"] if quick else p["tol"], sim, t0, params, {"runs": runs})
+
+
 # --- stiff cases -----------------------------------------------------------------------------------------
 
 def stiff_scene(kind, res=4, box=6.0, U=0.05, ma=0.05):
@@ -563,7 +657,9 @@ SHORTRANGE_CASES = {
     "squeeze-pair": _case("squeeze-pair", _squeeze),
     "squeeze-wall": _case("squeeze-wall", _squeeze, wall=True),
     "slide-wall": _case("slide-wall", _slide),
+    "roll-wall": _case("roll-wall", _slide, spin=1.0),
     "settle-floor": _case("settle-floor", _settle),
     "stiff-short-range": _case("stiff-short-range", _stiff),
     "pair-shear-newtonian": _case("pair-shear-newtonian", _pair_shear),
+    "pair-le-newtonian": _case("pair-le-newtonian", _pair_le),
 }

@@ -110,9 +110,11 @@ QUICK_BOUNDS = {
     "squeeze-pair": (shortrange_cases.SQUEEZE["tol_quick"], 0.05),
     "squeeze-wall": (shortrange_cases.SQUEEZE["tol_quick"], 0.05),
     "slide-wall": (shortrange_cases.SLIDE["tol_quick"], 0.05),
+    "roll-wall": (shortrange_cases.SLIDE["tol_quick"], 0.05),
     "settle-floor": (shortrange_cases.SETTLE["tol_quick"], 0.10),
     "stiff-short-range": (shortrange_cases.STIFF_TOL, 1e-10),
     "pair-shear-newtonian": (shortrange_cases.PAIR_SHEAR["tol_quick"], SMOKE),
+    "pair-le-newtonian": (shortrange_cases.PAIR_LE["tol_quick"], SMOKE),
     "lees-edwards-newtonian": (shear_cases.TOL_QUICK, 0.01),
     "lees-edwards-oldroyd-b": (shear_cases.TOL_QUICK, 0.01),
     "dilute-suspension-viscosity": (suspension_cases.TOL_QUICK, SMOKE),
@@ -130,5 +132,6 @@ def test_every_quick_form_declares_its_bound():
     assert cases.STEADY["tol"] == 0.005 and cases.STEADY["shear_rate_tol"] == 0.002
     assert sphere_cases.SETTLING["tol"] == 0.02 and sphere_cases.ROTATION["tol"] == 0.01
     assert shortrange_cases.PAIR_SHEAR["tol"] == 0.02 and suspension_cases.TOL == 0.10
+    assert shortrange_cases.PAIR_LE["tol"] == 0.02
     assert shortrange_cases.SLIDE["tol"] == 0.05
     assert shear_cases.TOL == 0.01 and sphere_cases.DRAG["tols"] == (0.04, 0.02, 0.02)

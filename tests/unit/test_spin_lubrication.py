@@ -220,3 +220,20 @@ def test_torques_option_turns_a_sliding_sphere_near_a_wall():
     s_off, v0, w0, _ = _wall_split(False)
     assert np.all(s_off.omega == w0)
     assert s_off.velocity[0, 0] == pytest.approx(v0[0, 0] / (1 - g * 0.01 / s.mass[0]), rel=1e-12)
+
+
+def test_mode_forces_are_the_rates_of_the_update():
+    """`mode_forces` (the diagnostic form) equals -M dY/h of `spin_update` at a tiny h, for a pair."""
+    rng = np.random.default_rng(11)
+    a, b = 1.0, 0.6
+    e = np.array([0.0, 0.6, 0.8])
+    arms = tuple(pair_arms(np.array([a, b]), np.array([0]), np.array([1]), np.array([0.02]))[0])
+    V, W = rng.normal(size=(2, 3)), rng.normal(size=(2, 3))
+    out = np.empty((4, 3))
+    spin_update(V.copy(), W.copy(), 0, 1, e, (0.0, _g_pair(a, b)), (1.0, 1.0, 1.0, 1.0), arms, 1e-9,
+                np.zeros(3), out)
+    from sphve.bodies.spin_lubrication import mode_forces
+
+    fa, ta, tb = mode_forces(_g_pair(a, b), arms, V[0] - V[1], W[0], W[1], e)
+    assert np.allclose(out[0] / 1e-9, fa, rtol=1e-6) and np.allclose(out[2] / 1e-9, ta, rtol=1e-6)
+    assert np.allclose(out[3] / 1e-9, tb, rtol=1e-6)
