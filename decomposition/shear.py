@@ -17,11 +17,14 @@ from .layout import AXES, DecompositionError
 
 @dataclass(frozen=True)
 class LeesEdwards:
-    """Shear boundaries: images across the ``gradient`` boundary slide along ``flow`` at ``rate`` L_g."""
+    """Shear boundaries: images across the ``gradient`` boundary slide along ``flow`` at ``rate`` L_g, from
+    the offset ``origin_offset`` at time ``origin_time`` (both 0 unless it was reversed: `reversed`)."""
 
     rate: float
     flow: int = 0
     gradient: int = 2
+    origin_time: float = 0.0
+    origin_offset: float = 0.0
 
     def __post_init__(self):
         if not math.isfinite(self.rate):
@@ -34,8 +37,13 @@ class LeesEdwards:
 
     def offset(self, length, t):
         """The image offset along the flow at time t, wrapped into [0, L_f)."""
-        s = math.fmod(self.rate * length[self.gradient] * t, length[self.flow])
+        s = math.fmod(self.origin_offset + self.rate * length[self.gradient] * (t - self.origin_time),
+                      length[self.flow])
         return s + length[self.flow] if s < 0 else s
+
+    def reversed(self, length, t):
+        """The same boundaries sheared the other way from time t on, the offset continuous at t."""
+        return LeesEdwards(-self.rate, self.flow, self.gradient, float(t), self.offset(length, t))
 
     def jump(self, length):
         """The velocity difference along the flow between an image one gradient length up and its source."""

@@ -18,8 +18,11 @@ def main():
     ap.add_argument("--offset", type=float, default=0.8, help="gradient offset / a")
     ap.add_argument("--strain", type=float, default=PAIR_LE["strain"], help="strain cap")
     ap.add_argument("--set", action="append", default=[], help="scene override key=value (repeatable)")
+    ap.add_argument("--reverse", action="store_true", help="reverse the shear when the pair is aligned in "
+                    "the gradient direction and run as long again (the reversal test)")
     args = ap.parse_args()
-    row, _ = pair_le_run(MPI.COMM_WORLD, args.res, args.offset, args.strain, tuple(args.set))
+    row, _ = pair_le_run(MPI.COMM_WORLD, args.res, args.offset, args.strain, tuple(args.set),
+                         reverse=args.reverse)
     if MPI.COMM_WORLD.rank == 0:
         print(json.dumps({**row, "set": args.set}), flush=True)
 

@@ -188,6 +188,21 @@ class Simulation:
         self.t += dt
         self.step_count += 1
 
+    def reverse_shear(self):
+        """Reverse the Lees-Edwards shear now (rate -> -rate, the image offset continuous) and every velocity
+        and spin with it, then the rates: the time reversal of Stokes flow, which a Newtonian pair must
+        retrace (the pair-le-newtonian reversal test). Collective."""
+        if self.decomp.shear is None:
+            raise ValueError("reverse_shear: this scene has no Lees-Edwards shear")
+        sh = self.decomp.shear.reversed(self.decomp.length, self.t)
+        self.decomp.shear = sh
+        if self.spheres is not None:
+            self.spheres.shear = sh
+            self.spheres.velocity *= -1.0
+            self.spheres.omega *= -1.0
+        self.p["v"] *= -1.0
+        self.evaluate_rates()
+
     def evaluate_rates(self):
         """Rates at the current state: migrate, ghosts and density, then every term, then the sums."""
         self._migrate()

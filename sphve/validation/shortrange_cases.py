@@ -527,9 +527,12 @@ def pair_separation(s, box):
     return float(d[0]), float(d[2]), float(np.linalg.norm(d))
 
 
-def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every=10):
+def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every=10, reverse=False):
     """One Lees-Edwards pair trajectory: rows (t, X, Z) every ``every`` steps until the outgoing branch has
-    passed |X| = 0.85 X0 (or ``strain``), and its `fore_aft_asymmetry` at 0.8 X0; (dict, sim)."""
+    passed |X| = 0.85 X0 (or ``strain``), and its `fore_aft_asymmetry` at 0.8 X0; (dict, sim). With
+    ``reverse``, the shear and every velocity are reversed (`Simulation.reverse_shear`) when the pair is
+    aligned in the gradient direction (X changes sign near contact) and the run goes on as long again: the
+    pair must come back to its start (``return_error``: |(X, Z) - (X0, Z0)| / a)."""
     d = pair_le_scene(res, offset, strain=strain)
     scene = load_scene(d, overrides)
     box = scene.domain.size
@@ -538,8 +541,10 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
     s = sim.spheres
     x0, z0, _ = pair_separation(s, box)
     x0 = abs(x0)
-    path, min_gap, turned = [], np.inf, False
+    x_start = pair_separation(s, box)[0]
+    path, min_gap, turned, t_rev = [], np.inf, False, None
     nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
+    X_prev = x_start
     while sim.step_count < nsteps:
         sim.step()
         X, Z, r = pair_separation(s, box)
@@ -547,14 +552,27 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
         if sim.step_count % every == 0:
             path.append((sim.t, X, Z))
         turned = turned or abs(X) < 0.5 * x0
-        if turned and abs(X) > 0.85 * x0:
+        if reverse and t_rev is None and turned and np.sign(X) != np.sign(X_prev):
+            t_rev = sim.t
+            sim.reverse_shear()
+        X_prev = X
+        if t_rev is not None:
+            if sim.t >= 2 * t_rev - 0.5 * sim.dt:
+                break
+        elif turned and abs(X) > 0.85 * x0:
             break
     path.append((sim.t, *pair_separation(s, box)[:2]))
-    kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
+    X, Z, _ = pair_separation(s, box)
+    back = {"t_reversed": t_rev, "return_error": math.hypot(X - x_start, Z - z0) if t_rev else None,
+            "X_end": X, "Z_end": Z}
+    if reverse:
+        kind, err, z_in, z_out = "reversed", None, None, None
+    else:
+        kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
     out = {"res": res, "offset": offset, "box": list(box), "Re": scene.fluid.rho * 1.0 / scene.fluid.eta,
            "torques": scene.lubrication.torques, "strain": sim.t, "steps": sim.step_count,
            "trajectory": kind, "asymmetry": err, "offset_in": z_in, "offset_out": z_out,
-           "offset_initial": z0, "offset_final": path[-1][2], "min_gap": min_gap,
+           "offset_initial": z0, "offset_final": path[-1][2], "min_gap": min_gap, **back,
            "path": path[:: max(1, len(path) // 400)]}
     return out, sim
 

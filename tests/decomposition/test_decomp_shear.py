@@ -7,6 +7,7 @@ that subdomain, once, with that position and velocity.
 """
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -149,3 +150,17 @@ def test_migrate_across_the_shear_boundary(comm):
     np.testing.assert_allclose(out["x"], ref_x[out["gid"]], atol=1e-14)
     np.testing.assert_allclose(out["v"], ref_v[out["gid"]], atol=1e-14)
     assert comm.allreduce(len(out["gid"])) == n
+
+
+def test_reversed_shear_keeps_the_offset_continuous():
+    """`LeesEdwards.reversed`: from t on the images slide back at the same speed (the offset continuous at
+    t and retracing its path, wrapped into [0, L_f)), the jump changes sign; the unreversed shear's offset
+    is the same number as before the origin fields existed (rate L_g t wrapped)."""
+    sh = LeesEdwards(RATE)
+    length = np.asarray(L, dtype=float)
+    assert sh.offset(length, 0.7) == math.fmod(RATE * length[2] * 0.7, length[0]) % length[0]
+    back = sh.reversed(length, 0.7)
+    assert back.jump(length) == -sh.jump(length)
+    assert back.offset(length, 0.7) == pytest.approx(sh.offset(length, 0.7), abs=1e-12)
+    for dt in (0.1, 0.3, 0.7):
+        assert back.offset(length, 0.7 + dt) == pytest.approx(sh.offset(length, 0.7 - dt), abs=1e-12)

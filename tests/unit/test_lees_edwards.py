@@ -128,3 +128,42 @@ def test_ring_shells_leave_an_anisotropic_static_stress():
     T = static_sphere_stress(0.0, shells="rings")
     scale = 1e-3 * (-np.trace(T) / 3) * 4 / 3 * np.pi * 0.1**3 / 0.5**3
     assert T[0, 0] - T[2, 2] > 10 * scale and T[2, 2] - T[1, 1] < -10 * scale, T
+
+
+def test_reversed_shear_brings_a_sphere_and_the_fluid_back():
+    """`Simulation.reverse_shear` (rate -> -rate with a continuous image offset, every velocity and spin
+    reversed): Stokes flow retraces itself, so after n steps forward and n back a free sphere near the shear
+    boundary (its fluid neighbours reach across it) and the fluid return to their start; what is left is
+    the irreversibility of the step and of inertia, here below 1% of the distance they travelled
+    (bulk-shear-newtonian, a/dx 2.5, Re = rate a^2/nu ~ 0.04; the fluid's median particle)."""
+    sim = _one_sphere(0.125)
+    s = sim.spheres
+    sim.initialise()
+
+    def state():
+        n = sim.n_owned
+        fl = sim.fluid_mask()[:n]
+        order = np.argsort(sim.p["gid"][:n][fl])
+        return s.centre[0].copy(), sim.p["x"][:n][fl][order].copy()
+
+    c0, x0 = state()
+    for _ in range(15):
+        sim.step()
+    c1, x1 = state()
+    sim.reverse_shear()
+    assert sim.decomp.shear.rate == -1.0 and s.jump == -sim.decomp.length[2]
+    for _ in range(15):
+        sim.step()
+    c2, x2 = state()
+    box = sim.decomp.length
+
+    def dist(a, b):  # minimum image (a particle that crossed z is off by the offset: the median drops it)
+        d = a - b
+        d -= box * np.round(d / box)
+        return np.linalg.norm(d, axis=-1)
+
+    travel_sphere, travel_fluid = dist(c1, c0), float(np.median(dist(x1, x0)))
+    back_sphere, back_fluid = dist(c2, c0), float(np.median(dist(x2, x0)))
+    print(travel_sphere, back_sphere, travel_fluid, back_fluid)
+    assert travel_sphere > 0 and back_sphere < 0.01 * travel_sphere
+    assert back_fluid < 0.01 * travel_fluid
