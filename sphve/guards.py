@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from . import logs, state
-from .bodies.rigid import minimum_image
+from .geometry import minimum_image
 from .physics.diagnostics import SCAN, GuardScale, guard_scan, sym3_min_eigenvalue
 from .timestep import steps_to
 from .triggers import Every

@@ -20,6 +20,7 @@ import h5py
 import numpy as np
 
 from . import logs
+from .geometry import minimum_image
 from .io.h5md import read_observables
 from .post import _pyplot, scene_of
 
@@ -203,7 +204,8 @@ def pair_curve(path):
     dxr = np.unwrap(dxr * (2 * np.pi / L)) * (L / (2 * np.pi))  # continuous in time across the x period
     dzr = pos[:, 0, 2] - pos[:, 1, 2]
     X, Z = dxr / (2 * a), dzr / (2 * a)
-    sep = np.hypot(dxr - L * np.round(dxr / L), dzr) - 2 * a  # the gap at the minimum image
+    d = minimum_image(np.stack([dxr, np.zeros_like(dxr), dzr], axis=-1), [L, 1.0, 1.0], [True, False, False])
+    sep = np.linalg.norm(d, axis=-1) - 2 * a  # the gap at the minimum image (walls along z)
     outcome = classify_pair(X, Z, sep[-1] / a)
     fl = scene["fluid"]
     rep = scene.get("repulsion", {})

@@ -5,6 +5,8 @@ Quaternions are float64 arrays (w, x, y, z) in the last axis; all functions broa
 
 import numpy as np
 
+from ..geometry import minimum_image
+
 #: Below this rotation angle sin(|phi|/2)/|phi| is evaluated by its Taylor series.
 _SMALL_ANGLE = 1e-3
 
@@ -60,28 +62,6 @@ def advance_orientation(q, omega, dt):
     """
     dq = quat_from_rotation_vector(np.asarray(omega, dtype=np.float64) * dt)
     return quat_normalise(quat_mul(dq, q))
-
-
-def minimum_image(dr, box_length, periodic, offset=0.0, counts=False):
-    """Wrap separation vectors dr (N, 3) into [-L/2, L/2) along the periodic directions; others unchanged.
-
-    Under Lees-Edwards shear (flow x, gradient z) the image k box lengths up z also slides by k ``offset``
-    along x, so z is wrapped first; with ``counts`` also returns k per row (the partner's image velocity is
-    its own plus k jump along x)."""
-    dr = np.array(dr, dtype=np.float64)
-    k = np.zeros(dr.shape[:-1])
-    if box_length is None or periodic is None:
-        return (dr, k) if counts else dr
-    box = np.asarray(box_length, dtype=np.float64)
-    per = np.asarray(periodic, dtype=bool)
-    if per[2]:
-        k = np.floor(dr[..., 2] / box[2] + 0.5)
-        dr[..., 2] -= k * box[2]
-        dr[..., 0] -= k * offset
-    for d in (0, 1):
-        if per[d]:
-            dr[..., d] -= box[d] * np.floor(dr[..., d] / box[d] + 0.5)
-    return (dr, k) if counts else dr
 
 
 def surface_velocity(V, Omega, R, points, box_length=None, periodic=None, offset=0.0, jump=0.0):

@@ -15,7 +15,8 @@ import functools
 
 import numpy as np
 
-from sphve.bodies.rigid import minimum_image, quat_normalise, quat_rotate
+from sphve.bodies.rigid import quat_normalise, quat_rotate
+from sphve.geometry import minimum_image
 from sphve.scene.schema import SHELL_PLACEMENTS
 
 

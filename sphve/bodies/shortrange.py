@@ -17,6 +17,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from ..geometry import nearest_image
+
 #: Lubrication and repulsion constants (lengths absolute): eta of the lubrication formulas, the normal
 #: and tangential cut-offs, the gap floor s_min as a fraction of the pair's mean radius, sphere-wall
 #: lubrication on/off; repulsion magnitude F_rep (0: none), tau, cut-off in units of 1/tau, its gap floor
@@ -38,23 +40,6 @@ Bodies = namedtuple("Bodies", "centre radius box_length periodic offset jump")
 Pairs = namedtuple("Pairs", "pi pj ws ww")
 #: Wall planes: a point of each and the unit normal into the fluid (rows as in `model.WallTable`).
 Planes = namedtuple("Planes", "point normal")
-
-
-@njit(cache=True)
-def minimum_image(d, box_length, periodic, offset):
-    """The minimum-image vector of d = c_i - c_j (3,) along the periodic axes, and the number k of box
-    lengths up z of j's image: under Lees-Edwards shear that image also slides by k ``offset`` along x (so
-    z is wrapped first) and moves with k jump along x."""
-    out = d.copy()
-    up = 0.0
-    if periodic[2]:
-        up = np.floor(out[2] / box_length[2] + 0.5)
-        out[2] -= box_length[2] * up
-        out[0] -= offset * up
-    for k in range(2):
-        if periodic[k]:
-            out[k] -= box_length[k] * np.floor(out[k] / box_length[k] + 0.5)
-    return out, up
 
 
 @njit(cache=True)
@@ -128,7 +113,7 @@ def close_pairs(centre, radius, box_length, periodic, offset, reach):
                         j = order[t]
                         if j <= i:
                             continue
-                        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
+                        d, _ = nearest_image(centre[i] - centre[j], box_length, periodic, offset)
                         gap = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j]
                         if gap < reach:
                             if m == cap:
@@ -443,7 +428,7 @@ def lubrication_geometry(bodies, pairs, planes, k):
     dv = np.zeros(n_p)
     for t in range(n_p):
         i, j = pi[t], pj[t]
-        d, up = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
+        d, up = nearest_image(centre[i] - centre[j], box_length, periodic, offset)
         dv[t] = up * jump
         r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         e[t] = d / r
@@ -475,7 +460,7 @@ def repulsion_forces(bodies, pairs, planes, k, out):
     smallest = np.inf
     for t in range(pi.shape[0]):
         i, j = pi[t], pj[t]
-        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
+        d, _ = nearest_image(centre[i] - centre[j], box_length, periodic, offset)
         r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         s = r - radius[i] - radius[j]
         smallest = min(smallest, s)
@@ -505,7 +490,7 @@ def repulsion_stiffness(bodies, pairs, planes, k, mass):
     worst = 0.0
     for t in range(pi.shape[0]):
         i, j = pi[t], pj[t]
-        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
+        d, _ = nearest_image(centre[i] - centre[j], box_length, periodic, offset)
         s = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius[i] - radius[j]
         a = 0.5 * (radius[i] + radius[j])
         ds = max(1e-3 * max(s, k.rep_s_min * a), 1e-12)
@@ -530,7 +515,7 @@ def repulsion_virial(bodies, pairs, k, out):
     out[:, :] = 0.0
     for t in range(pairs.pi.shape[0]):
         i, j = pairs.pi[t], pairs.pj[t]
-        d, _ = minimum_image(centre[i] - centre[j], box_length, periodic, offset)
+        d, _ = nearest_image(centre[i] - centre[j], box_length, periodic, offset)
         r = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         fr = repulsion(r - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]), k) / r
         for a in range(3):

@@ -8,10 +8,11 @@ per-particle offset array is stored or migrated. They are placed from the state 
 
 import numpy as np
 
+from ..geometry import minimum_image, wrap_periodic
 from ..model import SphereTable
 from ..scene.schema import TORQUE_ARMS
 from ..state import SPHERE
-from .rigid import advance_orientation, body_positions, minimum_image, sphere_mass_inertia, surface_velocity
+from .rigid import advance_orientation, body_positions, sphere_mass_inertia, surface_velocity
 from .shells import fluid_inside, sphere_shell_offsets
 
 FREE, FIXED, PRESCRIBED = 0, 1, 2
@@ -32,19 +33,6 @@ def remove_fluid_inside(scene, x, kind, fluid_code, box_length):
         inside = fluid_inside(x, s.centre, s.radius, box_length, scene.periodic)
         keep &= ~(inside & fluid)
     return keep
-
-
-def wrap_periodic(pos, periodic, box_lo, box_length, offset=0.0, vel=None, jump=0.0):
-    """Positions (N, 3) wrapped into [lo, lo + L) along the periodic axes; the others unchanged. Under
-    Lees-Edwards shear a row that crosses the z boundary k times also moves by -k ``offset`` along x and its
-    velocity row in ``vel`` (in place, if given) by -k ``jump``, as `decomposition` wraps the fluid."""
-    pos = np.array(pos, dtype=np.float64)
-    if periodic[2] and (offset or jump):
-        k = np.floor((pos[:, 2] - box_lo[2]) / box_length[2])
-        pos[:, 0] -= k * offset
-        if vel is not None:
-            vel[:, 0] -= k * jump
-    return np.where(periodic, box_lo + np.mod(pos - box_lo, box_length), pos)
 
 
 def initial_motion(scene, sphere):

@@ -11,10 +11,11 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
+from ..geometry import image_of_centre
 from ..kernel import dw_quintic
 from ..state import SPHERE
 from . import terms
-from .noslip import image_of_centre, sphere_pair_velocity, wall_relative_velocity
+from .noslip import sphere_pair_velocity, wall_relative_velocity
 
 #: The cell lists of the boundary pass: fluid and boundary particles sorted by cell (starts and sorted ->
 #: row maps), the grid shape, the stencil half-width k and the number of owned rows.

@@ -3,6 +3,8 @@
 import numpy as np
 from numba import njit
 
+from ..geometry import image_of_centre
+
 
 @njit(inline="always", cache=True)
 def wall_relative_velocity(xi, xj, vi, walls, k):
@@ -25,26 +27,6 @@ def wall_relative_velocity(xi, xj, vi, walls, k):
             ratio = -cap
         beta = 1.0 + ratio
     return beta * (vi[0] - vw[0]), beta * (vi[1] - vw[1]), beta * (vi[2] - vw[2])
-
-
-@njit(inline="always", cache=True)
-def image_of_centre(xj, centre, box_length, periodic, offset):
-    """The periodic image of a sphere centre nearest to its boundary particle at xj (|xj - R| < a < L/2), and
-    k, the number of box lengths it lies up z: under Lees-Edwards shear (``offset`` along x of an image one
-    box up z; 0 without shear) that image also slides by k offset and moves with k jump along x."""
-    rx = centre[0]
-    ry = centre[1]
-    rz = centre[2]
-    k = 0.0
-    if periodic[2]:
-        k = np.floor((xj[2] - rz) / box_length[2] + 0.5)
-        rz += box_length[2] * k
-        rx += offset * k
-    if periodic[0]:
-        rx += box_length[0] * np.floor((xj[0] - rx) / box_length[0] + 0.5)
-    if periodic[1]:
-        ry += box_length[1] * np.floor((xj[1] - ry) / box_length[1] + 0.5)
-    return rx, ry, rz, k
 
 
 @njit(inline="always", cache=True)

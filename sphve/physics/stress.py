@@ -17,12 +17,13 @@ kinetic part M (V - u(R))(V - u(R)).
 import numpy as np
 from numba import njit
 
+from ..geometry import image_of_centre
 from ..kernel import dw_spline
 from ..neighbours import home_segments, new_segments, segment_range
 from ..state import SPHERE
 from . import terms
 from .boundary import cell_stencil, pair_force_parts, wall_stress
-from .noslip import image_of_centre, sphere_relative_velocity
+from .noslip import sphere_relative_velocity
 
 #: Rows of the virial: pressure, viscous, polymer; each a row-major 3x3 sum of r_a F_b.
 PARTS = ("pressure", "viscous", "polymer")

@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from ..geometry import minimum_image
+
 #: Draws per sphere before the placement gives up (the error names suspension.phi).
 ATTEMPTS_PER_SPHERE = 100_000
 
@@ -36,7 +38,7 @@ def random_centres(n, radius, size, periodic, seed, min_gap, existing=()):
         for _ in range(ATTEMPTS_PER_SPHERE):
             c = lo + (hi - lo) * rng.random(3)
             d = placed - c
-            d = np.where(per, d - size * np.round(d / size), d)
+            d = minimum_image(d, size, per)
             if not len(d) or np.all(np.einsum("ij,ij->i", d, d) >= reach * reach):
                 break
         else:

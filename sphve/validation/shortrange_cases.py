@@ -7,6 +7,7 @@ import time
 
 import numpy as np
 
+from ..geometry import minimum_image
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
@@ -475,16 +476,13 @@ def _pair_shear(case, comm, quick, overrides):
     nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
     dz0 = s.centre[1, 2] - s.centre[0, 2]
     min_gap, path = np.inf, []
-    Lx = scene.domain.size[0]
-    d_ = s.centre[1] - s.centre[0]
-    x0 = abs(d_[0] - Lx * np.round(d_[0] / Lx))
+    x0 = abs(pair_separation(s)[0])
     while sim.step_count < nsteps:
         sim.step()
-        d_ = s.centre[1] - s.centre[0]
-        d_[0] -= Lx * np.round(d_[0] / Lx)
-        min_gap = min(min_gap, float(np.linalg.norm(d_)) - 2.0)
+        X, Z, r = pair_separation(s)
+        min_gap = min(min_gap, r - 2.0)
         if sim.step_count % 20 == 0:
-            path.append((sim.t, float(d_[0]), float(d_[2])))
+            path.append((sim.t, X, Z))
     dz1 = s.centre[1, 2] - s.centre[0, 2]
     kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
     params = {"Re": p["re"], "Ma": p["ma"], "resolution": f"a/dx = {1.0 / scene.domain.dx:.3g}",
@@ -519,11 +517,10 @@ def pair_le_scene(res, offset, box=PAIR_LE["box"], re=PAIR_LE["re"], ma=PAIR_LE[
             "time": {"t_end": strain}}
 
 
-def pair_separation(s, box):
-    """The minimum-image separation (X, Z) of sphere 1 from sphere 0 (the pair is near mid-z: no sheared
-    image between them)."""
-    d = s.centre[1] - s.centre[0]
-    d[0] -= box[0] * np.round(d[0] / box[0])
+def pair_separation(s):
+    """The minimum-image separation (X, Z) of sphere 1 from sphere 0 (`geometry.minimum_image`: across a
+    sheared boundary with the offset) and its length."""
+    d = minimum_image(s.centre[1] - s.centre[0], s.box_length, s.periodic, s.offset)
     return float(d[0]), float(d[2]), float(np.linalg.norm(d))
 
 
@@ -535,19 +532,17 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
     pair must come back to its start (``return_error``: |(X, Z) - (X0, Z0)| / a)."""
     d = pair_le_scene(res, offset, strain=strain)
     scene = load_scene(d, overrides)
-    box = scene.domain.size
     sim = Simulation(scene, comm)
     sim.initialise()
     s = sim.spheres
-    x0, z0, _ = pair_separation(s, box)
-    x0 = abs(x0)
-    x_start = pair_separation(s, box)[0]
+    x0, z0, _ = pair_separation(s)
+    x0 = x_start = abs(x0)  # they start half a box apart (X = -+L_x/2 alike): the approach has X > 0
     path, min_gap, turned, t_rev = [], np.inf, False, None
     nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
     X_prev = x_start
     while sim.step_count < nsteps:
         sim.step()
-        X, Z, r = pair_separation(s, box)
+        X, Z, r = pair_separation(s)
         min_gap = min(min_gap, r - 2.0)
         if sim.step_count % every == 0:
             path.append((sim.t, X, Z))
@@ -561,15 +556,16 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
                 break
         elif turned and abs(X) > 0.85 * x0:
             break
-    path.append((sim.t, *pair_separation(s, box)[:2]))
-    X, Z, _ = pair_separation(s, box)
+    path.append((sim.t, *pair_separation(s)[:2]))
+    X, Z, _ = pair_separation(s)
     back = {"t_reversed": t_rev, "return_error": math.hypot(X - x_start, Z - z0) if t_rev else None,
             "X_end": X, "Z_end": Z}
     if reverse:
         kind, err, z_in, z_out = "reversed", None, None, None
     else:
         kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
-    out = {"res": res, "offset": offset, "box": list(box), "Re": scene.fluid.rho * 1.0 / scene.fluid.eta,
+    out = {"res": res, "offset": offset, "box": list(scene.domain.size),
+           "Re": scene.fluid.rho * 1.0 / scene.fluid.eta,
            "torques": scene.lubrication.torques, "strain": sim.t, "steps": sim.step_count,
            "trajectory": kind, "asymmetry": err, "offset_in": z_in, "offset_out": z_out,
            "offset_initial": z0, "offset_final": path[-1][2], "min_gap": min_gap, **back,

@@ -7,7 +7,6 @@ from sphve.bodies.rigid import (
     advance_orientation,
     body_positions,
     force_torque,
-    minimum_image,
     quat_from_rotation_vector,
     quat_mul,
     quat_normalise,
@@ -16,6 +15,7 @@ from sphve.bodies.rigid import (
     surface_velocity,
 )
 from sphve.bodies.shells import fluid_inside, shell_radii, sphere_shell_offsets
+from sphve.geometry import minimum_image
 
 
 def _random_quats(rng, n):

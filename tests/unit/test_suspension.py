@@ -11,7 +11,7 @@ import itertools
 import numpy as np
 import pytest
 
-from sphve.bodies.rigid import minimum_image, surface_velocity
+from sphve.bodies.rigid import surface_velocity
 from sphve.bodies.shortrange import (
     Bodies,
     Pairs,
@@ -22,8 +22,9 @@ from sphve.bodies.shortrange import (
     repulsion_forces,
     repulsion_virial,
 )
-from sphve.bodies.shortrange import minimum_image as nb_minimum_image
-from sphve.bodies.spheres import initial_motion, wrap_periodic
+from sphve.bodies.spheres import initial_motion
+from sphve.geometry import minimum_image, wrap_periodic
+from sphve.geometry import nearest_image as nb_minimum_image
 from sphve.scene import SceneError, load_scene
 from sphve.scene.placement import random_centres, sphere_count
 
