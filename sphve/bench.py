@@ -249,6 +249,6 @@ if __name__ == "__main__":
     except BaseException as exc:  # one failed rank ends the whole worker job (no rank left waiting)
         from mpi4py import MPI
 
-        from .cli import abort_job
+        from .commands._common import abort_job
 
         abort_job(MPI.COMM_WORLD, exc)

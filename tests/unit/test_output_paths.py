@@ -110,6 +110,7 @@ CRASH = """
 import sys
 from mpi4py import MPI
 from sphve import cli
+from sphve.commands import info
 
 def broken(args, comm):
     if comm.Get_rank() == 1:
@@ -117,7 +118,7 @@ def broken(args, comm):
     comm.Barrier()  # rank 0 waits here for a rank that has failed
     return 0
 
-cli.cmd_info = broken
+info.run = broken
 sys.exit(cli.main(["info"]))
 """
 

@@ -1,0 +1,73 @@
+"""Throughput and phase breakdown of standard workloads: `sphve bench`."""
+
+from .. import logs, smoke
+from ..launch import LAUNCHER_HELP
+from ._common import fail
+
+NAME = "bench"
+HELP = "throughput and phase breakdown of standard workloads"
+
+
+def add_arguments(p):
+    """The options of `sphve bench`."""
+    p.add_argument("--n", type=int, default=50,
+                   help="particles per side of the periodic box (default 50, i.e. 125,000 particles)")
+    p.add_argument("--steps", type=int, default=5, help="timed steps after the warm-up step (default 5)")
+    p.add_argument("--layouts", help="ranks x threads list for every workload (default: 1x1,2x1,1x2 for "
+                   "oldroyd-b-box, 1x1 for the others)")
+    p.add_argument("--ranks", help="rank counts at 1 thread each, e.g. 1,2 (shorthand for --layouts 1x1,2x1)")
+    p.add_argument("--repeat", type=int, default=1,
+                   help="run every layout this many times, alternating, and report the median (default 1)")
+    p.add_argument("--workloads", help="comma-separated workloads (default: all)")
+    p.add_argument("--json", action="store_true", help="one JSON object per workload and layout")
+    p.add_argument("--no-start-up", action="store_true",
+                   help="skip the cold/warm start-up measurement of a 1,000-particle run")
+    p.add_argument("--launcher", default=None, help=LAUNCHER_HELP)
+
+
+def run(args, comm):
+    """Benchmark standard workloads on several layouts (each in its own mpiexec)."""
+    from ..bench import WORKLOADS, check_size, launch
+    from ..launch import LaunchError, check_template
+
+    workloads = args.workloads.split(",") if args.workloads else list(WORKLOADS)
+    if smoke.active():  # the shortened form: the smallest box every workload builds, one timed step
+        args.n, args.steps, args.repeat, args.no_start_up = min(args.n, 21), 1, 1, True
+        logs.get().info(f"smoke run ({smoke.ENV_STEPS}): --n {args.n} --steps 1 --repeat 1, no start-up "
+                        "measurement; the figures mean nothing")
+    for w in workloads:
+        if w not in WORKLOADS:
+            fail(comm, f"unknown bench workload {w!r}; workloads: {', '.join(WORKLOADS)}")
+        try:
+            check_size(w, args.n)
+        except ValueError as exc:
+            fail(comm, str(exc))
+    layouts = None
+    if args.ranks and args.layouts:
+        fail(comm, "give --ranks or --layouts, not both")
+    if args.repeat < 1:
+        fail(comm, f"--repeat {args.repeat}: must be >= 1")
+    if args.ranks:
+        try:
+            layouts = [(int(r), 1) for r in args.ranks.split(",")]
+        except ValueError:
+            fail(comm, f"--ranks {args.ranks!r}: expected a comma-separated list of rank counts, e.g. 1,2")
+        if any(r < 1 for r, _ in layouts):
+            fail(comm, f"--ranks {args.ranks!r}: rank counts must be >= 1")
+    if args.layouts:
+        try:
+            layouts = [tuple(int(v) for v in lay.split("x")) for lay in args.layouts.split(",")]
+        except ValueError:
+            fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... e.g. 1x1,2x1")
+        if any(len(lay) != 2 or min(lay) < 1 for lay in layouts):
+            fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... with both >= 1")
+    try:
+        check_template(args.launcher)
+        launch(layouts, workloads, args.n, args.steps, args.json, args.repeat, args.launcher)
+    except (LaunchError, ValueError) as exc:
+        fail(comm, str(exc), code=1)
+    if not args.no_start_up:
+        from ..bench import start_up
+
+        start_up(args.json)
+    return 0

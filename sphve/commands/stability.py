@@ -1,0 +1,27 @@
+"""The stability matrix: `sphve stability`."""
+
+from .. import logs
+
+NAME = "stability"
+HELP = "short runs on stiff and extreme parameters: stable or why not"
+
+
+def add_arguments(p):
+    """The options of `sphve stability`."""
+    p.add_argument("--quick", action="store_true", help="the subset the test suite runs (under a minute)")
+    p.add_argument("--json", action="store_true", help="one JSON object per cell and line")
+
+
+def run(args, comm):
+    """The stability matrix: each cell stable, or stopped / refused with the exact reason."""
+    from ..stability import run_matrix
+
+    def report(row):
+        if args.json:
+            logs.get().info(logs.json_line(row))
+        else:
+            what = row["outcome"] + (f": {row['reason']}" if row["reason"] else "")
+            logs.get().info(f"{row['group']:17s} {row['cell']:38s} {row['steps']:4d} steps  {what}")
+
+    run_matrix(comm, quick=args.quick, report=report)
+    return 0

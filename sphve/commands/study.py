@@ -1,0 +1,83 @@
+"""A validation case at a ladder of resolutions, error against run time: `sphve study`."""
+
+import os
+import sys
+
+from .. import logs
+from ..launch import LAUNCHER_HELP
+from ._common import fail, without_launch_options
+
+NAME = "study"
+HELP = "a validation case at a ladder of resolutions: error against run time"
+
+
+def add_arguments(p):
+    """The options of `sphve study`."""
+    p.add_argument("case", help="couette-startup, poiseuille-startup, sphere-rotation-newtonian, "
+                    "periodic-array-drag, squeeze-pair, sphere-rotation-de1")
+    p.add_argument("--res", help="comma-separated resolution levels (default: the case's ladder)")
+    p.add_argument("--models", default="sphve",
+                    help="comma-separated models, e.g. sphve,paper (default sphve)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key at every level")
+    p.add_argument("--ranks", type=int, help="launch the study on N ranks (see --launcher)")
+    p.add_argument("--launcher", default=None, help=LAUNCHER_HELP)
+    p.add_argument("--out", help="folder for the CSV and Markdown tables and the plot")
+    p.add_argument("--tag", help="suffix of the output names (e.g. the lever being varied)")
+    p.add_argument("--json", action="store_true", help="one JSON object per level and line")
+
+
+def run(args, comm):
+    """A validation case at a ladder of resolutions: error against run time, for each model asked."""
+    from ..study import STUDIES, plot, run_study, write_tables
+
+    if args.case not in STUDIES:
+        fail(comm, f"unknown study case {args.case!r}; cases: {', '.join(STUDIES)}")
+    if args.ranks is not None and args.ranks != comm.Get_size():
+        if args.ranks < 1:
+            fail(comm, f"--ranks {args.ranks}: must be >= 1")
+        if comm.Get_size() > 1:
+            fail(comm, f"--ranks {args.ranks}: already running on {comm.Get_size()} ranks; launch once")
+        from ..launch import LaunchError, python_job, run
+
+        try:
+            cmd, env = python_job(args.ranks, ["-m", "sphve.cli", *without_launch_options(sys.argv[1:])],
+                                  template=args.launcher)
+            run(cmd, env)
+        except (LaunchError, ValueError) as exc:
+            fail(comm, str(exc), code=1)
+        return 0
+    try:
+        levels = [int(v) for v in args.res.split(",")] if args.res else None
+    except ValueError:
+        fail(comm, f"--res {args.res!r}: expected a comma-separated list of integers, e.g. 10,20,40")
+    if levels and (len(levels) < 2 or min(levels) < 2):
+        fail(comm, f"--res {args.res!r}: at least two levels, each >= 2")
+    models = args.models.split(",")
+    for m in models:
+        from ..scene.schema import MODELS
+
+        if m not in MODELS:
+            fail(comm, f"--models {args.models!r}: {m!r} is not one of {', '.join(MODELS)}")
+
+    def report(row):
+        if args.json:
+            logs.get().info(logs.json_line(row))
+        else:
+            order = "" if row.get("order") is None else f", order {row['order']:.2f}"
+            head = f"{row['case']} [{' '.join(row['overrides'])}] {row['res_name']} = {row['res']}"
+            logs.get().info(f"{head}: {row['n_particles']} particles, {row['steps']} steps, wall "
+                            f"{row['wall_s']:.1f} s (predicted {row['predicted_wall_s']:.1f} s), "
+                            + ("smoke run (SPHVE_SMOKE), nothing measured" if row.get("result") == "smoke"
+                               else f"error {row['error']:.4%}{order}"))
+
+    series = []
+    for m in models:
+        rows = run_study(args.case, comm, levels, [f"model={m}", *(args.set or [])], report)
+        series.append((f"model = {m!r}" + (f", {' '.join(args.set)}" if args.set else ""), rows))
+    if comm.Get_rank() == 0 and args.out:
+        stem = f"study-{args.case}" + (f"-{args.tag}" if args.tag else "")
+        paths = write_tables([r for _, rows in series for r in rows], args.out, stem)
+        png = plot(series, os.path.join(args.out, stem + ".png"),
+                   f"{args.case}: error against wall time on {comm.Get_size()} rank(s)")
+        logs.get().info(f"wrote {paths[0]}, {paths[1]}, {png}")
+    return 0
