@@ -3,7 +3,7 @@ VENV    := .venv
 PY      := $(VENV)/bin/python
 NP      ?= 2
 
-.PHONY: setup demo test test-serial test-mpi validate lint clean
+.PHONY: setup demo test test-serial test-mpi validate validate-quick lint clean
 
 $(VENV)/.stamp: pyproject.toml scripts/setup_env.sh
 	bash scripts/setup_env.sh
@@ -26,6 +26,12 @@ validate: setup
 	. scripts/mpi-env.sh && NUMBA_NUM_THREADS=1 mpiexec.openmpi -n $(NP) $(VENV)/bin/sphve validate --json \
 		--set model=$(MODEL) > $(VJSON); rc=$$?; grep '^{' $(VJSON) > docs/.v.tmp; \
 		mv docs/.v.tmp $(VJSON); $(PY) scripts/validation_table.py $(VJSON); exit $$rc
+
+# The long checks the default suite leaves out (`pytest -m slow`, the full forms excepted): the quick form of
+# every validation case run to its end, and the slow quick checks (one rank, two threads).
+validate-quick: setup
+	NUMBA_NUM_THREADS=2 $(PY) -m pytest -m "slow and not full" -q --color=no -p no:cacheprovider \
+		--durations=0 tests/validation tests/unit
 
 lint: setup
 	$(VENV)/bin/ruff check sphve decomposition tests scripts

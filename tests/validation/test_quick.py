@@ -10,7 +10,7 @@ at t ~ 0.28).
 import pytest
 from mpi4py import MPI
 
-from sphve.validation.cases import run_case
+from sphve.validation.cases import CASES, run_case
 
 
 @pytest.mark.parametrize("case", ["couette-startup", "couette-steady", "lees-edwards-newtonian",
@@ -24,6 +24,7 @@ def test_quick_case_passes(case):
 
 
 @pytest.mark.slow
+@pytest.mark.full
 @pytest.mark.parametrize("case", ["couette-startup", "couette-steady", "poiseuille-startup",
                                   "poiseuille-newtonian", "sphere-rotation-newtonian",
                                   "periodic-array-drag", "sphere-settling", "lees-edwards-newtonian",
@@ -31,6 +32,16 @@ def test_quick_case_passes(case):
 def test_full_case_passes(case):
     res = run_case(case, MPI.COMM_WORLD, quick=False)
     assert res["passed"], res
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", list(CASES))
+def test_every_quick_form_runs_to_its_end(case):
+    """`make validate-quick`: every case of `sphve validate`, the report-only ones included, runs its quick
+    form to the end through `report.case_result` (no traceback) and reports a verdict of its own."""
+    res = run_case(case, MPI.COMM_WORLD, quick=True)
+    assert res["case"] == case and res["result"] in ("pass", "FAIL", "report", "smoke"), res
+    assert res["steps"] > 0 and res["n_particles"] > 0
 
 
 def test_quick_sphere_rotation_passes():
