@@ -2,19 +2,18 @@
 profile`; runs unchanged under `mpiexec -n N`. Each command is a module of `sphve.commands` (its options and
 its run function); this module builds the parser from them and ends every rank alike on an error."""
 
-import argparse
 import sys
 
 from . import logs
 from .commands import COMMANDS
-from .commands._common import abort_job, closed_stdout, comm_world, fail
+from .commands._common import Parser, abort_job, closed_stdout, comm_world, fail
 from .commands._common import without_launch_options as _without_launch_options  # noqa: F401 (tests)
 from .commands.validate import verdict_of  # noqa: F401 (the validation report's callers)
 
 
 def build_parser():
     """The argparse tree of all sub-commands."""
-    ap = argparse.ArgumentParser(prog="sphve", description=__doc__)
+    ap = Parser(prog="sphve", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
     for cmd in COMMANDS:
         p = sub.add_parser(cmd.NAME, help=cmd.HELP)

@@ -1,6 +1,8 @@
 """What every command shares: the world communicator, the one-line user error, and the ends of a job (a
 closed stdout, an unexpected exception)."""
 
+import argparse
+import math
 import os
 import sys
 
@@ -18,6 +20,51 @@ def fail(comm, msg, code=2):
     """Report a user error on rank 0 as one line and exit with `code` on every rank."""
     logs.configure(comm).error(f"sphve: error: {msg}")
     sys.exit(code)
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with sphve's user error: one line on rank 0 (`fail`), exit 2, no usage block."""
+
+    def error(self, message):
+        if message.startswith("argument ") and ": " in message:  # "argument --o: V: why" -> "--o V: why"
+            name, _, rest = message[len("argument "):].partition(": ")
+            message = f"{name.split('/')[-1]} {rest}"
+        fail(comm_world(), f"{message} (see `{self.prog} --help`)")
+
+
+def number(low, kind=int, strict=False, unit=""):
+    """An argparse type: a finite ``kind`` >= ``low`` (> with ``strict``), its error naming the bound."""
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            what = "an integer" if kind is int else "a number"
+            raise argparse.ArgumentTypeError(f"{text!r}: expected {what}") from None
+        ok = math.isfinite(value) and (value > low if strict else value >= low)
+        if not ok:
+            raise argparse.ArgumentTypeError(f"{text}: must be {'>' if strict else '>='} {low}{unit}")
+        return value
+
+    parse.__name__ = kind.__name__
+    return parse
+
+
+def int_list(low, shape="1,2", parts=1):
+    """An argparse type: comma-separated integers >= ``low`` (each of ``parts`` integers joined by 'x' when
+    parts > 1, e.g. RANKSxTHREADS), as a list (of tuples)."""
+    def parse(text):
+        try:
+            items = [tuple(int(v) for v in item.split("x")) for item in text.split(",")]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a comma-separated list like {shape}") \
+                from None
+        if any(len(t) != parts or min(t) < low for t in items):
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a comma-separated list like {shape}, "
+                                             f"every number >= {low}")
+        return items if parts > 1 else [t[0] for t in items]
+
+    parse.__name__ = "list"
+    return parse
 
 
 def without_launch_options(argv):

@@ -2,7 +2,7 @@
 
 from .. import logs, smoke
 from ..launch import LAUNCHER_HELP
-from ._common import fail
+from ._common import fail, int_list, number
 
 NAME = "bench"
 HELP = "throughput and phase breakdown of standard workloads"
@@ -12,11 +12,14 @@ def add_arguments(p):
     """The options of `sphve bench`."""
     p.add_argument("--n", type=int, default=50,
                    help="particles per side of the periodic box (default 50, i.e. 125,000 particles)")
-    p.add_argument("--steps", type=int, default=5, help="timed steps after the warm-up step (default 5)")
-    p.add_argument("--layouts", help="ranks x threads list for every workload (default: 1x1,2x1,1x2 for "
-                   "oldroyd-b-box, 1x1 for the others)")
-    p.add_argument("--ranks", help="rank counts at 1 thread each, e.g. 1,2 (shorthand for --layouts 1x1,2x1)")
-    p.add_argument("--repeat", type=int, default=1,
+    p.add_argument("--steps", type=number(1), default=5,
+                   help="timed steps after the warm-up step (default 5)")
+    p.add_argument("--layouts", type=int_list(1, "1x1,2x1", parts=2),
+                   help="ranks x threads list for every workload (default: 1x1,2x1,1x2 for oldroyd-b-box, "
+                   "1x1 for the others)")
+    p.add_argument("--ranks", type=int_list(1, "1,2"),
+                   help="rank counts at 1 thread each, e.g. 1,2 (shorthand for --layouts 1x1,2x1)")
+    p.add_argument("--repeat", type=number(1), default=1,
                    help="run every layout this many times, alternating, and report the median (default 1)")
     p.add_argument("--workloads", help="comma-separated workloads (default: all)")
     p.add_argument("--json", action="store_true", help="one JSON object per workload and layout")
@@ -45,22 +48,10 @@ def run(args, comm):
     layouts = None
     if args.ranks and args.layouts:
         fail(comm, "give --ranks or --layouts, not both")
-    if args.repeat < 1:
-        fail(comm, f"--repeat {args.repeat}: must be >= 1")
     if args.ranks:
-        try:
-            layouts = [(int(r), 1) for r in args.ranks.split(",")]
-        except ValueError:
-            fail(comm, f"--ranks {args.ranks!r}: expected a comma-separated list of rank counts, e.g. 1,2")
-        if any(r < 1 for r, _ in layouts):
-            fail(comm, f"--ranks {args.ranks!r}: rank counts must be >= 1")
+        layouts = [(r, 1) for r in args.ranks]
     if args.layouts:
-        try:
-            layouts = [tuple(int(v) for v in lay.split("x")) for lay in args.layouts.split(",")]
-        except ValueError:
-            fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... e.g. 1x1,2x1")
-        if any(len(lay) != 2 or min(lay) < 1 for lay in layouts):
-            fail(comm, f"--layouts {args.layouts!r}: expected RANKSxTHREADS,... with both >= 1")
+        layouts = args.layouts
     try:
         check_template(args.launcher)
         launch(layouts, workloads, args.n, args.steps, args.json, args.repeat, args.launcher)

@@ -1,8 +1,7 @@
 """What a run costs before it starts: `sphve plan`."""
 
-
 from .. import logs
-from ._common import fail
+from ._common import number
 
 NAME = "plan"
 HELP = "what a run costs before it starts: particles, dt, steps, memory, time"
@@ -11,8 +10,8 @@ HELP = "what a run costs before it starts: particles, dt, steps, memory, time"
 def add_arguments(p):
     """The options of `sphve plan`."""
     p.add_argument("scene")
-    p.add_argument("--ranks", type=int, default=1, help="ranks of the planned run (default 1)")
-    p.add_argument("--threads", type=int, default=1, help="numba threads per rank (default 1)")
+    p.add_argument("--ranks", type=number(1), default=1, help="ranks of the planned run (default 1)")
+    p.add_argument("--threads", type=number(1), default=1, help="numba threads per rank (default 1)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key")
     p.add_argument("--t-end", type=float, help="override time.t_end")
     p.add_argument("--json", action="store_true", help="one JSON object")
@@ -23,8 +22,6 @@ def run(args, comm):
     from ..resources import plan
     from ..scene import load_scene
 
-    if args.ranks < 1 or args.threads < 1:
-        fail(comm, f"--ranks {args.ranks} --threads {args.threads}: both must be >= 1")
     overrides = list(args.set or [])
     if args.t_end is not None:
         overrides.append(f"time.t_end={args.t_end}")

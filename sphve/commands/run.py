@@ -3,7 +3,7 @@
 import os
 
 from .. import logs
-from ._common import fail
+from ._common import fail, number
 
 NAME = "run"
 HELP = "run a scene (TOML file or built-in name)"
@@ -18,14 +18,15 @@ def add_arguments(p):
     p.add_argument("--restart", metavar="CHECKPOINT",
                    help="continue the run saved in CHECKPOINT (e.g. OUT/checkpoint.h5); its files in --out "
                    "are continued when --out is the checkpoint's folder")
-    p.add_argument("--checkpoint-wall", type=float, metavar="SECONDS",
+    p.add_argument("--checkpoint-wall", type=number(0, float, strict=True, unit=" seconds"),
+                   metavar="SECONDS",
                    help="also write the checkpoint every SECONDS of wall time")
     p.add_argument("--max-memory", metavar="SIZE",
                    help="refuse a scene whose estimated memory (all ranks) exceeds SIZE, e.g. 20G")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key, e.g. fluid.beta=0.5")
     p.add_argument("--t-end", type=float, help="override time.t_end")
-    p.add_argument("--max-steps", type=int,
+    p.add_argument("--max-steps", type=number(1),
                    help="stop at this step of the whole simulation (a restart continues to it)")
 
 
@@ -41,10 +42,6 @@ def run(args, comm):
     overrides = list(args.set or [])
     if args.t_end is not None:
         overrides.append(f"time.t_end={args.t_end}")
-    if args.checkpoint_wall is not None and not args.checkpoint_wall > 0:
-        fail(comm, f"--checkpoint-wall {args.checkpoint_wall}: must be > 0 seconds")
-    if args.max_steps is not None and args.max_steps < 1:
-        fail(comm, f"--max-steps {args.max_steps}: must be >= 1")
     if args.restart is None:
         if args.scene is None:
             fail(comm, "give a scene (a TOML file or a built-in name, see `sphve scenes`) or --restart FILE")

@@ -5,7 +5,7 @@ import sys
 
 from .. import logs
 from ..launch import LAUNCHER_HELP
-from ._common import fail, without_launch_options
+from ._common import fail, int_list, number, without_launch_options
 
 NAME = "study"
 HELP = "a validation case at a ladder of resolutions: error against run time"
@@ -15,11 +15,12 @@ def add_arguments(p):
     """The options of `sphve study`."""
     p.add_argument("case", help="couette-startup, poiseuille-startup, sphere-rotation-newtonian, "
                     "periodic-array-drag, squeeze-pair, sphere-rotation-de1")
-    p.add_argument("--res", help="comma-separated resolution levels (default: the case's ladder)")
+    p.add_argument("--res", type=int_list(2, "10,20,40"),
+                   help="comma-separated resolution levels (default: the case's ladder)")
     p.add_argument("--models", default="sphve",
                     help="comma-separated models, e.g. sphve,paper (default sphve)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key at every level")
-    p.add_argument("--ranks", type=int, help="launch the study on N ranks (see --launcher)")
+    p.add_argument("--ranks", type=number(1), help="launch the study on N ranks (see --launcher)")
     p.add_argument("--launcher", default=None, help=LAUNCHER_HELP)
     p.add_argument("--out", help="folder for the CSV and Markdown tables and the plot")
     p.add_argument("--tag", help="suffix of the output names (e.g. the lever being varied)")
@@ -33,25 +34,21 @@ def run(args, comm):
     if args.case not in STUDIES:
         fail(comm, f"unknown study case {args.case!r}; cases: {', '.join(STUDIES)}")
     if args.ranks is not None and args.ranks != comm.Get_size():
-        if args.ranks < 1:
-            fail(comm, f"--ranks {args.ranks}: must be >= 1")
         if comm.Get_size() > 1:
             fail(comm, f"--ranks {args.ranks}: already running on {comm.Get_size()} ranks; launch once")
-        from ..launch import LaunchError, python_job, run
+        from ..launch import LaunchError, python_job
+        from ..launch import run as run_job
 
         try:
             cmd, env = python_job(args.ranks, ["-m", "sphve.cli", *without_launch_options(sys.argv[1:])],
                                   template=args.launcher)
-            run(cmd, env)
+            run_job(cmd, env)
         except (LaunchError, ValueError) as exc:
             fail(comm, str(exc), code=1)
         return 0
-    try:
-        levels = [int(v) for v in args.res.split(",")] if args.res else None
-    except ValueError:
-        fail(comm, f"--res {args.res!r}: expected a comma-separated list of integers, e.g. 10,20,40")
-    if levels and (len(levels) < 2 or min(levels) < 2):
-        fail(comm, f"--res {args.res!r}: at least two levels, each >= 2")
+    levels = args.res
+    if levels and len(levels) < 2:
+        fail(comm, f"--res {','.join(map(str, levels))}: at least two levels")
     models = args.models.split(",")
     for m in models:
         from ..scene.schema import MODELS

@@ -2,7 +2,7 @@
 
 import time
 
-from ._common import fail
+from ._common import fail, number
 
 NAME = "warm"
 HELP = "compile the built-in scenes' kernels into the cache (set-up runs it)"
@@ -11,9 +11,9 @@ HELP = "compile the built-in scenes' kernels into the cache (set-up runs it)"
 def add_arguments(p):
     """The options of `sphve warm`."""
     p.add_argument("scenes", nargs="*", help="built-in scenes (default: all)")
-    p.add_argument("--limit", type=int, default=120_000,
-                    help="skip scenes with more particles (default 120,000: the -paper scenes, whose kernels "
-                    "are their -small siblings')")
+    p.add_argument("--limit", type=number(1, unit=" particle"), default=120_000,
+                   help="skip scenes with more particles (default 120,000: the -paper scenes, whose kernels "
+                   "are their -small siblings')")
 
 
 def run(args, comm):
@@ -25,8 +25,6 @@ def run(args, comm):
     unknown = [n for n in names or [] if n not in builtin_scenes()]
     if unknown:
         fail(comm, f"unknown built-in scene {unknown[0]!r}; scenes: {', '.join(builtin_scenes())}")
-    if args.limit < 1:
-        fail(comm, f"--limit {args.limit}: must be >= 1 particle")
     if comm.Get_rank() == 0:
         t0 = time.perf_counter()
         done = warm(names, args.limit, print)
