@@ -12,13 +12,17 @@ from mpi4py import MPI
 
 from sphve.validation.cases import CASES, run_case
 
+#: The quick forms' bounds, pinned here (a loosened tolerance in sphve/validation fails this test):
+#: 1% of V for couette-startup and couette-steady, 1% relative for the Lees-Edwards stress.
+QUICK = {"couette-startup": 0.01, "couette-steady": 0.01, "lees-edwards-newtonian": 0.01,
+         "lees-edwards-oldroyd-b": 0.01}
 
-@pytest.mark.parametrize("case", ["couette-startup", "couette-steady", "lees-edwards-newtonian",
-                                  "lees-edwards-oldroyd-b"])
+
+@pytest.mark.parametrize("case", list(QUICK))
 def test_quick_case_passes(case):
     res = run_case(case, MPI.COMM_SELF, quick=True)
     print(res)
-    assert res["error"] <= res["tolerance"], res
+    assert res["error"] <= QUICK[case] and res["tolerance"] == QUICK[case], res
     assert res["passed"]
     assert res["steps"] > 100 and res["n_particles"] > 1000
 
