@@ -15,6 +15,9 @@ c = c~ + dt/2 cdot. The bodies take the same split and place their boundary part
 import numpy as np
 from numba import njit, prange
 
+from .physics.exclusion import exclude_from_walls
+from .state import FLUID
+
 
 @njit(cache=True, parallel=True)
 def advance(y, h, rate):
@@ -25,10 +28,14 @@ def advance(y, h, rate):
 
 
 class FluidGroup:
-    """The SPH particles' share of the step: half kicks of v (and c), the drift of x."""
+    """The SPH particles' share of the step: half kicks of v (and c), the drift of x; with ``walls`` = (lo,
+    hi, walled axes) the fluid found beyond a wall plane after the drift is reflected back
+    (``fluid.exclusion = "reflect"``, `physics.exclusion`)."""
 
-    def __init__(self, polymer):
+    def __init__(self, polymer, walls=None):
         self.polymer = polymer
+        self.walls = walls
+        self.excluded = 0  # fluid rows put back by the exclusion in the last drift (this rank)
 
     def kick(self, sim, h):
         p = sim.p
@@ -38,6 +45,9 @@ class FluidGroup:
 
     def drift(self, sim, dt):
         advance(sim.p["x"], dt, sim.p["v"])
+        if self.walls is not None:
+            lo, hi, walled = self.walls
+            self.excluded = exclude_from_walls(sim.p["x"], sim.p["kind"], sim.n_owned, FLUID, lo, hi, walled)
 
     def settle(self, sim):
         """Nothing depends on the fluid's new velocities."""

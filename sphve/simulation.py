@@ -51,10 +51,15 @@ class Simulation:
         self.spheres = None
         self.boundaries = bool(scene.walls) or bool(scene.spheres)  # any fluid-boundary pairs
         self.terms = build_terms(scene, coef)
-        groups = [FluidGroup(coef.polymer)]
+        reflect = scene.fluid.exclusion == "reflect"
+        walled = ~np.asarray(scene.periodic)
+        fluid_walls = ((np.zeros(3), np.asarray(scene.domain.size, dtype=np.float64), walled)
+                       if reflect and walled.any() else None)
+        groups = [FluidGroup(coef.polymer, fluid_walls)]
         if scene.spheres:
             self.spheres = SphereSet(scene, lo, hi - lo, lattice.n_lattice_sites(scene), self.decomp.shear)
-            groups.append(SphereGroup(self.spheres, [t for t in self.terms if hasattr(t, "position_forces")]))
+            groups.append(SphereGroup(self.spheres, [t for t in self.terms if hasattr(t, "position_forces")],
+                                      exclusion=reflect))
         self.pair_terms = [t for t in self.terms if hasattr(t, "pairs")]
         self.body_terms = [t for t in self.terms if hasattr(t, "bodies")]
         self.integrator = VelocityVerlet(groups, [t for t in self.terms if hasattr(t, "split")])

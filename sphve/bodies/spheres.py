@@ -10,8 +10,9 @@ import numpy as np
 
 from ..geometry import minimum_image, wrap_periodic
 from ..model import SphereTable
+from ..physics.exclusion import exclude_from_spheres
 from ..scene.schema import TORQUE_ARMS
-from ..state import SPHERE
+from ..state import FLUID, SPHERE
 from .rigid import advance_orientation, body_positions, sphere_mass_inertia, surface_velocity
 from .shells import fluid_inside, sphere_shell_offsets
 
@@ -235,9 +236,11 @@ class SphereGroup:
     the drift then integrates them by velocity-Verlet sub-steps, as many as the terms ask for.
     """
 
-    def __init__(self, spheres, position_terms=()):
+    def __init__(self, spheres, position_terms=(), exclusion=False):
         self.spheres = spheres
         self.position_terms = list(position_terms)
+        self.exclusion = exclusion  # fluid.exclusion = "reflect": no fluid row left inside a sphere
+        self.excluded = 0
         self._f = np.zeros((spheres.n, 3))
         self._g = np.zeros((spheres.n, 3))
 
@@ -270,6 +273,9 @@ class SphereGroup:
             else:
                 s.drift(dt)
             s.place(p["x"], p["v"], p["body"], p["gid"], s.rows)  # predicted V, Omega
+            if self.exclusion:
+                self.excluded = exclude_from_spheres(p["x"], p["kind"], sim.n_owned, FLUID, s.centre,
+                                                     s.radius, (s.box_length, s.periodic, s.offset))
 
     def settle(self, sim):
         s, p = self.spheres, sim.p

@@ -33,6 +33,9 @@ BOUNDARY_GRADIENTS = ("full", "rotation-free")
 #: "balanced": the boundary particles of different solids within r_cut also push each other with P0 as if
 #: the other were fluid at rest (`physics.boundary.solid_background_pairs`)
 BOUNDARY_PRESSURES = ("absolute", "balanced")
+#: "reflect": a fluid particle found inside a sphere or beyond a wall after the drift is put back outside by
+#: its depth (`sphve.physics.exclusion`; sphve's, not the paper's); "none": nothing but the boundary pressure.
+EXCLUSIONS = ("none", "reflect")
 #: Placement of a sphere's boundary particles on each shell (`sphve.bodies.shells`): the authors' polar
 #: rings, or turned, isotropised Fibonacci spirals (no preferred axis: docs/validation.md).
 SHELL_PLACEMENTS = ("rings", "fibonacci")
@@ -183,12 +186,13 @@ class Fluid:
     boundary_viscous_form: str = "morris"  # fluid-boundary (wall, sphere) pairs; set by the model preset too
     boundary_gradient: str = "full"  # BOUNDARY_GRADIENTS
     boundary_pressure: str = "balanced"  # BOUNDARY_PRESSURES; set by the model preset too
+    exclusion: str = "none"  # EXCLUSIONS: fluid found inside a solid after the drift
 
     def __post_init__(self) -> None:
         _tuple3(self, "body_force", "fluid.body_force")
         for key, allowed in (("viscous_form", VISCOUS_FORMS), ("boundary_viscous_form", VISCOUS_FORMS),
                              ("boundary_gradient", BOUNDARY_GRADIENTS),
-                             ("boundary_pressure", BOUNDARY_PRESSURES)):
+                             ("boundary_pressure", BOUNDARY_PRESSURES), ("exclusion", EXCLUSIONS)):
             if getattr(self, key) not in allowed:
                 rule = "one of " + ", ".join(map(repr, allowed))
                 raise out_of_range(f"fluid.{key}", getattr(self, key), rule)
