@@ -24,6 +24,13 @@ TORQUE_ARMS = ("boundary", "fluid", "surface")
 VISCOUS_FORMS = ("hu-adams", "morris")
 #: Field metadata of the float keys where +inf is a value (no cap); the loader refuses inf everywhere else.
 INF_ALLOWED = {"allow_inf": True}
+
+
+def doc(meaning, default, also=()):
+    """A scene key's row of the key table in docs/scenes.md, kept with its field (`sphve.scene.keytable`
+    writes the table from these): its meaning, range and the source of its default; ``default`` the
+    default column as written; ``also`` the sibling fields that share the row."""
+    return {"doc": meaning, "default_doc": default, "also": tuple(also)}
 #: Velocity difference of the conformation equation's gradient (Eq. 5) in fluid-sphere pairs: the full
 #: v_A - v_B of the artificial velocity ("full", default: a rigidly co-rotating fluid then has the rigid
 #: velocity gradient), or the pair velocity without the rigid rotation across the pair ("rotation-free").
@@ -125,13 +132,28 @@ def _tuple3(obj: object, attr: str, key: str, kind: type = float) -> None:
 class Domain:
     """Fluid region extent, lattice spacing and decomposition hints; walls (if any) sit outside ``size``."""
 
-    size: Vec3
-    dx: float
-    r_cut: float = 4.0
-    jitter: float = 0.0
-    seed: int = 12345
-    layout: str = "auto"
-    dims: IVec3 | None = None
+    size: Vec3 = field(metadata=doc(
+        "fluid-region extent (Lx, Ly, Lz); each a whole multiple of `dx`",
+        "required"))
+    dx: float = field(metadata=doc(
+        "lattice spacing, > 0",
+        "required"))
+    r_cut: float = field(default=4.0, metadata=doc(
+        "cut-off in units of dx (>= 2); h = r_cut/3 (paper: 4 dx)",
+        "4.0"))
+    jitter: float = field(default=0.0, metadata=doc(
+        "random lattice displacement in units of dx, [0, 0.5); a hash of the particle id, so independent "
+        "of the rank count",
+        "0.0"))
+    seed: int = field(default=12345, metadata=doc(
+        "seed of the jitter",
+        "12345"))
+    layout: str = field(default="auto", metadata=doc(
+        "rank grid: \"auto\", \"slab\", \"box\"",
+        "\"auto\""))
+    dims: IVec3 | None = field(default=None, metadata=doc(
+        "explicit rank grid (0 = let MPI choose)",
+        "none"))
 
     def __post_init__(self) -> None:
         _tuple3(self, "size", "domain.size")
@@ -175,18 +197,66 @@ class Domain:
 class Fluid:
     """Oldroyd-B matrix: total viscosity ``eta`` split by polymer fraction ``beta``, and a linear EOS."""
 
-    rho: float = 1.0
-    eta: float
-    beta: float = 0.0
-    relaxation_time: float = 0.0
-    c_s: float
-    rho0: float  # the loader defaults it to 0.9 * rho (background pressure)
-    body_force: Vec3 = ZERO3
-    viscous_form: str = "hu-adams"  # fluid-fluid pairs; the model preset sets it when the scene does not
-    boundary_viscous_form: str = "morris"  # fluid-boundary (wall, sphere) pairs; set by the model preset too
-    boundary_gradient: str = "full"  # BOUNDARY_GRADIENTS
-    boundary_pressure: str = "balanced"  # BOUNDARY_PRESSURES; set by the model preset too
-    exclusion: str = "none"  # EXCLUSIONS: fluid found inside a solid after the drift
+    rho: float = field(default=1.0, metadata=doc(
+        "mass density; particle mass m = rho dx^3",
+        "1.0"))
+    eta: float = field(metadata=doc(
+        "total viscosity eta_t = eta_s + eta_p",
+        "required"))
+    beta: float = field(default=0.0, metadata=doc(
+        "eta_p / eta_t in [0, 1) (the paper's convention; 0 = Newtonian: no conformation arrays or work)",
+        "0.0"))
+    relaxation_time: float = field(default=0.0, metadata=doc(
+        "lambda, > 0 when beta > 0",
+        "0.0"))
+    c_s: float = field(metadata=doc(
+        "sound speed of the linear EOS P = c_s^2 (rho - rho0)",
+        "required"))
+    # the loader defaults it to 0.9 * rho (background pressure)
+    rho0: float = field(metadata=doc(
+        "reference density: background pressure 0.1 rho c_s^2, as in the authors' configurations (the "
+        "paper does not state it; physics.md 1.1)",
+        "0.9 rho"))
+    body_force: Vec3 = field(default=ZERO3, metadata=doc(
+        "acceleration on every fluid particle",
+        "[0,0,0]"))
+    # fluid-fluid pairs; the model preset sets it when the scene does not
+    viscous_form: str = field(default="hu-adams", metadata=doc(
+        "viscous term of Eq. 1 in fluid-fluid pairs: \"hu-adams\", the paper's (D+2) eta_s (1/d_i^2 + "
+        "1/d_j^2) (e.v_ij)/r W' e (central forces: conserves angular momentum; 0.9717 of the continuum "
+        "viscous force on a cubic lattice at r_cut = 4 dx), or \"morris\", eta_s (1/d_i^2 + 1/d_j^2) v_ij "
+        "W'/r (Morris et al. 1997: 1.0004 on the lattice, not angular-momentum conserving)",
+        "from `model` (\"hu-adams\")"))
+    # fluid-boundary (wall, sphere) pairs; set by the model preset too
+    boundary_viscous_form: str = field(default="morris", metadata=doc(
+        "the same choice in fluid-boundary (wall and sphere) pairs, where the boundary particle takes the "
+        "fluid partner's d; at a sphere Morris's form uses (1 + ratio)(v_A - u(r_A)), the pair velocity "
+        "without the rigid rotation across the pair, so rigid co-rotation is force-free",
+        "from `model` (\"morris\")"))
+    # BOUNDARY_GRADIENTS
+    boundary_gradient: str = field(default="full", metadata=doc(
+        "the velocity difference of fluid-sphere pairs in the gradient of Eq. 5: \"full\" v_A - v_B (a "
+        "rigidly co-rotating fluid then has the rigid velocity gradient next to the sphere: 0.058 Omega "
+        "residual in dc/dt against 0.28 for \"rotation-free\", docs/validation.md) or \"rotation-free\"",
+        "\"full\""))
+    # BOUNDARY_PRESSURES; set by the model preset too
+    boundary_pressure: str = field(default="balanced", metadata=doc(
+        "how the background pressure P0 = c_s^2 (rho - rho0) acts between solids: \"absolute\", the paper's, "
+        "only through the fluid, so once the fluid between two surfaces is squeezed out P0 presses on "
+        "their wetted sides alone and pulls them together (-0.46 of the squeeze resistance at s = 0.01 a "
+        "with c_s = 4); \"balanced\" (the default model's): the boundary particles of two solids within "
+        "r_cut of each other (sphere-sphere, sphere-wall) also push each other with P0 as if the other "
+        "were fluid at rest, -2 P0/d_0^2 W' e (Eq. 1's pressure term), equal and opposite, evaluated only "
+        "for spheres within r_cut of another solid (a single sphere is unchanged bit for bit). "
+        "docs/validation.md measures both",
+        "from `model` (\"balanced\")"))
+    # EXCLUSIONS: fluid found inside a solid after the drift
+    exclusion: str = field(default="none", metadata=doc(
+        "\"reflect\": a fluid particle found inside a sphere or beyond a wall plane after the drift is put "
+        "back outside by its depth (its position reflected in the surface, velocity untouched: momentum "
+        "kept); sphve's, not the paper's (`sphve.physics.exclusion`; issue 29: settle-floor lets a few "
+        "particles graze into a settling sphere). Off until measured",
+        "\"none\""))
 
     def __post_init__(self) -> None:
         _tuple3(self, "body_force", "fluid.body_force")
@@ -239,15 +309,30 @@ class Walls:
     entry). The checks that name the entry (``walls.normal`` or ``walls[i].normal``) run in :class:`Scene`.
     """
 
-    normal: str = "z"
-    velocity_low: Vec3 = ZERO3
+    normal: str = field(default="z", metadata=doc(
+        "the walls are the planes 0 and size[normal]; axes without walls are periodic; one pair per axis",
+        "\"z\""))
+    velocity_low: Vec3 = field(default=ZERO3, metadata=doc(
+        "tangential wall velocities",
+        "[0,0,0]", also=('velocity_high',)))
     velocity_high: Vec3 = ZERO3
-    layers: int  # boundary-particle layers per wall; the loader resolves 0 to auto_wall_layers(r_cut)
+    # boundary-particle layers per wall; the loader resolves 0 to auto_wall_layers(r_cut)
+    layers: int = field(metadata=doc(
+        "boundary-particle layers per wall (5 at r_cut = 4; must be >= r_cut)",
+        "ceil(1.05 r_cut)"))
     # cap on d_B/d_A in the artificial velocity; inf (the default model's) = none; 0.5 in Morris (1997) and
     # the authors' code (beta_max = 1.5, model = "paper"). The loader takes both from the model preset.
-    ratio_cap: float = field(default=math.inf, metadata=INF_ALLOWED)
+    ratio_cap: float = field(default=math.inf, metadata={**INF_ALLOWED, **doc(
+        "cap on d_B/d_A in the Morris artificial velocity; inf = none (the default model); 0.5 (beta_max = "
+        "1.5) in Morris 1997, the authors' code and `model = \"paper\"`, where "
+        "it makes walls slip by ~0.2 dx",
+        "from `model` (inf)")})
     # floor on d_A in units of dx (ratio d_B / max(d_A, d_floor dx)); 0 = none, as in Morris (1997)
-    d_floor: float = 0.5
+    d_floor: float = field(default=0.5, metadata=doc(
+        "floor on d_A in units of dx, [0, 1]: ratio d_B / max(d_A, d_floor dx); bounds the artificial "
+        "velocity of a fluid particle very close to the wall; dx/2 is the only floor that meets every "
+        "validation (docs/validation.md); 0 = none (Morris 1997, `model = \"paper\"`)",
+        "from `model` (0.5)"))
 
     def __post_init__(self) -> None:
         _tuple3(self, "velocity_low", "walls.velocity_low")
@@ -286,27 +371,91 @@ class Sphere:
     (``spheres[i].radius``) and some need the domain, so :class:`Scene` runs them.
     """
 
-    centre: Vec3
-    radius: float
-    motion: str = "free"
-    velocity: Vec3 = ZERO3  # initial (free) or imposed (prescribed) translational velocity; zero when fixed
-    omega: Vec3 = ZERO3  # initial (free) or imposed (prescribed) angular velocity; zero when fixed
-    density: float  # the loader defaults it to fluid.rho (neutrally buoyant): mass rho_s 4/3 pi a^3
-    force: Vec3 = ZERO3  # constant external force on the sphere only, e.g. (rho_s - rho) V g
+    centre: Vec3 = field(metadata=doc(
+        "initial centre; inside the fluid region (0 <= centre < size on every axis)",
+        "required"))
+    radius: float = field(metadata=doc(
+        "radius a, >= 2 dx; diameter < size along every periodic axis; clear of the walls (centre -+ a "
+        "strictly inside the channel) and of every other sphere (minimum-image distance along the periodic "
+        "axes > a_i + a_j)",
+        "required"))
+    motion: str = field(default="free", metadata=doc(
+        "\"free\" (moves under the SPH force and torque plus `force`), "
+        "\"fixed\" (never moves), \"prescribed\" "
+        "(moves with the given velocity and omega)",
+        "\"free\""))
+    # initial (free) or imposed (prescribed) translational velocity; zero when fixed
+    velocity: Vec3 = field(default=ZERO3, metadata=doc(
+        "translational velocity: initial for free, imposed for prescribed; must be zero for fixed",
+        "[0,0,0]"))
+    # initial (free) or imposed (prescribed) angular velocity; zero when fixed
+    omega: Vec3 = field(default=ZERO3, metadata=doc(
+        "angular velocity: initial for free, imposed for prescribed; must be zero for fixed",
+        "[0,0,0]"))
+    # the loader defaults it to fluid.rho (neutrally buoyant): mass rho_s 4/3 pi a^3
+    density: float = field(metadata=doc(
+        "sphere density rho_s, > 0 (default: neutrally buoyant); mass rho_s 4/3 pi a^3, moment of inertia "
+        "2/5 M a^2. The SPH force enters the rigid body explicitly (velocity Verlet), so spheres much "
+        "lighter than the fluid can meet the added-mass instability",
+        "fluid.rho"))
+    # constant external force on the sphere only, e.g. (rho_s - rho) V g
+    force: Vec3 = field(default=ZERO3, metadata=doc(
+        "constant net external force on the sphere only (not on the fluid), e.g. (rho_s - rho) V g for "
+        "buoyancy-corrected gravity",
+        "[0,0,0]"))
     # cap on d_B/d_A for this sphere's boundary particles (physics.md 3.2: 0.5); inf = no cap (default model)
-    ratio_cap: float = field(default=math.inf, metadata=INF_ALLOWED)
-    d_floor: float = 0.5  # floor on d_A in units of dx: ratio d_B / max(d_A, d_floor dx); 0 = none
-    all_shells: bool = False  # keep shells deeper than r_cut below the surface (no fluid pair reaches them)
+    ratio_cap: float = field(default=math.inf, metadata={**INF_ALLOWED, **doc(
+        "cap on d_B/d_A in the Morris artificial velocity for this sphere's boundary particles, > 0 "
+        "(physics.md 3.2; as `walls.ratio_cap`)",
+        "from `model` (inf)")})
+    # floor on d_A in units of dx: ratio d_B / max(d_A, d_floor dx); 0 = none
+    d_floor: float = field(default=0.5, metadata=doc(
+        "floor on d_A in units of dx for this sphere, as `walls.d_floor`",
+        "from `model` (0.5)"))
+    # keep shells deeper than r_cut below the surface (no fluid pair reaches them)
+    all_shells: bool = field(default=False, metadata=doc(
+        "boundary-particle shells deeper than r_cut below the surface are left out, since no fluid "
+        "particle ever interacts with them; true keeps them all",
+        "false"))
     # Morris artificial velocity: mirror the velocity relative to the rigid-body field ("rigid-frame") or
     # relative to the surface point facing the fluid particle ("surface-point", physics.md 3.2); the latter
     # adds a spurious torque ~ r_cut/a on rotating spheres (docs/validation.md).
-    noslip: str = "rigid-frame"
+    noslip: str = field(default="rigid-frame", metadata=doc(
+        "form of the Morris artificial velocity for a rotating sphere. \"rigid-frame\": the fluid velocity "
+        "relative to the rigid-body field V + Omega x (r - R) is mirrored, v_B = u(r_B) - ratio (v_A - "
+        "u(r_A)), so fluid co-rotating with the sphere feels no force. \"surface-point\" (physics.md 3.2, "
+        "Bian et al. 2012, the authors' code): v_B = v_s - ratio (v_A - v_s) with v_s = V + Omega x (a n); "
+        "it adds a spurious torque of relative size ~ r_cut/a (free rotation rate 13% high at a = 4 dx, "
+        "docs/validation.md). Both are identical for a sphere that does not rotate. The default departs "
+        "from physics.md; see docs/validation.md",
+        "\"rigid-frame\""))
     # the lever arm of a fluid-sphere pair's reaction in the torque (Eq. 7): at the boundary particle
     # ("boundary", the paper's), at the fluid partner ("fluid": the pair conserves angular momentum) or
     # at the surface point facing the fluid partner ("surface"); the loader takes it from the model preset
-    torque_arm: str = "fluid"
+    torque_arm: str = field(default="fluid", metadata=doc(
+        "where the reaction of a fluid-sphere pair acts in the sphere's torque (Eq. 7). \"boundary\" (the "
+        "paper's Eq. 7, \"paper\" and \"morris\"): at the boundary particle, a "
+        "depth ~1 dx inside the surface; "
+        "with Morris's non-central viscous force the prescribed-rotation torque then runs at a - 0.44 dx "
+        "(0.70 of 8 pi eta a^3 Omega at a/dx = 4). \"fluid\": at the fluid partner, so every fluid-sphere "
+        "pair conserves angular momentum exactly and the sphere's torque equals the torque the fluid "
+        "carries (1.064, 1.034, 1.028 at a/dx = 4, 6, 8). \"surface\": at the surface point facing the fluid "
+        "partner (0.896, 0.923). Forces, and so drag and settling, are the same for all three; "
+        "docs/validation.md, \"The rotational coupling\"",
+        "preset (\"fluid\" in \"sphve\")"))
     # boundary particles on each shell (SHELL_PLACEMENTS); the loader takes it from the model preset
-    shells: str = "fibonacci"
+    shells: str = field(default="fibonacci", metadata=doc(
+        "placement of the boundary particles on each shell r_m = a - (m - 1/2) dx, the same count per "
+        "shell either way. \"fibonacci\" (model \"sphve\"): a spherical "
+        "Fibonacci spiral per shell, nudged to "
+        "zero mean and an isotropic second moment, each shell turned by its own fixed seeded rotation, so "
+        "the sphere has no preferred axis: a fluid at rest exerts an isotropic stress to 2.6e-4 p_0 phi. "
+        "\"rings\" (models \"paper\" and \"morris\"; the authors' placement "
+        "\"psfdrm\"): polar rings about the "
+        "body z axis, which leave an anisotropic static stress of 1.7e-2 p_0 phi that turns with the "
+        "sphere (`scripts/sphere_static_stress.py`, docs/validation.md). Spheres placed by `[suspension]` "
+        "take the model's placement",
+        "from `model`"))
 
     def __post_init__(self) -> None:
         for name in ("centre", "velocity", "omega", "force"):
@@ -366,22 +515,72 @@ class Lubrication:
     off, as in the paper.
     """
 
-    enabled: bool = True
-    cutoff: float = 2.0  # normal cut-off s_c^n, in units of cutoff_unit
-    cutoff_unit: str = "dx"  # "dx" or "radius" (the mean sphere radius)
-    tangential_fraction: float = 0.25  # s_c^t / s_c^n
-    s_min: float = 1e-5  # gap floor, in units of the pair's mean radius
-    viscosity: str = "total"
-    walls: bool = False  # sphere-wall lubrication (Brenner's normal and the log tangential resistance)
+    enabled: bool = field(default=True, metadata=doc(
+        "sphere-sphere lubrication of Eq. 8 (physics.md 4): the normal 1/s and log terms and the "
+        "tangential log term for general radii, each shifted to zero at its cut-off, integrated by the "
+        "semi-implicit pairwise splitting (bodies/shortrange.py). Nothing is compiled or run without two "
+        "spheres",
+        "true"))
+    # normal cut-off s_c^n, in units of cutoff_unit
+    cutoff: float = field(default=2.0, metadata=doc(
+        "normal cut-off s_c^n of the \"shifted\" form in units of `cutoff_unit` (physics.md 4.2: 2 dx = 0.4 "
+        "a at a/dx = 5); the tangential cut-off is `tangential_fraction` times it in both forms",
+        "2.0"))
+    # "dx" or "radius" (the mean sphere radius)
+    cutoff_unit: str = field(default="dx", metadata=doc(
+        "\"dx\" or \"radius\" (the mean sphere radius)",
+        "\"dx\""))
+    # s_c^t / s_c^n
+    tangential_fraction: float = field(default=0.25, metadata=doc(
+        "s_c^t / s_c^n (the authors' code)",
+        "0.25"))
+    # gap floor, in units of the pair's mean radius
+    s_min: float = field(default=1e-5, metadata=doc(
+        "gap floor in units of the pair's mean radius: s := max(s, s_min a)",
+        "1e-5"))
+    viscosity: str = field(default="total", metadata=doc(
+        "\"total\" (eta_t, the paper's \"Oldroyd-B viscosity\") or \"solvent\" "
+        "(eta_s, what the authors' code "
+        "reads)",
+        "\"total\""))
+    # sphere-wall lubrication (Brenner's normal and the log tangential resistance)
+    walls: bool = field(default=False, metadata=doc(
+        "sphere-wall lubrication (Brenner's normal resistance a/s + 0.2 ln(a/s), the tangential (8/15) "
+        "ln(a/s), shifted at the same cut-offs; the wall is an infinite-mass partner). Off, as in the paper",
+        "false"))
     # the normal law (LUBRICATION_FORMS): "shifted" at ``cutoff`` (the paper's) or "calibrated" (the
     # table's sigma(s/dx); ``cutoff`` then sets only the tangential cut-off); the loader takes the preset's
-    form: str = "calibrated"
-    tolerance: float = 1e-3  # relative change of the sphere velocities between successive sweeps
-    max_sweeps: int = 1024
+    form: str = field(default="calibrated", metadata=doc(
+        "the normal law. \"shifted\" (the paper's, \"paper\" and \"morris\"): "
+        "the leading terms shifted to zero "
+        "at `cutoff`. \"calibrated\": the correction F_exact - F_SPH, the same law shifted at an effective "
+        "cut-off sigma(s/dx) that makes SPH plus the law exact, tabulated from prescribed squeezes "
+        "(sphve/data/lubrication.json, written by `scripts/lubrication_calibration.py`; pair and wall "
+        "tables), a constant shift below the table, tapered to zero between 2 and 2.5 dx, never "
+        "attractive; the tangential log law likewise at an effective cut-off sigma_t(s/dx) fitted on a "
+        "sphere sliding along a wall without rotating (against Goldman, Cox & Brenner 1967; one table for "
+        "pairs and walls), so `cutoff` and `tangential_fraction` are not used. The tables belong to "
+        "calibrated conditions (Ma, P0 a/(eta U)); a scene far from them (a factor 2) is warned. "
+        "docs/validation.md, \"Lubrication that subtracts what SPH resolves\"",
+        "preset (\"calibrated\" in \"sphve\")"))
+    # relative change of the sphere velocities between successive sweeps
+    tolerance: float = field(default=1e-3, metadata=doc(
+        "Gauss-Seidel sweeps of the backward-Euler lubrication step run until one changes the sphere "
+        "velocities by less than this relative L2 difference (docs/validation.md: why not physics.md 4.6's "
+        "sub-steps)",
+        "1e-3"))
+    max_sweeps: int = field(default=1024, metadata=doc(
+        "cap on the sweeps (the authors' code's)",
+        "1024"))
     # the tangential resistance on the surface velocities (rotation included) and as torques (issue 29,
     # `bodies.spin_lubrication`); off: on the translation only, no torques (the paper's, physics.md 4.5);
     # the loader takes the preset's (MODELS: on for "sphve")
-    torques: bool = False
+    torques: bool = field(default=False, metadata=doc(
+        "the tangential resistance acts on the surface velocities (rotation included) and as torques, the "
+        "Couette and pressure modes of the gap that reproduce the logarithmic terms of Jeffrey & Onishi "
+        "(Y^A, Y^B, Y^C) and Goldman-Cox-Brenner (`sphve.bodies.spin_lubrication`; issue 29); false: on "
+        "the translation only, no torques (the paper's, physics.md 4.5)",
+        "preset (true in \"sphve\"; \"paper\", \"morris\": false)"))
 
     def __post_init__(self) -> None:
         if not self.cutoff > 0:
@@ -411,11 +610,27 @@ class Repulsion:
     at s = cut/tau (the authors' code), s clipped at s_min a; between spheres and, with ``walls``, between a
     sphere and a wall. force = 0 turns it off (the default)."""
 
-    force: float = 0.0  # F_rep
-    tau: float = 1000.0  # 1/length
-    cut: float = 5.0  # cut-off in units of 1/tau
-    s_min: float = 1e-6  # gap floor, in units of the radius
-    walls: bool = True
+    # F_rep
+    force: float = field(default=0.0, metadata=doc(
+        "F_rep of Eq. 9, F = F_rep tau e^{-tau s}/(1 - e^{-tau s}); 0 = no repulsion. The paper: 2.115, "
+        "21.15 (two spheres), 100 (sedimentation)",
+        "0.0"))
+    # 1/length
+    tau: float = field(default=1000.0, metadata=doc(
+        "tau in 1/length (the paper: 1/tau = 0.001 a to 0.05 a; 20 and 1 in the sedimentation runs)",
+        "1000.0"))
+    # cut-off in units of 1/tau
+    cut: float = field(default=5.0, metadata=doc(
+        "the repulsion is shifted to zero and cut at s = cut/tau (the authors' code)",
+        "5.0"))
+    # gap floor, in units of the radius
+    s_min: float = field(default=1e-6, metadata=doc(
+        "gap floor in units of the radius",
+        "1e-6"))
+    walls: bool = field(default=True, metadata=doc(
+        "sphere-wall repulsion (the wall as partner, along its normal), so a settling sphere stops at the "
+        "floor",
+        "true"))
 
     def __post_init__(self) -> None:
         if not self.force >= 0:
@@ -435,10 +650,22 @@ class Balance:
     (`decomposition.balance`). ``by = "count"`` weighs every particle alike; ``"time"`` shares each rank's
     measured step time since the last balance over its particles (sphere and wall particles cost more)."""
 
-    every: int = 0
-    by: str = "count"
-    relax: float = 0.5
-    threshold: float = 1.05
+    every: int = field(default=0, metadata=doc(
+        "steps between load-balance checks on more than one rank: the subdomain edges of each split "
+        "direction move towards equal rank loads (`decomposition.balance`, the rows migrate with their "
+        "rates; a checkpoint keeps the moved edges)",
+        "0 (off)"))
+    by: str = field(default="count", metadata=doc(
+        "the load: \"count\" (every particle alike) or \"time\" (each rank's busy seconds since the last "
+        "check, without its ghost exchange, migration and reductions, shared over its particles)",
+        "\"count\""))
+    relax: float = field(default=0.5, metadata=doc(
+        "fraction of the way to the equal-load edges taken at each move (1 = all the way; smaller smooths "
+        "a noisy \"time\" load)",
+        "0.5"))
+    threshold: float = field(default=1.05, metadata=doc(
+        "move only when the busiest rank's load exceeds this times the mean",
+        "1.05"))
 
     def __post_init__(self) -> None:
         if not self.every >= 0:
@@ -458,8 +685,20 @@ class Shear:
     ``start = "linear"`` starts the fluid on the steady profile v_x = rate (z - L_z/2), ``"rest"`` at rest
     (a start-up from the sliding images)."""
 
-    rate: float
-    start: str = "linear"
+    rate: float = field(metadata=doc(
+        "Lees-Edwards shear rate of a box without walls: flow along x, gradient along z, vorticity along "
+        "y; the images across the z boundary slide by rate L_z t along x with the velocity jump rate L_z "
+        "(`decomposition.LeesEdwards`); the run writes `stress/*` rows (the stress tensor by parts: "
+        "kinetic, pressure, viscous, polymer, lubrication, repulsion, total); spheres cross the shear "
+        "boundary; not with walls or `domain.dims` that split x. With spheres keep the default Hu-Adams "
+        "fluid-fluid term: Morris's form is not central, so it carries an antisymmetric stress that spins "
+        "a free sphere too fast (0.64 instead of rate/2, measured)",
+        "(no [shear] table: no shear)"))
+    start: str = field(default="linear", metadata=doc(
+        "initial velocity: \"linear\" (the steady profile v_x = rate (z - L_z/2); free spheres add the "
+        "affine motion V = u(R), Omega = rate/2 e_y to their given velocity and omega) or \"rest\" (a "
+        "start-up from the sliding images)",
+        "\"linear\""))
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.rate) or self.rate == 0:
@@ -476,11 +715,24 @@ class Suspension:
     also to the periodic images. They are added after the scene's own [[spheres]], free, of ``density``
     (default fluid.rho: neutrally buoyant)."""
 
-    phi: float
-    radius: float
-    seed: int = 0
-    min_gap: float = 0.05
-    density: float  # the loader defaults it to fluid.rho
+    phi: float = field(metadata=doc(
+        "volume fraction of the random spheres, in (0, 0.5): as many spheres as make it nearest phi, added "
+        "after the `[[spheres]]` entries; random sequential addition jams near 0.38 (a scene it cannot "
+        "place is refused naming suspension.phi)",
+        "(no [suspension] table: none)"))
+    radius: float = field(metadata=doc(
+        "their radius",
+        "required"))
+    seed: int = field(default=0, metadata=doc(
+        "seed of the placement (numpy's default_rng): the same centres on every rank and machine",
+        "0"))
+    min_gap: float = field(default=0.05, metadata=doc(
+        "smallest surface gap at placement, in radii, also to the periodic images and the `[[spheres]]`",
+        "0.05"))
+    # the loader defaults it to fluid.rho
+    density: float = field(metadata=doc(
+        "their density (neutrally buoyant by default); they are free, with the model's no-slip keys",
+        "fluid.rho"))
 
     def __post_init__(self) -> None:
         if not 0 < self.phi < 0.5:
@@ -500,10 +752,18 @@ class Suspension:
 class Time:
     """Run length and step control; ``dt = 0`` means choose it from the stability limits."""
 
-    t_end: float
-    dt: float = 0.0
-    force_dt: bool = False
-    max_steps: int = 0
+    t_end: float = field(metadata=doc(
+        "end time",
+        "required"))
+    dt: float = field(default=0.0, metadata=doc(
+        "fixed time step; refused above the stability limits unless `time.force_dt`",
+        "0 (automatic)"))
+    force_dt: bool = field(default=False, metadata=doc(
+        "run a fixed dt above the limits anyway",
+        "false"))
+    max_steps: int = field(default=0, metadata=doc(
+        "stop at this step of the whole simulation (a restart continues to it)",
+        "0 (none)"))
 
     def __post_init__(self) -> None:
         if not self.t_end > 0:
@@ -522,10 +782,22 @@ class Guards:
     than ``wall_margin`` dx beyond a wall plane, overlapping spheres, and a fixed dt above the acceleration
     limit (an automatic dt adapts instead)."""
 
-    enabled: bool = True
-    density_error: float = 0.3  # max |m d - rho| / rho over the fluid
-    mach: float = 0.5  # max |v| / c_s over the fluid (weakly compressible SPH wants <= 0.1)
-    wall_margin: float = 0.5  # in dx, beyond a wall plane
+    enabled: bool = field(default=True, metadata=doc(
+        "the step guards (non-finite, conformation SPD, density, Mach, wall, overlap); a violation stops "
+        "the run with exit 3",
+        "true"))
+    # max |m d - rho| / rho over the fluid
+    density_error: float = field(default=0.3, metadata=doc(
+        "bound on max abs(m d - rho)/rho over the fluid",
+        "0.3"))
+    # max |v| / c_s over the fluid (weakly compressible SPH wants <= 0.1)
+    mach: float = field(default=0.5, metadata=doc(
+        "bound on max abs(v)/c_s over the fluid (weakly compressible SPH wants about 0.1)",
+        "0.5"))
+    # in dx, beyond a wall plane
+    wall_margin: float = field(default=0.5, metadata=doc(
+        "depth (in dx) beyond a wall plane at which a fluid particle counts as through the wall",
+        "0.5"))
 
     def __post_init__(self) -> None:
         for name in ("density_error", "mach", "wall_margin"):
@@ -583,17 +855,42 @@ class Output:
     ``checkpoint_wall`` wall seconds (0 = off), and always at the end and on SIGTERM or SIGUSR1.
     """
 
-    every: float  # the loader defaults it to time.t_end / 10
-    every_steps: int = 0
-    every_wall: float = 0.0
-    log_every: int = 100
-    file: str = "sphve.h5"
-    fields: tuple[str, ...] = ()
-    precision: str = "float64"
-    bodies_every: int = 10
-    bodies_file: str = "bodies.h5"
-    checkpoint_every: float = 0.0
-    checkpoint_wall: float = 0.0
+    # the loader defaults it to time.t_end / 10
+    every: float = field(metadata=doc(
+        "simulated time between particle frames (0 = off if another cadence is on)",
+        "t_end/10"))
+    every_steps: int = field(default=0, metadata=doc(
+        "steps between particle frames",
+        "0 (off)"))
+    every_wall: float = field(default=0.0, metadata=doc(
+        "wall seconds between particle frames",
+        "0 (off)"))
+    log_every: int = field(default=100, metadata=doc(
+        "steps between progress lines",
+        "100"))
+    file: str = field(default="sphve.h5", metadata=doc(
+        "particle file name inside `--out` (relative, no `..`; its frames go to `<stem>.frames/`, its XDMF "
+        "sidecar to `<stem>.xmf`)",
+        "\"sphve.h5\""))
+    fields: tuple[str, ...] = field(default=(), metadata=doc(
+        "elements of the particle frames: position, velocity, id (always), species, body, density, "
+        "conformation, conformation_trace",
+        "[] (all)"))
+    precision: str = field(default="float64", metadata=doc(
+        "\"float32\" stores the float elements in single precision",
+        "\"float64\""))
+    bodies_every: int = field(default=10, metadata=doc(
+        "steps between per-body rows (sphere state, wall forces, diagnostics); 0 = off",
+        "10"))
+    bodies_file: str = field(default="bodies.h5", metadata=doc(
+        "the per-body file inside `--out`",
+        "\"bodies.h5\""))
+    checkpoint_every: float = field(default=0.0, metadata=doc(
+        "simulated time between checkpoints (`checkpoint.h5`; always at the end and on SIGTERM/SIGUSR1)",
+        "0 (off)"))
+    checkpoint_wall: float = field(default=0.0, metadata=doc(
+        "wall seconds between checkpoints (`--checkpoint-wall` overrides)",
+        "0 (off)"))
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "fields", tuple(self.fields))
@@ -618,11 +915,17 @@ class Writer:
     """An extra particle writer (``[[writers]]``): its own file, cadences, fields and precision, e.g. a
     float32 file of positions every 10 steps beside the main one."""
 
-    file: str
-    every: float = 0.0
+    file: str = field(metadata=doc(
+        "an extra particle writer (`[[writers]]`): its file inside `--out`",
+        "required"))
+    every: float = field(default=0.0, metadata=doc(
+        "its cadences (at least one > 0)",
+        "0 (off)", also=('every_steps', 'every_wall')))
     every_steps: int = 0
     every_wall: float = 0.0
-    fields: tuple[str, ...] = ()
+    fields: tuple[str, ...] = field(default=(), metadata=doc(
+        "its elements and precision, as in `output`",
+        "[], \"float64\"", also=('precision',)))
     precision: str = "float64"
 
     def _check(self, key: str) -> None:
@@ -636,12 +939,43 @@ class Writer:
 class Scene:
     """A complete, validated scene; ``walls`` holds one wall pair per wall axis (none: a periodic box)."""
 
-    name: str
+    name: str = field(metadata=doc(
+        "",
+        "file stem, \"\"", also=('description',)))
     description: str = ""
-    model: str = DEFAULT_MODEL  # the preset that supplied the viscous forms and no-slip keys not set (MODELS)
+    # the preset that supplied the viscous forms and no-slip keys not set (MODELS)
+    model: str = field(default=DEFAULT_MODEL, metadata=doc(
+        "preset for the model keys a scene leaves out (explicit keys win). \"sphve\" (the default): the "
+        "paper's Hu-Adams term in fluid-fluid pairs, Morris's full-vector form in fluid-boundary pairs, "
+        "artificial velocity uncapped (`ratio_cap = inf`) with a floor dx/2 on d_A (`d_floor = 0.5`); "
+        "every validation passes with it. \"paper\": the paper exactly, Hu-Adams everywhere, cap 0.5 "
+        "(beta_max = 1.5), no floor; walls and spheres slip by ~0.2 dx. \"morris\": Morris's form "
+        "everywhere, uncapped, floor dx/4; for solvent-only flows (free spheres turn 35% too fast; `sphve "
+        "run` warns). docs/validation.md measures all three. No-slip form per preset: every preset uses "
+        "the rigid-frame artificial velocity at spheres (`spheres[i].noslip`) and the planar mirror at "
+        "walls; \"sphve\" and \"morris\" remove the rigid rotation across the "
+        "pair from Morris's viscous force "
+        "at a sphere; shell placement per preset (`spheres[i].shells`): \"fibonacci\" in \"sphve\", the "
+        "authors' \"rings\" in \"paper\" and \"morris\"; the background pressure between solids "
+        "(`fluid.boundary_pressure`): \"balanced\" in \"sphve\", the paper's \"absolute\" in \"paper\" and "
+        "\"morris\"; the lever arm of the fluid-sphere reactions in the torque (`spheres[i].torque_arm`): "
+        "\"fluid\" in \"sphve\", the paper's \"boundary\" in \"paper\" and "
+        "\"morris\"; the normal lubrication law "
+        "(`lubrication.form`): \"calibrated\" in \"sphve\", the paper's "
+        "\"shifted\" in \"paper\" and \"morris\"; "
+        "lubrication torques (`lubrication.torques`): on in \"sphve\", off (the paper's) in \"paper\" and "
+        "\"morris\"",
+        "\"sphve\""))
     domain: Domain
     fluid: Fluid
-    walls: tuple[Walls, ...] = ()
+    walls: tuple[Walls, ...] = field(default=(), metadata=doc(
+        "one `[walls]` table (a wall pair) or a `[[walls]]` array of tables, one entry per wall axis (up "
+        "to three: a closed box). Errors name a single table's keys `walls.key` and array entries "
+        "`walls[i].key`; `--set walls.0.key=...` indexes an array. Boundary particles fill the layers "
+        "beyond each plane; where slabs meet (edges, corners) a particle belongs to the plane it is least "
+        "deep behind (its distance and normal in the no-slip rule are that plane's, and it moves with that "
+        "wall)",
+        "none"))
     spheres: tuple[Sphere, ...] = ()
     lubrication: Lubrication = field(default_factory=Lubrication)
     repulsion: Repulsion = field(default_factory=Repulsion)

@@ -812,3 +812,22 @@ def test_lubrication_and_repulsion_defaults_and_errors():
              ("repulsion.tau=0", "repulsion.tau = 0.0 is out of range: must be > 0 (1/length)")]
     for override, expected in cases:
         assert expected in error(minimal(), [override]), override
+
+
+def test_the_key_table_of_docs_scenes_is_the_schemas():
+    """docs/scenes.md's key table is the one `sphve.scene.keytable` writes from the fields' ``doc`` metadata
+    (`python -m sphve.scene.keytable --write` after a change), and every key of every table has a row
+    (only the scene's nested tables, documented by their own keys, have none)."""
+    import dataclasses
+
+    from sphve.scene import keytable
+
+    text = keytable.PAGE.read_text()
+    a, b = keytable.page_table(text)
+    assert text[a:b] == keytable.table()
+    tables = {p.split("[")[0].rstrip(".") for p, _ in keytable.TABLES if p}
+    for prefix, cls in keytable.TABLES:
+        shared = {s for f in dataclasses.fields(cls) for s in f.metadata.get("also", ())}
+        for f in dataclasses.fields(cls):
+            nested = prefix == "" and f.name in tables
+            assert "doc" in f.metadata or f.name in shared or nested, (prefix, f.name)
