@@ -18,8 +18,8 @@ import sys
 
 import h5py
 
-from sphve.paper_figures import BENCHMARKS, benchmark_figure
-from sphve.paper_figures import case_table as cases
+from sphve.analysis.paper_figures import BENCHMARKS, benchmark_figure
+from sphve.analysis.paper_figures import case_table as cases
 from sphve.resources import plan
 from sphve.scene import load_scene
 

@@ -222,7 +222,7 @@ def report(out):
 
 
 def plot(curves, png):
-    from sphve.post import _pyplot
+    from sphve.analysis.post import _pyplot
 
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))

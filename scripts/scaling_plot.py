@@ -46,7 +46,7 @@ def main(argv=None):
         for cores, n, s, e in pts:
             print(f"  {cores:6d} cores  {n:>12,d} particles  {s:.4g} s/step  efficiency {e:.3f}")
     if args.png:
-        from sphve.post import _pyplot
+        from sphve.analysis.post import _pyplot
 
         plt = _pyplot()
         fig, ax = plt.subplots(figsize=(5.5, 4))

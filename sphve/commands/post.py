@@ -34,7 +34,7 @@ def add_arguments(p):
 
 def run(args, comm):
     """Post-process an output file: body trajectories to CSV and a plot, a 2D slice of Tr(c) or |u|."""
-    from .. import post
+    from ..analysis import post
 
     if comm.Get_rank() != 0:  # serial: rank 0 reads and plots
         return 0
@@ -85,7 +85,7 @@ def run(args, comm):
 def _post_benchmark(args, comm):
     """`sphve post --benchmark BENCH RUN...`: the paper figure of a benchmark from its runs, and one line (or
     JSON object) per run with the measured quantity."""
-    from ..paper_figures import benchmark_figure
+    from ..analysis.paper_figures import benchmark_figure
 
     png = args.png or f"{args.benchmark}.png"
     try:

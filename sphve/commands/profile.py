@@ -14,7 +14,7 @@ def add_arguments(p):
 
 def run(args, comm):
     """Plot the channel velocity profile of an output file against the analytic solution."""
-    from ..post import profile_plot
+    from ..analysis.post import profile_plot
 
     if comm.Get_rank() == 0:  # a serial post-processing step: rank 0 reads and plots
         worst = profile_plot(args.file, args.png)

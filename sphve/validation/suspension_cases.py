@@ -14,10 +14,10 @@ import time
 
 import numpy as np
 
+from ..analysis.statistics import block_average
 from ..bodies.rigid import quat_from_rotation_vector
 from ..scene import load_scene
 from ..simulation import Simulation
-from ..statistics import block_average
 from .report import SMOKE, advance_to, bind_case, case_result
 
 #: The dilute runs: resolution, fluid, shear; box sizes in dx (one sphere of radius A_DX dx each).

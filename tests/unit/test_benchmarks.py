@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from sphve.analysis.paper_figures import case_table, classify_pair, literature, window_means
 from sphve.cli import main
-from sphve.paper_figures import case_table, classify_pair, literature, window_means
 from sphve.scene import builtin_scenes, load_scene
 from sphve.scene.numbers import dimensionless
 
@@ -222,7 +222,7 @@ def test_post_benchmark_migration_and_sedimentation_on_short_runs(tmp_path, caps
 def test_highway_index_marks_the_central_column_and_its_faster_fall():
     """A 3 x 3 layer in a 10 x 10 box: only the sphere on the axis is 'inner'; if it falls 3 and the other
     eight fall 1, the index is 3/(11/9); uniform falls give exactly 1; no fall gives nan."""
-    from sphve.paper_figures import highway_index, inner_column
+    from sphve.analysis.paper_figures import highway_index, inner_column
 
     g = np.array([10 / 6, 5.0, 50 / 6])
     xy = np.array([(x, y) for x in g for y in g])

@@ -131,7 +131,7 @@ def test_post_benchmark_json_rows_are_strict_json(run_folder, tmp_path, capsys):
 def test_lattice_plane_is_the_nearest_plane_of_jittered_particles():
     """Planes at 0.1 + 0.2 k with +-0.02 jitter: y = 4.04 and 4.06 go to 4.1, 3.95 to 3.9, and the mid
     value 4.0, between two planes, to one of them (not 4.0, which selected parts of both)."""
-    from sphve.post import lattice_plane
+    from sphve.analysis.post import lattice_plane
 
     rng = np.random.default_rng(1)
     y = 0.1 + 0.2 * np.arange(40) + rng.uniform(-0.02, 0.02, 40)
@@ -145,8 +145,8 @@ def test_slice_plot_takes_the_plane_to_a_lattice_plane(run_folder, tmp_path):
     """On the run (6 x 6 x 6 box, dx = 0.5: planes at 0.25 + 0.5 k) the default mid plane y = 3 lies between
     two lattice planes; the slice uses one of them and says which, and the fluid particles it takes lie on
     that plane only; an explicit y=3.1 is taken to 3.25 and z=2.9 to 2.75."""
+    from sphve.analysis.post import slice_plot
     from sphve.io.h5md import read_frame
-    from sphve.post import slice_plot
     from sphve.state import FLUID
 
     h5 = str(run_folder / "sphve.h5")
@@ -166,7 +166,7 @@ def test_slice_plot_takes_the_plane_to_a_lattice_plane(run_folder, tmp_path):
 def test_benchmark_names_runs_skips_folders_without_one_and_reports_a_over_dx(run_folder, tmp_path, capsys):
     """`runs/x/` is named x (it was ""), a numba-cache folder and a missing path are skipped with one line
     each, and a/dx is the sphere radius over dx: 1.2 / 0.5 = 2.4 (it was 1/dx = 2)."""
-    from sphve.paper_figures import benchmark_figure
+    from sphve.analysis.paper_figures import benchmark_figure
 
     cache = run_folder.parent / "numba-cache"
     cache.mkdir(exist_ok=True)

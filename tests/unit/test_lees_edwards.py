@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
-from sphve import post
+from sphve.analysis import post
 from sphve.runner import run_scene
 from sphve.scene import SceneError, load_scene
 from sphve.simulation import Simulation

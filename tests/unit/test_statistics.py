@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from sphve.statistics import block_average
+from sphve.analysis.statistics import block_average
 
 
 def test_block_average_of_known_blocks():

@@ -9,10 +9,10 @@ import os
 import h5py
 import numpy as np
 
-from .io.h5md import read_frame, read_observables
-from .state import FLUID
+from ..io.h5md import read_frame, read_observables
+from ..state import FLUID
+from ..validation import analytic
 from .statistics import block_average
-from .validation import analytic
 
 
 def channel_exact(scene, z, t):
