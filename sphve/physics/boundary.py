@@ -14,7 +14,7 @@ from numba import njit, prange
 from ..geometry import image_of_centre
 from ..kernel import dw_quintic
 from ..state import SPHERE
-from . import terms
+from . import equations
 from .noslip import sphere_pair_velocity, wall_relative_velocity
 
 #: The cell lists of the boundary pass: fluid and boundary particles sorted by cell (starts and sorted ->
@@ -187,7 +187,7 @@ def boundary_pairs(sums, sf, wf, cells, rows, bs, fac, poly, coef, walls, sph):
                                     # Eq. (5) with the artificial velocity and d_w := d_f
                                     if not coef.grad_full:
                                         ux, uy, uz = qx, qy, qz
-                                    o0, o1, o2, o3, o4, o5, o6, o7, o8 = terms.gradient(ux, uy, uz,
+                                    o0, o1, o2, o3, o4, o5, o6, o7, o8 = equations.gradient(ux, uy, uz,
                                                                                         gx, gy, gz)
                                     k0 += o0
                                     k1 += o1
@@ -266,20 +266,20 @@ def pair_force_parts(rv, u, q, pd2, idf, t2, polymer, coef):
     gy = fw * ry
     gz = fw * rz
     id2 = idf * idf
-    sc = terms.pressure(pd2, pd2)  # Eq. (1), pressure, with P_w := P_f, d_w := d_f
+    sc = equations.pressure(pd2, pd2)  # Eq. (1), pressure, with P_w := P_f, d_w := d_f
     fp = (sc * gx, sc * gy, sc * gz)
     if coef.boundary_morris:
         # Eq. (1), viscous in Morris's form (sphve's default here) with the rotation-free pair velocity q,
         # so that rigid co-rotation of fluid and sphere is force-free
-        mv = terms.morris(coef.eta_s, id2, id2, fw)
+        mv = equations.morris(coef.eta_s, id2, id2, fw)
         fv = (mv * qx, mv * qy, mv * qz)
     else:
         # Eq. (1), viscous, Hu-Adams (model = "paper"); e.u = e.q: the rotation across the pair is normal to e
-        sv = terms.hu_adams(coef.visc, id2, id2, rx, ry, rz, ux, uy, uz, 1.0 / (r * r))
+        sv = equations.hu_adams(coef.visc, id2, id2, rx, ry, rz, ux, uy, uz, 1.0 / (r * r))
         fv = (sv * gx, sv * gy, sv * gz)
     fs = (0.0, 0.0, 0.0)
     if polymer:
-        fs = terms.polymer(t2[0], t2[1], t2[2], t2[3], t2[4], t2[5], gx, gy, gz)  # Eq. (1), polymer
+        fs = equations.polymer(t2[0], t2[1], t2[2], t2[3], t2[4], t2[5], gx, gy, gz)  # Eq. (1), polymer
     return fp, fv, fs, (gx, gy, gz)
 
 
@@ -316,7 +316,7 @@ def solid_background_pairs(sf0, cells, bs, near, coef, p0d2):
                         if r2 >= rc2 or r2 == 0.0:
                             continue
                         r = np.sqrt(r2)
-                        sc = terms.pressure(p0d2, p0d2) * dw_quintic(r, coef.hinv, coef.dw_norm) / r
+                        sc = equations.pressure(p0d2, p0d2) * dw_quintic(r, coef.hinv, coef.dw_norm) / r
                         f0 += sc * rx
                         f1 += sc * ry
                         f2 += sc * rz

@@ -16,7 +16,7 @@ from numba import njit, prange
 from ..kernel import dw_spline
 from ..neighbours import home_segments, new_segments, segment_range
 from ..state import SPHERE
-from . import terms
+from . import equations
 
 #: Row length of the per-home-cell scatter buffer of `fluid_pairs`. A compile-time constant, so LLVM
 #: can prove the buffer's rows disjoint and vectorise the pair loop; segments beyond it start a new
@@ -113,19 +113,20 @@ def fluid_pairs(table, pos, inp, S, coef, mvisc, acc):
                             vx = ui - us[j]
                             vy = vi - vs[j]
                             vz = wi - ws[j]
-                            sc = terms.pressure(pi, pd2[j])  # Eq. (1), pressure
+                            sc = equations.pressure(pi, pd2[j])  # Eq. (1), pressure
                             if mvisc is None:  # Eq. (1), viscous: the paper's Hu-Adams term
-                                sc += terms.hu_adams(visc, ii2, id2[j], rx, ry, rz, vx, vy, vz, rinv * rinv)
+                                sc += equations.hu_adams(visc, ii2, id2[j], rx, ry, rz, vx, vy, vz,
+                                                     rinv * rinv)
                                 ffx = sc * gx
                                 ffy = sc * gy
                                 ffz = sc * gz
                             else:  # Eq. (1), viscous in Morris et al. (1997)'s form (an option)
-                                mv = terms.morris(mvisc, ii2, id2[j], fw)
+                                mv = equations.morris(mvisc, ii2, id2[j], fw)
                                 ffx = sc * gx + mv * vx
                                 ffy = sc * gy + mv * vy
                                 ffz = sc * gz + mv * vz
                             if S is not None:  # Eq. (1), polymer
-                                px, py, pz = terms.polymer(s0 + S[0, j], s1 + S[1, j], s2 + S[2, j],
+                                px, py, pz = equations.polymer(s0 + S[0, j], s1 + S[1, j], s2 + S[2, j],
                                                            s3 + S[3, j], s4 + S[4, j], s5 + S[5, j],
                                                            gx, gy, gz)
                                 ffx += px
@@ -139,7 +140,8 @@ def fluid_pairs(table, pos, inp, S, coef, mvisc, acc):
                             buf[r2_ + q] -= ffz
                             if S is not None:
                                 # Eq. (5), velocity gradient: kappa_i = -sum_j (1/d_j) v_ij (x) W' e_ij
-                                o0, o1, o2, o3, o4, o5, o6, o7, o8 = terms.gradient(vx, vy, vz, gx, gy, gz)
+                                o0, o1, o2, o3, o4, o5, o6, o7, o8 = equations.gradient(vx, vy, vz, gx, gy,
+                                                                                    gz)
                                 jd = idd[j]
                                 k0 -= jd * o0
                                 k1 -= jd * o1

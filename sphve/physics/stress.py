@@ -21,7 +21,7 @@ from ..geometry import image_of_centre
 from ..kernel import dw_spline
 from ..neighbours import home_segments, new_segments, segment_range
 from ..state import SPHERE
-from . import terms
+from . import equations
 from .boundary import cell_stencil, pair_force_parts, wall_stress
 from .noslip import sphere_relative_velocity
 
@@ -67,17 +67,17 @@ def pair_virial(table, pos, perm, n_owned, inp, S, coef, mvisc, out):
                         fw = dw_norm * dw_spline(r * hinv) / r  # W'/r
                         gx, gy, gz = fw * rx, fw * ry, fw * rz  # W' e_ij
                         vx, vy, vz = us[i] - us[j], vs[i] - vs[j], ws[i] - ws[j]
-                        sp = terms.pressure(pd2[i], pd2[j])  # Eq. (1), pressure
+                        sp = equations.pressure(pd2[i], pd2[j])  # Eq. (1), pressure
                         f0 = (sp * gx, sp * gy, sp * gz)
                         if mvisc is None:  # Eq. (1), viscous: Hu-Adams
-                            sv = terms.hu_adams(visc, id2[i], id2[j], rx, ry, rz, vx, vy, vz, 1.0 / r2)
+                            sv = equations.hu_adams(visc, id2[i], id2[j], rx, ry, rz, vx, vy, vz, 1.0 / r2)
                             f1 = (sv * gx, sv * gy, sv * gz)
                         else:  # Morris's form
-                            mv = terms.morris(mvisc, id2[i], id2[j], fw)
+                            mv = equations.morris(mvisc, id2[i], id2[j], fw)
                             f1 = (mv * vx, mv * vy, mv * vz)
                         f2 = (0.0, 0.0, 0.0)
                         if S is not None:  # Eq. (1), polymer
-                            f2 = terms.polymer(S[0, i] + S[0, j], S[1, i] + S[1, j], S[2, i] + S[2, j],
+                            f2 = equations.polymer(S[0, i] + S[0, j], S[1, i] + S[1, j], S[2, i] + S[2, j],
                                                S[3, i] + S[3, j], S[4, i] + S[4, j], S[5, i] + S[5, j],
                                                gx, gy, gz)
                         rr = (rx, ry, rz)
