@@ -37,7 +37,7 @@ import numpy as np
 #: Gaps s/dx of the table: dense where SPH stops resolving the gap (below ~1 dx), to 2.5 dx where the
 #: correction has tapered to zero.
 GRID = (0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5)
-#: The gaps (s/dx) between which every calibrated correction is tapered to zero (`bodies.shortrange.taper`).
+#: The gaps (s/dx) between which every calibrated correction is tapered to zero (`physics.shortrange.taper`).
 TAPER_DX = (2.0, 2.5)
 S_MIN = 0.01  # the trajectory ends at s = 0.01 a (the smallest validation gap)
 DATA = Path(__file__).resolve().parents[1] / "sphve" / "data" / "lubrication.json"
@@ -131,7 +131,7 @@ def measure_slide(args):
 
 
 def shifted(s, sigma, wall):
-    """The shifted normal law f(s; sigma) over 6 pi eta a U (a = 1; `bodies.shortrange`): on the relative
+    """The shifted normal law f(s; sigma) over 6 pi eta a U (a = 1; `physics.shortrange`): on the relative
     speed 2U of a pair, on U for a wall."""
     if s >= sigma:
         return 0.0
@@ -219,7 +219,7 @@ def fit_slide(rows, box=10.0, big=20.0):
 def tangential_coef(cond, dx):
     """Short-range coefficients with only the fitted tangential law of ``cond`` at spacing ``dx`` (the normal
     table ends below every gap: no normal force)."""
-    from sphve.bodies.shortrange import ShortRangeCoef
+    from sphve.physics.shortrange import ShortRangeCoef
 
     tiny = np.array([1e-9, 2e-9])
     return ShortRangeCoef(eta=1.0, cut_n=0.0, cut_t=0.0, s_min=1e-5, lub_walls=True, rep_force=0.0, tau=1.0,
@@ -230,9 +230,9 @@ def tangential_coef(cond, dx):
 
 
 def slide_check(row, cond, m):
-    """One sliding row completed by the fitted tangential law (`bodies.shortrange.lubrication_wall` with the
+    """One sliding row completed by the fitted tangential law (`physics.shortrange.lubrication_wall` with the
     table at the row's dx): the box-corrected SPH force plus the lubrication, against GCB."""
-    from sphve.bodies.shortrange import lubrication_wall
+    from sphve.physics.shortrange import lubrication_wall
     from sphve.validation import analytic
 
     k = tangential_coef(cond, 1.0 / row["res"])
@@ -246,9 +246,9 @@ def slide_check(row, cond, m):
 def check_pair(args):
     """The tangential table (the slide condition of the written table) on a pair: each ``slide-pair`` row's
     SPH force plus the pair's tangential lubrication on the relative speed 2U
-    (`bodies.shortrange.lubrication_sphere`) against Jeffrey & Onishi's Y11A - Y12A; no box correction (the
+    (`physics.shortrange.lubrication_sphere`) against Jeffrey & Onishi's Y11A - Y12A; no box correction (the
     rows of two boxes at one gap show its size)."""
-    from sphve.bodies.shortrange import lubrication_sphere
+    from sphve.physics.shortrange import lubrication_sphere
     from sphve.validation import analytic
 
     cond = next(c for c in json.loads(DATA.read_text())["conditions"] if c["geometry"] == "slide")
@@ -266,12 +266,12 @@ def check_pair(args):
 def roll_check(slide, roll, cond, big=20.0):
     """Sliding and rolling rows (``measure --geometry slide`` with --spin 0 and 1, a/dx 4, box 10 and where
     measured 20) completed by the tangential law of ``cond``, without and with ``lubrication.torques``
-    (`bodies.spin_lubrication.mode_forces`), against O'Neill's exact series (`validation.wall_resistance`):
+    (`physics.spin_lubrication.mode_forces`), against O'Neill's exact series (`validation.wall_resistance`):
     force F*/(6 pi eta a U) and torque T*/(8 pi eta a^2 U), GCB's convention. The SPH value of each is
     box-extrapolated (1/L^2) where the same row exists at L = ``big``, else the force takes the written
     sliding box factor and the torque none (said in the row)."""
-    from sphve.bodies.shortrange import lubrication_wall
-    from sphve.bodies.spin_lubrication import mode_forces
+    from sphve.physics.shortrange import lubrication_wall
+    from sphve.physics.spin_lubrication import mode_forces
     from sphve.validation.shortrange_cases import extrapolate_box
     from sphve.validation.wall_resistance import wall_resistance
 

@@ -57,7 +57,7 @@ def pair_search(n, phi=0.3, reach=0.4):
     """Seconds of one close-pair search (cell list) over n spheres of radius 1 in a periodic cube."""
     import numpy as np
 
-    from sphve.bodies.shortrange import close_pairs
+    from sphve.physics.shortrange import close_pairs
 
     L = (n * 4 / 3 * np.pi / phi) ** (1 / 3)
     rng = np.random.default_rng(0)

@@ -16,7 +16,7 @@ import math
 import numpy as np
 from mpi4py import MPI
 
-from sphve.bodies.shortrange import ShortRangeCoef, lubrication_sphere
+from sphve.physics.shortrange import ShortRangeCoef, lubrication_sphere
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
 from sphve.validation import analytic

@@ -518,7 +518,7 @@ class Lubrication:
     enabled: bool = field(default=True, metadata=doc(
         "sphere-sphere lubrication of Eq. 8 (physics.md 4): the normal 1/s and log terms and the "
         "tangential log term for general radii, each shifted to zero at its cut-off, integrated by the "
-        "semi-implicit pairwise splitting (bodies/shortrange.py). Nothing is compiled or run without two "
+        "semi-implicit pairwise splitting (physics/shortrange.py). Nothing is compiled or run without two "
         "spheres",
         "true"))
     # normal cut-off s_c^n, in units of cutoff_unit
@@ -573,12 +573,12 @@ class Lubrication:
         "cap on the sweeps (the authors' code's)",
         "1024"))
     # the tangential resistance on the surface velocities (rotation included) and as torques (issue 29,
-    # `bodies.spin_lubrication`); off: on the translation only, no torques (the paper's, physics.md 4.5);
+    # `physics.spin_lubrication`); off: on the translation only, no torques (the paper's, physics.md 4.5);
     # the loader takes the preset's (MODELS: on for "sphve")
     torques: bool = field(default=False, metadata=doc(
         "the tangential resistance acts on the surface velocities (rotation included) and as torques, the "
         "Couette and pressure modes of the gap that reproduce the logarithmic terms of Jeffrey & Onishi "
-        "(Y^A, Y^B, Y^C) and Goldman-Cox-Brenner (`sphve.bodies.spin_lubrication`; issue 29); false: on "
+        "(Y^A, Y^B, Y^C) and Goldman-Cox-Brenner (`sphve.physics.spin_lubrication`; issue 29); false: on "
         "the translation only, no torques (the paper's, physics.md 4.5)",
         "preset (true in \"sphve\"; \"paper\", \"morris\": false)"))
 

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..bodies import calibration
-from ..bodies.shortrange import (
+from ..physics.shortrange import (
     Bodies,
     Pairs,
     Planes,
@@ -29,7 +29,7 @@ from ..bodies.shortrange import (
     repulsion_virial,
     wall_pairs,
 )
-from ..bodies.spin_lubrication import lubrication_solve_spin, pair_arms
+from ..physics.spin_lubrication import lubrication_solve_spin, pair_arms
 
 #: The repulsion sub-step resolves the fastest pair oscillation by this fraction of a period / 2 pi.
 SUBSTEP_OMEGA = 0.1

@@ -241,8 +241,8 @@ def _slide(case, comm, quick, overrides, spin=0.0):
     the scene's model at each gap (with ``lubrication.torques`` its torque and the rotation's share), against
     Goldman, Cox & Brenner (1967): O'Neill's exact series (`wall_resistance`), F* = F*_t + spin F*_r and
     T* = T*_t + spin T*_r. The error is the larger of the force's and the torque's at each gap."""
-    from ..bodies.shortrange import lubrication_wall
-    from ..bodies.spin_lubrication import mode_forces
+    from ..physics.shortrange import lubrication_wall
+    from ..physics.spin_lubrication import mode_forces
     from ..terms.short_range import coefficients
     from .wall_resistance import wall_resistance
 

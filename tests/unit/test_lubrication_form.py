@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sphve.bodies import calibration
-from sphve.bodies.shortrange import (
+from sphve.physics.shortrange import (
     ShortRangeCoef,
     effective_cutoff,
     lubrication_sphere,

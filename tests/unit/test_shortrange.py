@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from sphve.bodies.shortrange import (
+from sphve.physics.shortrange import (
     ShortRangeCoef,
     close_pairs,
     lubrication_solve,
@@ -151,7 +151,7 @@ def test_close_pairs_match_all_pairs(periodic):
 def test_approach_limit_halves_the_room_and_keeps_momentum():
     """A pair closing faster than half its distance to s_stop = 0.5 s_min per dt is slowed to exactly that,
     with the total momentum kept; a separating pair and a slow one are left alone."""
-    from sphve.bodies.shortrange import STOP_FRACTION, approach_limit
+    from sphve.physics.shortrange import STOP_FRACTION, approach_limit
 
     mass = np.array([1.0, 3.0, 2.0, 2.0])
     radius = np.ones(4)

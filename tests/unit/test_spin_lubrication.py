@@ -1,4 +1,4 @@
-"""Lubrication with rotation (issue 29, `sphve.bodies.spin_lubrication`). References: the near-contact
+"""Lubrication with rotation (issue 29, `sphve.physics.spin_lubrication`). References: the near-contact
 logarithmic coefficients of Jeffrey & Onishi (1984) as tabulated by Kim & Karrila (1991, Table 11.x):
 Y^A_11 = 4 l(2 + l + 2 l^2) / (15 (1 + l)^3), Y^B_11 = l(4 + l) / (5 (1 + l)^2) (magnitude),
 Y^C_11 = 2 l / (5 (1 + l)), Y^C_12 = l^2 / (10 (1 + l)) for radius ratio l = b/a (normalised by 6 pi eta a,
@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from sphve.bodies.shortrange import pair_update
-from sphve.bodies.spin_lubrication import lubrication_solve_spin, pair_arms, spin_update
+from sphve.physics.shortrange import pair_update
+from sphve.physics.spin_lubrication import lubrication_solve_spin, pair_arms, spin_update
 
 
 def _g_pair(a, b):
@@ -210,7 +210,7 @@ def test_torques_option_turns_a_sliding_sphere_near_a_wall():
     translation law alone."""
     s, v0, w0, k = _wall_split(True)
     assert s.omega[0, 1] > 0.0 and abs(s.omega[0, 0]) < 1e-15 and abs(s.omega[0, 2]) < 1e-15
-    from sphve.bodies.shortrange import lubrication_wall
+    from sphve.physics.shortrange import lubrication_wall
 
     f, g = lubrication_wall(0.05, 1.0, k)
     V, W, out = v0.copy(), w0.copy(), np.empty((4, 3))
@@ -232,7 +232,7 @@ def test_mode_forces_are_the_rates_of_the_update():
     out = np.empty((4, 3))
     spin_update(V.copy(), W.copy(), 0, 1, e, (0.0, _g_pair(a, b)), (1.0, 1.0, 1.0, 1.0), arms, 1e-9,
                 np.zeros(3), out)
-    from sphve.bodies.spin_lubrication import mode_forces
+    from sphve.physics.spin_lubrication import mode_forces
 
     fa, ta, tb = mode_forces(_g_pair(a, b), arms, V[0] - V[1], W[0], W[1], e)
     assert np.allclose(out[0] / 1e-9, fa, rtol=1e-6) and np.allclose(out[2] / 1e-9, ta, rtol=1e-6)

@@ -12,7 +12,10 @@ import numpy as np
 import pytest
 
 from sphve.bodies.rigid import surface_velocity
-from sphve.bodies.shortrange import (
+from sphve.bodies.spheres import initial_motion
+from sphve.geometry import minimum_image, wrap_periodic
+from sphve.geometry import nearest_image as nb_minimum_image
+from sphve.physics.shortrange import (
     Bodies,
     Pairs,
     Planes,
@@ -22,9 +25,6 @@ from sphve.bodies.shortrange import (
     repulsion_forces,
     repulsion_virial,
 )
-from sphve.bodies.spheres import initial_motion
-from sphve.geometry import minimum_image, wrap_periodic
-from sphve.geometry import nearest_image as nb_minimum_image
 from sphve.scene import SceneError, load_scene
 from sphve.scene.placement import random_centres, sphere_count
 

@@ -27,7 +27,7 @@ from ..geometry import nearest_image
 #: cut_n, tapered to zero between taper0 and taper1 (`sphve.bodies.calibration`), and the tangential mode
 #: its sigma_t(s) table (tan_s, tan_sig; calibrated on a sphere sliding along a wall, used for pairs and
 #: walls) instead of cut_t where that table is given; ``torques``: the tangential mode on the surface
-#: velocities and as torques (`sphve.bodies.spin_lubrication`).
+#: velocities and as torques (`sphve.physics.spin_lubrication`).
 ShortRangeCoef = namedtuple("ShortRangeCoef",
                             "eta cut_n cut_t s_min lub_walls rep_force tau rep_cut rep_s_min rep_walls "
                             "calibrated pair_s pair_sig wall_s wall_sig taper0 taper1 tan_s tan_sig torques",
