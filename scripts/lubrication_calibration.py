@@ -271,7 +271,7 @@ def roll_check(slide, roll, cond, big=20.0):
     box-extrapolated (1/L^2) where the same row exists at L = ``big``, else the force takes the written
     sliding box factor and the torque none (said in the row)."""
     from sphve.physics.shortrange import lubrication_wall
-    from sphve.physics.spin_lubrication import mode_forces
+    from sphve.physics.spin_lubrication import wall_slide_roll
     from sphve.validation.shortrange_cases import extrapolate_box
     from sphve.validation.wall_resistance import wall_resistance
 
@@ -293,14 +293,13 @@ def roll_check(slide, roll, cond, big=20.0):
         f_ref, t_ref = -(ft + spin * fr), tt + spin * tr
         k = tangential_coef(cond, 1.0 / r["res"])
         g = lubrication_wall(r["gap_a"], 1.0, k)[1]
-        fa, ta, _ = mode_forces(g, (1.0, 0.0, -0.5, 1.0), np.array([1.0, 0.0, 0.0]),
-                                np.array([0.0, spin, 0.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]))
+        f_off, _ = wall_slide_roll(g, spin, 1.0, torques=False)
+        f_on, t_on = wall_slide_roll(g, spin, 1.0)
         row = {"check": "roll" if spin else "slide", "res": r["res"], "gap_a": r["gap_a"], "box": box,
                "F_ref": f_ref, "T_ref": t_ref, "F_sph": f_sph, "T_sph": t_sph,
                "F_drift": r["F_sph"] / r["F_sph_prev"] - 1, "T_drift": r["T_sph"] / r["T_sph_prev"] - 1,
-               "off": {"F_err": (f_sph - g / (6 * math.pi)) / f_ref - 1, "T_err": t_sph / t_ref - 1},
-               "torques": {"F_err": (f_sph - fa[0] / (6 * math.pi)) / f_ref - 1,
-                           "T_err": (t_sph + ta[1] / (8 * math.pi)) / t_ref - 1}}
+               "off": {"F_err": (f_sph + f_off) / f_ref - 1, "T_err": t_sph / t_ref - 1},
+               "torques": {"F_err": (f_sph + f_on) / f_ref - 1, "T_err": (t_sph + t_on) / t_ref - 1}}
         out.append(row)
         print(json.dumps(row))
     return out

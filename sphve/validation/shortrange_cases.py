@@ -242,7 +242,7 @@ def _slide(case, comm, quick, overrides, spin=0.0):
     Goldman, Cox & Brenner (1967): O'Neill's exact series (`wall_resistance`), F* = F*_t + spin F*_r and
     T* = T*_t + spin T*_r. The error is the larger of the force's and the torque's at each gap."""
     from ..physics.shortrange import lubrication_wall
-    from ..physics.spin_lubrication import mode_forces
+    from ..physics.spin_lubrication import wall_slide_roll
     from ..terms.short_range import coefficients
     from .wall_resistance import wall_resistance
 
@@ -270,12 +270,7 @@ def _slide(case, comm, quick, overrides, spin=0.0):
     for g in gaps:
         r = small[g]
         lub = lubrication_wall(g, 1.0, k)[1]  # on U = 1 (the rows are per unit U, a = eta = 1)
-        if k.torques:
-            fa, ta, _ = mode_forces(lub, (1.0, 0.0, -0.5, 1.0), np.array([1.0, 0.0, 0.0]),
-                                    np.array([0.0, spin, 0.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]))
-            f_lub, t_lub = -fa[0] / (6 * math.pi * k.eta), ta[1] / (8 * math.pi * k.eta)
-        else:
-            f_lub, t_lub = -lub / (6 * math.pi * k.eta), 0.0
+        f_lub, t_lub = wall_slide_roll(lub, spin, k.eta, k.torques)
         m = float(np.interp(g, box_gaps, m_f))
         f = m * r["F_sph"] + f_lub
         ft, tt, fr, tr = wall_resistance(g)

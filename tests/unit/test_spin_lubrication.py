@@ -237,3 +237,14 @@ def test_mode_forces_are_the_rates_of_the_update():
     fa, ta, tb = mode_forces(_g_pair(a, b), arms, V[0] - V[1], W[0], W[1], e)
     assert np.allclose(out[0] / 1e-9, fa, rtol=1e-6) and np.allclose(out[2] / 1e-9, ta, rtol=1e-6)
     assert np.allclose(out[3] / 1e-9, tb, rtol=1e-6)
+
+
+def test_wall_slide_roll_has_the_gcb_log_terms_of_sliding_and_rolling():
+    """`wall_slide_roll` at L = 1: sliding F* = 8/15, T* = 1/10 (GCB's F*_t, T*_t log coefficients); rolling
+    (Omega = U/a) F* = 8/15 - 2/15 = 2/5, T* = 1/10 - 2/5 = -3/10; without torques 8/15 and 0 for both."""
+    from sphve.physics.spin_lubrication import wall_slide_roll
+
+    g = -6 * math.pi * 8 / 15
+    assert wall_slide_roll(g, 0.0, 1.0) == pytest.approx((8 / 15, 1 / 10), rel=1e-12)
+    assert wall_slide_roll(g, 1.0, 1.0) == pytest.approx((2 / 5, -3 / 10), rel=1e-12)
+    assert wall_slide_roll(g, 1.0, 1.0, torques=False) == pytest.approx((8 / 15, 0.0))
