@@ -10,8 +10,8 @@ import sys
 
 from mpi4py import MPI
 
+from sphve.run.loop import advance_guarded
 from sphve.simulation import Simulation
-from sphve.validation.report import advance_to
 from sphve.validation.suspension_cases import _box
 
 
@@ -20,7 +20,7 @@ def main():
     comm = MPI.COMM_WORLD
     sim = Simulation(_box(17, True, [f"fluid.viscous_form='{form}'"]), comm)
     sim.initialise()
-    advance_to(sim, 0.86)
+    advance_guarded(sim, 0.86)
     T = sim.stress()["total"]
     if comm.rank == 0:
         print(f"{form}: t = {sim.t:.3f}, Omega_y / rate = {sim.spheres.omega[0, 1]:.4f}, "

@@ -45,7 +45,7 @@ def run(name, data, comm, steps, dt_factor):
         start_linear_shear(sim, 1.0, scene.domain.size[2])
     sim.initialise()
     limit = sim.dt
-    sim.dt = dt_factor * limit
+    sim.set_dt(dt_factor * limit)
     rho = scene.fluid.rho
     H = scene.domain.size[2]
     t0 = time.perf_counter()

@@ -108,6 +108,9 @@ def worker(workload, n, steps):
     import numba
     from mpi4py import MPI
 
+    from .run.actions import EachStep
+    from .run.control import RunControl
+    from .run.loop import advance
     from .simulation import Simulation
 
     sim = Simulation(_scene(workload, n), MPI.COMM_WORLD)
@@ -119,9 +122,9 @@ def worker(workload, n, steps):
     dec.barrier()
     t0 = time.perf_counter()
     marks = [t0]
-    for _ in range(steps):
-        sim.step()
-        marks.append(time.perf_counter())
+    # the run loop of every command, with no actions but the clock after each step
+    clock = EachStep(lambda _: marks.append(time.perf_counter()))
+    advance(sim, RunControl(max_steps=sim.step_count + steps), [clock])
     dec.barrier()
     wall = time.perf_counter() - t0
     # the slowest rank's time of every step; its median shrugs off a burst of load on the machine

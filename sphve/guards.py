@@ -17,7 +17,7 @@ import numpy as np
 from . import logs, state
 from .geometry import minimum_image
 from .physics.diagnostics import SCAN, GuardScale, guard_scan, sym3_min_eigenvalue
-from .timestep import steps_to
+from .run.actions import Action
 from .triggers import Every
 
 #: Every guard and the likely remedy it names.
@@ -54,7 +54,7 @@ def fluid_box(scene):
     return lo, hi
 
 
-class StepGuards:
+class StepGuards(Action):
     """The guards of `REMEDIES` but acceleration, as a runner action after every step."""
 
     def __init__(self, sim):
@@ -110,12 +110,6 @@ class StepGuards:
         }[SCAN[k]]
         return f"{at} {what}"
 
-    def finish(self, sim):
-        pass
-
-    def close(self):
-        pass
-
 
 def sphere_overlap(sim):
     """A one-line description of the first overlapping pair of spheres (or sphere and wall), or None."""
@@ -142,14 +136,15 @@ def sphere_overlap(sim):
     return None
 
 
-class TimeStepControl:
+class TimeStepControl(Action):
     """After every step: an automatic dt shrinks to the acceleration limit when the accelerations demand
-    it (a global decision: max|a| is reduced over the ranks); a fixed dt above it stops the run (the
+    it (a global decision: max|a| is reduced over the ranks), keeping the end of ``control`` (a
+    `run.control.RunControl`) a whole number of steps; a fixed dt above it stops the run (the
     acceleration guard), or, with time.force_dt, is warned about once."""
 
-    def __init__(self, sim, t_end):
+    def __init__(self, sim, control):
         self.trigger = Every(steps=1, at_start=False)
-        self.t_end = t_end
+        self.control = control
         self.warned = False
         self.changes = 0
 
@@ -159,12 +154,11 @@ class TimeStepControl:
             return
         tm = sim.scene.time
         if tm.dt == 0:  # automatic: shrink, keeping t_end a whole number of steps
-            left = self.t_end - sim.t
+            left = self.control.time_left(sim)
             old = sim.dt
-            sim.dt = left / math.ceil(left / limit) if left > 0 else limit
+            sim.set_dt(left / math.ceil(left / limit) if left is not None and left > 0 else limit)
             self.changes += 1
-            t_end, max_steps = sim.end
-            sim.end_step = steps_to(sim, t_end, max_steps)
+            self.control.retime(sim)
             logs.get().info(f"step {sim.step_count}: dt {old:.4e} -> {sim.dt:.4e} (acceleration limit "
                             f"0.25 sqrt(h/max|a|), max|a| = {sim.max_accel:.4g})")
         elif tm.force_dt:
@@ -177,9 +171,3 @@ class TimeStepControl:
             raise GuardViolation("acceleration", sim.step_count, sim.t,
                                  f"max|a| = {sim.max_accel:.4g} sets an acceleration limit {limit:.4e} below "
                                  f"the fixed time.dt = {sim.dt:.4e}")
-
-    def finish(self, sim):
-        pass
-
-    def close(self):
-        pass

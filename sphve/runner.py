@@ -1,30 +1,35 @@
 """`sphve run`: step a scene to its end time; output, checkpoints and logging are actions on triggers.
 
-The runner holds a list of actions (particle writers, the per-body writer, the progress line, the
-acceleration watch, the checkpoints); each has a trigger (`triggers.Every`, or the checkpoints' own) and
-is called when it is due, after every step, then finishes (last frame, last checkpoint) at the end or when
-a signal stops the run (`default_actions`, `run_actions`).
+The runner holds a list of actions (`run.actions.Action`: the time-step control and the guards, the
+particle writers, the per-body writer, the progress line, the load balance, the checkpoints); each has a
+trigger (`triggers.Every`, or the checkpoints' own) and is called when it is due, after every step, then
+finishes (last frame, last checkpoint) at the end or when a signal stops the run. The end and the stop
+requests are a `run.control.RunControl`'s; the loop is `run.loop.advance` (`default_actions`, `run_scene`).
 """
 
 import os
 import time
+from typing import NamedTuple
 
 import numpy as np
 
 from decomposition import ranks_on_node
 
-from . import lattice, logs, smoke, state
-from .guards import GuardViolation, StepGuards, TimeStepControl
+from . import lattice, logs, state
+from .guards import GuardViolation
 from .io.checkpoint import CheckpointError, write_checkpoint
 from .io.h5md import H5MDFile, OutputMeta, parallel_hdf5_available
 from .io.paths import prepare_output, result_files
 from .physics import diagnostics
 from .resources import check_memory
+from .run.actions import Action
+from .run.control import RunControl
+from .run.loop import advance, guard_actions
 from .scene import scene_to_dict
 from .scene.schema import CHECKPOINT_FILE, GUARD_CHECKPOINT
 from .signals import CAUGHT, StopSignals, name_of
 from .simulation import Simulation
-from .timestep import TimeStepError, overshoot, steps_to
+from .timestep import TimeStepError, overshoot
 from .triggers import Every
 
 
@@ -158,7 +163,7 @@ def body_observables(sim, meta):
     return row
 
 
-class ParticleFrames:
+class ParticleFrames(Action):
     """A particle writer: H5MD frames of the selected fields on its trigger, at the start and at the end."""
 
     def __init__(self, path, sim, writer, meta, resume_step=None):
@@ -186,7 +191,7 @@ class ParticleFrames:
         self.file.close()
 
 
-class BodyRows:
+class BodyRows(Action):
     """The light per-body writer: a row of sphere state, wall forces and diagnostics every N steps, into
     the observables of its own H5MD file (``output.bodies_file``; independent of the particle frames)."""
 
@@ -204,11 +209,8 @@ class BodyRows:
             self(sim)
         self.file.flush()
 
-    def close(self):
-        pass
 
-
-class LoadBalance:
+class LoadBalance(Action):
     """Every ``balance.every`` steps, `Simulation.rebalance` by the scene's rule; the log says when the edges
     move. Runs before the checkpoint of the same step, so a checkpoint holds the edges its rows were
     written with (a restart does not balance that step again)."""
@@ -239,20 +241,16 @@ class LoadBalance:
                 logs.configure(d.comm).info(f"load balance at step {sim.step_count}: max/mean {b.by} "
                                             f"{before:.3f} > {b.threshold:g}; inner edges {edges}")
 
-    def finish(self, sim):
-        pass
 
-    def close(self):
-        pass
-
-
-class Checkpoints:
+class Checkpoints(Action):
     """``checkpoint.h5``: every ``every`` of simulated time, every ``wall`` seconds, on SIGTERM or SIGUSR1
     (then the run stops), and at the end. Decided on every rank alike: the signal flags and rank 0's wall
-    clock are summed over the ranks at every step (one small Allreduce)."""
+    clock are summed over the ranks at every step (one small Allreduce); a signal is a stop request to the
+    run's ``control`` (`run.control.RunControl`)."""
 
-    def __init__(self, path, sim, every, wall, signals, files, scene_dict):
+    def __init__(self, path, sim, every, wall, signals, files, scene_dict, control):
         self.path, self.signals, self.files, self.scene_dict = path, signals, files, scene_dict
+        self.control = control
         self.time_trigger = Every(time=every, at_start=False) if every else None
         self.wall = wall or None
         self.wall_next = time.perf_counter() + wall if wall else None
@@ -274,7 +272,7 @@ class Checkpoints:
         if term or usr1:
             self.stop_signal = CAUGHT[0] if term else CAUGHT[1]
             self.reason = name_of(self.stop_signal)
-            sim.stop_requested = True
+            self.control.request_stop(self.reason, self.stop_signal)
             return False  # the run stops; `finish` writes the last frame, then the checkpoint
         if wall:
             self.reason = "wall"
@@ -305,23 +303,22 @@ class Checkpoints:
                 self.reason = "end"
             self(sim)
 
-    def close(self):
-        pass
 
+class Progress(Action):
+    """A progress line every N steps (output.log_every) and at the last step; the end step is the run
+    control's (it moves when the time step adapts)."""
 
-class Progress:
-    """A progress line every N steps (output.log_every) and at the last step."""
-
-    def __init__(self, nsteps, trigger, first_step=0):
-        self.nsteps, self.trigger, self.t0 = nsteps, trigger, time.perf_counter()
+    def __init__(self, control, trigger, first_step=0):
+        self.control, self.trigger, self.t0 = control, trigger, time.perf_counter()
         self.first = self.last_step = first_step
 
     def __call__(self, sim):
         if sim.step_count == self.first:
             return
         wall = time.perf_counter() - self.t0
-        eta = wall / (sim.step_count - self.first) * (self.nsteps - sim.step_count)
-        logs.get().info(f"step {sim.step_count:7d}/{self.nsteps}  t={sim.t:.5g}  dt={sim.dt:.3e}  "
+        end = self.control.end_step
+        eta = wall / (sim.step_count - self.first) * (end - sim.step_count)
+        logs.get().info(f"step {sim.step_count:7d}/{end}  t={sim.t:.5g}  dt={sim.dt:.3e}  "
                         f"wall={wall:8.1f}s  eta={eta:8.1f}s")
         self.last_step = sim.step_count
 
@@ -329,50 +326,54 @@ class Progress:
         if self.last_step != sim.step_count:
             self(sim)
 
-    def close(self):
-        pass
 
-
-def default_actions(sim, out_dir, nsteps, signals, log=True, resume_step=None, checkpoint_wall=None,
-                    t_end=None):
+def default_actions(sim, control, out_dir, signals, log=True, resume_step=None, checkpoint_wall=None):
     """The actions of `sphve run`: the time-step control and the guards first (a violation stops the step
     before anything is written of it), the particle writers (``output`` and every ``[[writers]]`` entry),
-    the per-body writer, with ``log`` the progress line, and the checkpoints last. ``resume_step``: a
-    restart appending to the files in ``out_dir`` (their frames up to it are kept)."""
+    the per-body writer, with ``log`` the progress line, and the checkpoints last. ``control``: the run's
+    `RunControl`; ``resume_step``: a restart appending to the files in ``out_dir`` (their frames up to it
+    are kept)."""
     scene, out = sim.scene, sim.scene.output
     meta = output_meta(sim)
     files, _ = result_files(out_dir, scene)
     main = ParticleFrames(files[0], sim, out, meta, resume_step)
-    actions = [TimeStepControl(sim, scene.time.t_end if t_end is None else t_end)]
-    if scene.guards.enabled:
-        actions.append(StepGuards(sim))
+    actions = guard_actions(sim, control)
     actions += [main] + [ParticleFrames(f, sim, w, meta, resume_step)
                          for f, w in zip(files[1:], scene.writers, strict=True)]
     if out.bodies_every:
         actions.append(BodyRows(os.path.join(out_dir, out.bodies_file), sim, out.bodies_every, meta,
                                 resume_step))
     if log:
-        actions.append(Progress(nsteps, Every(steps=out.log_every, at_start=False), sim.step_count))
+        actions.append(Progress(control, Every(steps=out.log_every, at_start=False), sim.step_count))
     if scene.balance.every and sim.decomp.size > 1:
         actions.append(LoadBalance(sim, scene.balance, log))
     wall = out.checkpoint_wall if checkpoint_wall is None else checkpoint_wall
     actions.append(Checkpoints(os.path.join(out_dir, CHECKPOINT_FILE), sim, out.checkpoint_every, wall,
                                signals, [a.file for a in actions if hasattr(a, "file")],
-                               scene_to_dict(scene)))
+                               scene_to_dict(scene), control))
     if resume_step is not None:  # what was due at the checkpoint's step has been written before it
         for a in actions:
             a.trigger.fired(sim)
     return actions
 
 
+class RunResult(NamedTuple):
+    """What `run_scene` returns: the simulation at its last step, the main particle file, and the signal
+    number that stopped the run early (None when it ran to its end)."""
+
+    sim: object
+    path: str
+    stop_signal: object
+
+
 def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, overwrite=False, restart=None,
               checkpoint_wall=None, max_memory=None):
-    """Run `scene` on `comm`, writing its files into ``out_dir``; returns (simulation, main file path).
+    """Run `scene` on `comm`, writing its files into ``out_dir``; returns a `RunResult`.
 
     ``restart``: a checkpoint to continue from (its scene is ``scene``, with any time/output overrides);
     the files in ``out_dir`` are continued when the checkpoint lies there, else written anew. The
-    simulation's ``stop_signal`` is set when SIGTERM or SIGUSR1 stopped the run early. The estimated
-    memory is checked against ``max_memory`` (bytes) and the node's available memory before anything is
+    result's ``stop_signal`` is set when SIGTERM or SIGUSR1 stopped the run early. The estimated memory
+    is checked against ``max_memory`` (bytes) and the node's available memory before anything is
     allocated (`resources.check_memory`).
     """
     log_ = logs.configure(comm)
@@ -391,7 +392,9 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
     else:
         sim = Simulation(scene, comm)
         sim.initialise()
-    nsteps = smoke.cap_steps(sim, steps_to(sim, t_end, max_steps))
+    control = RunControl(t_end, max_steps)
+    control.start(sim)
+    nsteps = control.end_step
     past = overshoot(sim, t_end, nsteps)
     if past is not None and nsteps - sim.step_count == 1:
         raise TimeStepError(f"time.dt = {sim.dt:.6g} is longer than the time left, t_end - t = "
@@ -417,14 +420,12 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
         if past is not None:
             log_.warning(f"time.dt = {sim.dt:.6g} does not divide the time left to time.t_end = {t_end:.6g}: "
                          f"the last step ends at t = {t_end + past:.6g}, {past:.4g} past it")
-    sim.end_step = nsteps
-    sim.end = (t_end, max_steps)
     with StopSignals() as signals:
-        actions = default_actions(sim, out_dir, nsteps, signals, log, resume_step=sim.step_count if append
-                                  else None, checkpoint_wall=checkpoint_wall, t_end=t_end)
+        actions = default_actions(sim, control, out_dir, signals, log, resume_step=sim.step_count if append
+                                  else None, checkpoint_wall=checkpoint_wall)
         ck = actions[-1]
         try:
-            run_actions(sim, actions)
+            advance(sim, control, actions)
         except GuardViolation as exc:
             # the last frame and the state that broke, beside (never over) the last good checkpoint
             ck.path = os.path.join(out_dir, GUARD_CHECKPOINT)
@@ -436,28 +437,7 @@ def run_scene(scene, comm, out_dir=".", t_end=None, max_steps=None, log=True, ov
         finally:
             for a in actions:
                 a.close()
-    sim.stop_signal = ck.stop_signal
     if log:
         frames = ", ".join(f"{a.path} ({a.frames} frames)" for a in actions if isinstance(a, ParticleFrames))
         log_.info(f"wrote {frames}; checkpoint {ck.path} at step {sim.step_count}")
-    return sim, path
-
-
-def run_actions(sim, actions):
-    """Step to ``sim.end_step`` (an adapting dt moves it), calling every action whose trigger is due (at
-    the start and after each step), until the end or a stop request (a signal), then let each finish (the
-    last frame, the checkpoint). A guard's `GuardViolation` propagates from the step that broke."""
-
-    def due():
-        for a in actions:
-            if a.trigger.due(sim):
-                a(sim)
-                a.trigger.fired(sim)
-
-    sim.stop_requested = False
-    due()
-    while sim.step_count < sim.end_step and not sim.stop_requested and not smoke.reached(sim):
-        sim.step()
-        due()
-    for a in actions:
-        a.finish(sim)
+    return RunResult(sim, path, control.stop_signal)

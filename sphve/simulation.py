@@ -65,6 +65,7 @@ class Simulation:
         self.integrator = VelocityVerlet(groups, [t for t in self.terms if hasattr(t, "split")])
         self.t = 0.0
         self.step_count = 0
+        self.first_step = 0  # the step this process began at (a restart: the checkpoint's; `smoke`)
         self.max_accel = 0.0
         self.wall_force_local = np.zeros((2 * len(scene.walls), 3))
         self._have_rates = False
@@ -122,6 +123,7 @@ class Simulation:
         sim.grid = sim._cell_grid()
         sim.p = rows
         sim.t, sim.step_count, sim.dt = float(head["time"]), int(head["step"]), float(head["dt"])
+        sim.first_step = sim.step_count
         sim.decomp.set_time(sim.t)
         if sim.spheres is not None:
             sim.spheres.set_time(sim.t)
@@ -187,6 +189,12 @@ class Simulation:
         if not self._have_rates:
             self.evaluate_rates()
         self.integrator.step(self, self.dt)
+
+    def set_dt(self, dt):
+        """Take steps of ``dt`` from now on (the time-step control's choice; a study's forced step)."""
+        if not dt > 0:
+            raise ValueError(f"time step {dt!r}: must be > 0")
+        self.dt = float(dt)
 
     def advance_clock(self, dt):
         """The integrator's drift has moved everything by dt."""

@@ -54,9 +54,7 @@ def end_step(sim):
     cap = steps()
     if cap is None:
         return None
-    if getattr(sim, "_smoke_from", None) is None:
-        sim._smoke_from = sim.step_count
-    return sim._smoke_from + cap
+    return sim.first_step + cap
 
 
 def reached(sim):

@@ -14,12 +14,14 @@ import time
 import numpy as np
 
 from . import smoke
-from .guards import GuardViolation, StepGuards, TimeStepControl
+from .guards import GuardViolation
 from .physics.diagnostics import kinetic_energy, max_density_error, min_conformation_eigenvalue
+from .run.control import RunControl
+from .run.loop import advance, guard_actions
 from .scene import SceneError, load_scene, scene_data
 from .simulation import Simulation
 from .state import FLUID
-from .timestep import TimeStepError, steps_to
+from .timestep import TimeStepError
 
 
 def _couette(wi, beta, res=10):
@@ -115,15 +117,11 @@ def run_cell(group, label, data, steps, comm):
     except (SceneError, TimeStepError) as exc:
         row.update(outcome="refused", reason=str(exc), steps=0, wall_s=time.perf_counter() - t0)
         return row
-    sim.end = (scene.time.t_end, steps)
-    sim.end_step = smoke.cap_steps(sim, steps_to(sim, *sim.end))
-    control, guards = TimeStepControl(sim, scene.time.t_end), StepGuards(sim)
+    control = RunControl(scene.time.t_end, steps)
+    actions = guard_actions(sim, control, guards=True)  # the matrix judges the guards, whatever the scene
     dt0 = sim.dt
     try:
-        while sim.step_count < sim.end_step and not smoke.reached(sim):
-            sim.step()
-            control(sim)
-            guards(sim)
+        advance(sim, control, actions)
         row.update(outcome="smoke" if smoke.active() else "stable", reason="")
     except GuardViolation as exc:
         row.update(outcome="stopped", reason=str(exc), guard=exc.guard)
@@ -131,7 +129,7 @@ def run_cell(group, label, data, steps, comm):
     fluid = p["kind"] == FLUID
     finite = np.isfinite(p["v"]).all()
     row.update(
-        steps=sim.step_count, t=sim.t, dt0=dt0, dt=sim.dt, dt_changes=control.changes,
+        steps=sim.step_count, t=sim.t, dt0=dt0, dt=sim.dt, dt_changes=actions[0].changes,
         binding=sim.timestep.binding, wall_s=time.perf_counter() - t0,
         kinetic_energy=float(sim.decomp.sum(np.array([kinetic_energy(p["v"], sim.mass, fluid)]))[0])
         if finite else math.inf,

@@ -65,14 +65,15 @@ def run(args, comm):
             max_memory = parse_size(args.max_memory)
         except ValueError as exc:
             fail(comm, str(exc))
-    sim, _ = run_scene(scene, comm, out_dir=args.out, max_steps=args.max_steps, overwrite=args.overwrite,
-                       restart=args.restart, checkpoint_wall=args.checkpoint_wall, max_memory=max_memory)
-    if sim.stop_signal is not None:
+    sim, _, stop_signal = run_scene(scene, comm, out_dir=args.out, max_steps=args.max_steps,
+                                    overwrite=args.overwrite, restart=args.restart,
+                                    checkpoint_wall=args.checkpoint_wall, max_memory=max_memory)
+    if stop_signal is not None:
         from ..signals import name_of
 
         ck = os.path.join(args.out, "checkpoint.h5")
-        logs.get().info(f"sphve: stopped by {name_of(sim.stop_signal)} at step {sim.step_count} "
+        logs.get().info(f"sphve: stopped by {name_of(stop_signal)} at step {sim.step_count} "
                         f"(t = {sim.t:.6g}); checkpoint {ck}; continue with: sphve run --restart {ck} "
                         f"--out {args.out}")
-        return 128 + int(sim.stop_signal)
+        return 128 + int(stop_signal)
     return 0

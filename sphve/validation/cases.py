@@ -5,15 +5,18 @@ the parameters it ran with. Errors are max-norms over all fluid particles (or ov
 for conformation) on all ranks.
 """
 
+import math
 import time
 
 import numpy as np
 
 from .. import smoke
+from ..guards import GuardViolation
+from ..run.loop import advance_guarded
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
-from .report import advance_to, case_result
+from .report import case_result
 from .shear_cases import SHEAR_CASES
 from .shortrange_cases import SHORTRANGE_CASES
 from .sphere_cases import SPHERE_CASES
@@ -84,7 +87,7 @@ def _startup_case(case, comm, quick, overrides, kind, nz=None):
     sim.initialise()
     errors = {}
     for t in times:
-        advance_to(sim, t)
+        advance_guarded(sim, t)
         errors[t] = _velocity_error(sim, lambda z, t=sim.t: exact(z, t), scale)
     E = lam * eta / (rho * 1.0**2)
     params = {"beta": beta, "beta_s": 1 - beta, "E": E, "lambda": lam,
@@ -158,7 +161,7 @@ def _couette_steady(case, comm, quick, overrides):
 
     if quick:
         for t in (2 * lam, 3 * lam):  # the velocity transient (viscous time ~0.1) has faded from c
-            advance_to(sim, t)
+            advance_guarded(sim, t)
             g = _core_shear_rate(sim, core())
             ref = analytic.homogeneous_shear_conformation(sim.t, lam, g)
             errors[t] = _conformation_error(sim, core(), ref["c_xx"], ref["c_xy"])
@@ -166,7 +169,7 @@ def _couette_steady(case, comm, quick, overrides):
         params["core_shear_rate"] = g
         quantity = "max rel. error of c_xx and c_xz in the core (start-up, measured shear rate)"
     else:
-        advance_to(sim, t_end)
+        advance_guarded(sim, t_end)
         errors[t_end] = _conformation_error(sim, core(), 1 + 2 * Wi**2, Wi)
         g = _core_shear_rate(sim, core())
         Wl = lam * g
@@ -236,6 +239,10 @@ def run_case(name, comm, quick=False, overrides=()):
     except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): the case ran, it judges nothing
         res = smoke.result(exc, t0, case=name, quantity="smoke run (SPHVE_SMOKE)", tolerance=None,
                            parameters={})
+    except GuardViolation as exc:  # the guards of `sphve run` stopped the case: it fails, saying why
+        res = {"case": name, "quantity": f"stopped by the {exc.guard!r} guard", "error": math.inf,
+               "tolerance": None, "passed": False, "result": "FAIL", "guard": exc.guard, "reason": str(exc),
+               "wall_s": round(time.perf_counter() - t0, 3), **getattr(exc, "summary", {}), "parameters": {}}
     if overrides:
         res["overrides"] = list(overrides)
     return res

@@ -3,13 +3,6 @@
 import time
 from collections.abc import Mapping
 
-
-def advance_to(sim, t):
-    """Step until the simulation time reaches t (to within round-off)."""
-    while sim.t < t - 1e-9 * sim.dt:
-        sim.step()
-
-
 #: ``tol`` of a quick form that has no justified bound of its own: its result is a smoke run ("result":
 #: "smoke", ``passed`` None, ``smoke_reason`` SMOKE_REASON): it ran and its numbers are reported, but
 #: nothing judges them

@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 
+from ..run.loop import advance_guarded
 from ..scene import load_scene
 from ..simulation import Simulation
 from .sphere_cases import rotation_scene, start_linear_shear
@@ -38,13 +39,13 @@ def viscoelastic(comm, model="sphve", res=4, box=6, De=1.0, beta=0.385, lambdas=
     sim = Simulation(scene, comm)
     start_linear_shear(sim, gamma, scene.domain.size[2])
     sim.initialise()
-    nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
     t_s, om = [], []
-    while sim.step_count < nsteps:
-        sim.step()
-        if sim.step_count % 5 == 0:
-            t_s.append(sim.t)
-            om.append(sim.spheres.omega[0, 1] / (0.5 * gamma))
+
+    def sample(sim):
+        t_s.append(sim.t)
+        om.append(sim.spheres.omega[0, 1] / (0.5 * gamma))
+
+    advance_guarded(sim, scene.time.t_end, each=sample, every=5)
     t_s, om = np.array(t_s), np.array(om)
     at = {}
     for k in range(1, lambdas + 1):
@@ -76,12 +77,9 @@ def torque(comm, model="sphve", res=4, box=4, omega=0.1, re=0.05, t_end=4.0, arm
     t0 = time.perf_counter()
     sim = Simulation(scene, comm)
     sim.initialise()
-    nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
     stokes = 8 * math.pi * nu * omega
-    hist = []
-    while sim.step_count < nsteps:
-        sim.step()
-        hist.append(-sim.spheres.torque[0, 1] / stokes)  # the fluid's torque on the sphere opposes Omega
+    hist = []  # the fluid's torque on the sphere opposes Omega
+    advance_guarded(sim, scene.time.t_end, each=lambda sim: hist.append(-sim.spheres.torque[0, 1] / stokes))
     hist = np.array(hist)
     n = len(hist)
     last = float(hist[int(0.9 * n):].mean())

@@ -14,10 +14,11 @@ import time
 
 import numpy as np
 
+from ..run.loop import advance_guarded
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
-from .report import advance_to, bind_case, case_result
+from .report import bind_case, case_result
 
 SIZE = dict(L=0.5, dx=0.025, eta=0.1, c_s=10.0, rate=1.0)
 RESOLUTION = f"L/dx = {round(SIZE['L'] / SIZE['dx'])}"
@@ -68,7 +69,7 @@ def _newtonian(case, comm, quick, overrides):
 
     while sim.t < scene.time.t_end - 1e-9 * sim.dt:
         sample()
-        advance_to(sim, sim.t + every)
+        advance_guarded(sim, sim.t + every)
     sample()
     eta_meas = float(np.mean(samples)) / rate
     err = abs(eta_meas / eta - 1)
@@ -105,14 +106,14 @@ def _oldroyd_b(case, comm, quick, overrides):
                 # steady state: the totals every 0.05 / rate from 4 lambda on (the sheared lattice's pressure
                 # part fluctuates by a few % of eta_s rate; lees-edwards-newtonian averages it the same way)
                 while sim.t + 0.05 / rate < tk:
-                    advance_to(sim, sim.t + 0.05 / rate)
+                    advance_guarded(sim, sim.t + 0.05 / rate)
                     if sim.t >= 4 * lam:
                         T = sim.stress()["total"]
                         ex = analytic.homogeneous_shear_conformation(sim.t, lam, rate)
                         zx_ex = (eta - eta_p) * rate + G * float(ex["c_xy"])  # solvent + polymer, exact
                         n1_ex = G * float(ex["c_xx"] - ex["c_yy"])
                         late.append((T[2, 0], zx_ex, T[0, 0] - T[2, 2], n1_ex, T[2, 2] - T[1, 1]))
-            advance_to(sim, tk)
+            advance_guarded(sim, tk)
             st = sim.stress()
             ref = analytic.homogeneous_shear_conformation(sim.t, lam, rate)
             P = st["polymer"]

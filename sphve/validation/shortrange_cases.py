@@ -8,6 +8,7 @@ import time
 import numpy as np
 
 from ..geometry import minimum_image
+from ..run.loop import advance_guarded
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
@@ -80,16 +81,17 @@ def squeeze_run(case, comm, res, box, gaps, overrides=(), wall=False, t_factor=3
     # time budget: t_factor times the time the exact resistance needs to close from s0 to the last gap
     t_max = t_factor * _closing_time(F, eta, s0, target, wall)
     s_prev, t_prev = _gap(sim, wall), sim.t
-    while True:
-        sim.step()
+
+    def sample(sim):
+        nonlocal s_prev, t_prev
         s = _gap(sim, wall)
         # the approach speed from the motion itself (the gap closes at twice each sphere's speed), at the
         # step's mid-point: the end-of-step velocity is not what moved the spheres
         u = (s_prev - s) / (sim.t - t_prev) / (1.0 if wall else 2.0)
         samples.append((0.5 * (sim.t + t_prev), 0.5 * (s + s_prev), u))
         s_prev, t_prev = s, sim.t
-        if s <= 0.9 * target or sim.t > t_max:
-            break
+
+    advance_guarded(sim, until=lambda sim: s_prev <= 0.9 * target or sim.t > t_max, each=sample)
     return sim, np.array(samples), F
 
 
@@ -209,10 +211,12 @@ def slide_run(comm, res, box, height, gap, t_end, speed=1.0, overrides=(), pair=
     s = sim.spheres
     sim.initialise()
     rows = []
-    while sim.t < t_end:  # (a SPHVE_SMOKE run stops at its cap: SmokeStop, a smoke row)
-        sim.step()
+
+    def sample(sim):
         rows.append((sim.t, -s.force[0, 0] / (6 * math.pi * u), s.torque[0, 1] / (8 * math.pi * u),
                      s.force[0, 2] / (6 * math.pi * u)))
+
+    advance_guarded(sim, t_end, each=sample)  # (a SPHVE_SMOKE run stops at its cap: SmokeStop, a smoke row)
     rows = np.array(rows)
     t = rows[:, 0]
     late = t > 0.8 * t_end
@@ -348,8 +352,9 @@ def _settle(case, comm, quick, overrides):
     rest_time = box[2] ** 2 / 1.0  # viscous time of the box, after the sphere has stopped
     stopped_at = None
     min_gap, inside, depth = np.inf, 0, 0.0
-    while True:
-        sim.step()
+
+    def sample(sim):
+        nonlocal min_gap, inside, depth, stopped_at
         gap = s.centre[0, 2] - 1.0
         min_gap = min(min_gap, gap)
         if sim.step_count % 20 == 0:
@@ -357,10 +362,11 @@ def _settle(case, comm, quick, overrides):
             inside, depth = max(inside, n_in), max(depth, d_in)
         if stopped_at is None and abs(s.velocity[0, 2]) < 1e-3 * v_settle and gap < 2 * s_eq:
             stopped_at = sim.t
-        if stopped_at is not None and sim.t > stopped_at + 0.3 * rest_time:
-            break
-        if sim.t > 40.0 / v_settle:
-            break
+
+    def at_rest(sim):  # the sphere stopped and the box had 0.3 of its viscous time to come to rest
+        return stopped_at is not None and sim.t > stopped_at + 0.3 * rest_time
+
+    advance_guarded(sim, 40.0 / v_settle, until=at_rest, each=sample)
     fl = sim.fluid_mask()
     speed = np.linalg.norm(sim.p["v"][fl], axis=1)
     vmax = sim.decomp.max(float(speed.max()) if fl.any() else 0.0)
@@ -468,16 +474,18 @@ def _pair_shear(case, comm, quick, overrides):
     start_linear_shear(sim, p["gamma"], scene.domain.size[2])
     sim.initialise()
     s = sim.spheres
-    nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
     dz0 = s.centre[1, 2] - s.centre[0, 2]
     min_gap, path = np.inf, []
     x0 = abs(pair_separation(s)[0])
-    while sim.step_count < nsteps:
-        sim.step()
+
+    def sample(sim):
+        nonlocal min_gap
         X, Z, r = pair_separation(s)
         min_gap = min(min_gap, r - 2.0)
         if sim.step_count % 20 == 0:
             path.append((sim.t, X, Z))
+
+    advance_guarded(sim, scene.time.t_end, each=sample)
     dz1 = s.centre[1, 2] - s.centre[0, 2]
     kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
     params = {"Re": p["re"], "Ma": p["ma"], "resolution": f"a/dx = {1.0 / scene.domain.dx:.3g}",
@@ -533,10 +541,10 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
     x0, z0, _ = pair_separation(s)
     x0 = x_start = abs(x0)  # they start half a box apart (X = -+L_x/2 alike): the approach has X > 0
     path, min_gap, turned, t_rev = [], np.inf, False, None
-    nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
     X_prev = x_start
-    while sim.step_count < nsteps:
-        sim.step()
+
+    def sample(sim):
+        nonlocal min_gap, turned, t_rev, X_prev
         X, Z, r = pair_separation(s)
         min_gap = min(min_gap, r - 2.0)
         if sim.step_count % every == 0:
@@ -546,11 +554,13 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
             t_rev = sim.t
             sim.reverse_shear()
         X_prev = X
+
+    def ended(sim):  # back as long as it went (reversed), or the outgoing branch past 0.85 X0
         if t_rev is not None:
-            if sim.t >= 2 * t_rev - 0.5 * sim.dt:
-                break
-        elif turned and abs(X) > 0.85 * x0:
-            break
+            return sim.t >= 2 * t_rev - 0.5 * sim.dt
+        return turned and abs(X_prev) > 0.85 * x0
+
+    advance_guarded(sim, scene.time.t_end, until=ended, each=sample)
     path.append((sim.t, *pair_separation(s)[:2]))
     X, Z, _ = pair_separation(s)
     back = {"t_reversed": t_rev, "return_error": math.hypot(X - x_start, Z - z0) if t_rev else None,
@@ -624,13 +634,16 @@ def stiff_run(kind, comm, steps=200, overrides=()):
     p0 = momentum()
     scale = magnitude() + 1e-300
     min_gap, max_sub, max_sweeps, finite = np.inf, 1, 1, True
-    for _ in range(steps):
-        sim.step()
+
+    def sample(sim):
+        nonlocal min_gap, max_sub, max_sweeps, finite, scale
         min_gap = min(min_gap, float(np.linalg.norm(s.centre[1] - s.centre[0]) - 2.0), sr.take_min_gap())
         max_sub = max(max_sub, sr.substeps_last)
         max_sweeps = max(max_sweeps, sr.sweeps)
         finite &= bool(np.all(np.isfinite(s.velocity)) and np.all(np.isfinite(sim.p["v"])))
         scale = max(scale, magnitude())
+
+    advance_guarded(sim, steps=steps, each=sample)
     drift = float(np.abs(momentum() - p0).max())
     return {"kind": kind, "min_gap": min_gap, "finite": finite, "momentum_drift": drift / scale,
             "max_substeps": max_sub, "max_sweeps": max_sweeps, "dt": sim.dt, "dt_limit": sim.timestep.binding,

@@ -9,10 +9,11 @@ import time
 
 import numpy as np
 
+from ..run.loop import advance_guarded
 from ..scene import load_scene
 from ..simulation import Simulation
 from . import analytic
-from .report import advance_to, bind_case, case_result
+from .report import bind_case, case_result
 
 
 def _fluid_mean_velocity(sim):
@@ -74,11 +75,13 @@ def _rotation(case, comm, quick, overrides, res=None):
     sim.initialise()
     nsteps = math.ceil(scene.time.t_end / sim.dt - 1e-9)
     samples = []
-    while sim.step_count < nsteps:
-        sim.step()
-        if sim.step_count >= 0.75 * nsteps and sim.step_count % 10 == 0:
+
+    def sample(sim):  # the last quarter, every 10 steps
+        if sim.step_count >= 0.75 * nsteps:
             s = sim.spheres
             samples.append(np.concatenate([s.omega[0], s.force[0]]))
+
+    advance_guarded(sim, scene.time.t_end, each=sample, every=10)
     samples = np.array(samples)
     gamma = p["gamma"]
     omega_ratio = samples[:, 1].mean() / (0.5 * gamma)
@@ -154,7 +157,7 @@ def drag_run(case, comm, phi, cells, overrides, t_end):
     L = scene.domain.size[0]
     history = []
     for frac in (0.8, 0.9, 1.0):
-        advance_to(sim, frac * scene.time.t_end)
+        advance_guarded(sim, frac * scene.time.t_end)
         U = _superficial(sim, L)
         history.append(sim.spheres.force[0, 0] / ((1.0 - phi) * 6 * math.pi * U))
     _, n_fluid = _fluid_mean_velocity(sim)
@@ -222,7 +225,7 @@ def _settling(case, comm, quick, overrides):
     L = scene.domain.size[0]
     hist = []
     for frac in (0.8, 0.9, 1.0):
-        advance_to(sim, frac * scene.time.t_end)
+        advance_guarded(sim, frac * scene.time.t_end)
         s, n = _fluid_mean_velocity(sim)
         hist.append(sim.spheres.velocity[0, 0] - s[0] / n)
     phi_actual = 4 * math.pi / 3 / L**3

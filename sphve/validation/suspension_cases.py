@@ -16,9 +16,10 @@ import numpy as np
 
 from ..analysis.statistics import block_average
 from ..bodies.rigid import quat_from_rotation_vector
+from ..run.loop import advance_guarded
 from ..scene import load_scene
 from ..simulation import Simulation
-from .report import SMOKE, advance_to, bind_case, case_result
+from .report import SMOKE, bind_case, case_result
 
 #: The dilute runs: resolution, fluid, shear; box sizes in dx (one sphere of radius A_DX dx each).
 DILUTE = dict(dx=0.025, a_dx=4, boxes=(24, 20, 17), eta=0.1, c_s=10.0, rate=1.0)
@@ -53,11 +54,11 @@ def mean_stress(sim, start, window, every):
     """Run to start + window (in time), sampling the total stress every ``every`` from ``start`` on; returns
     a dict of the means of sigma_zx, N1 = sigma_xx - sigma_zz and N2 = sigma_zz - sigma_yy over the samples
     and their standard errors from 5 block averages (``sigma_zx_error``, ``N1_error``, ``N2_error``)."""
-    advance_to(sim, start)
+    advance_guarded(sim, start)
     sim.stress()  # restarts the lubrication average at the window's start
     zx, n1, n2 = [], [], []
     while sim.t < start + window - 1e-9 * sim.dt:
-        advance_to(sim, sim.t + every)
+        advance_guarded(sim, sim.t + every)
         T = sim.stress()["total"]
         zx.append(T[2, 0])
         n1.append(T[0, 0] - T[2, 2])

@@ -108,12 +108,12 @@ def test_run_scene_balances_by_time_when_the_scene_asks(tmp_path_factory, gather
             "output": {"every": 10.0, "bodies_every": 0, "log_every": 1000}}
     sc = load_scene({**SCENE, **over})
     root = world.bcast(str(tmp_path_factory.mktemp("balance-run")) if world.rank == 0 else None)
-    par, _ = run_scene(sc, world, os.path.join(root, "par"), max_steps=20, log=False)
+    par, _, _ = run_scene(sc, world, os.path.join(root, "par"), max_steps=20, log=False)
     even = np.linspace(par.decomp.lo[2], par.decomp.hi[2], world.size + 1)
     assert not np.allclose(par.decomp.edges[2], even, rtol=0, atol=1e-9), par.decomp.edges[2]
     a = gather(par, ["x", "v", "c"])
     if world.rank == 0:
-        ser, _ = run_scene(sc, MPI.COMM_SELF, os.path.join(root, "ser"), max_steps=20, log=False)
+        ser, _, _ = run_scene(sc, MPI.COMM_SELF, os.path.join(root, "ser"), max_steps=20, log=False)
         b = gather(ser, ["x", "v", "c"])
         assert ser.step_count == par.step_count == 20
         errs = {k: _rel(a[k], b[k]) for k in ("x", "v", "c")}

@@ -37,9 +37,9 @@ def test_adapting_dt_is_the_same_on_one_and_two_ranks(tmp_path_factory):
     world = MPI.COMM_WORLD
     base = world.bcast(str(tmp_path_factory.mktemp("adapt")) if world.rank == 0 else None)
     scene = _pushed_pair()
-    sim, _ = run_scene(scene, world, out_dir=base + "/two", max_steps=120, log=False)
+    sim, _, _ = run_scene(scene, world, out_dir=base + "/two", max_steps=120, log=False)
     if world.rank == 0:
-        one, _ = run_scene(scene, MPI.COMM_SELF, out_dir=base + "/one", max_steps=120, log=False)
+        one, _, _ = run_scene(scene, MPI.COMM_SELF, out_dir=base + "/one", max_steps=120, log=False)
         a, ha, ca = _state(base + "/two/checkpoint.h5")
         b, hb, cb = _state(base + "/one/checkpoint.h5")
         assert ha["dt"] < 0.013888888888888888, "dt did not adapt: the test has no adaptation to check"

@@ -57,7 +57,7 @@ def test_written_on_two_ranks_read_on_one(tmp_path_factory):
     (float64), and rows are in id order (the same particle on the same row in every frame)."""
     world = MPI.COMM_WORLD
     base = _base(world, tmp_path_factory, "rw")
-    sim, path = run_scene(load_scene(SCENE), world, out_dir=base, log=False)
+    sim, path, _ = run_scene(load_scene(SCENE), world, out_dir=base, log=False)
     held = particle_fields(sim)
     gathered = {k: world.gather(a, root=0) for k, a in held.items()}
     if world.rank == 0:
@@ -165,7 +165,7 @@ def test_mdanalysis_reads_the_parallel_file(tmp_path_factory):
     mda_h5md = pytest.importorskip("MDAnalysis.coordinates.H5MD")
     world = MPI.COMM_WORLD
     base = _base(world, tmp_path_factory, "mda")
-    _, path = run_scene(load_scene(SCENE), world, out_dir=base, log=False)
+    _, path, _ = run_scene(load_scene(SCENE), world, out_dir=base, log=False)
     if world.rank == 0:
         reader = mda_h5md.H5MDReader(path, convert_units=False)
         with h5py.File(path, "r") as f:

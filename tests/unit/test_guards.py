@@ -13,10 +13,10 @@ from mpi4py import MPI
 from sphve.cli import main
 from sphve.guards import GuardViolation, StepGuards, TimeStepControl
 from sphve.physics.diagnostics import sym3_min_eigenvalue
+from sphve.run.control import RunControl
 from sphve.scene import load_scene
 from sphve.simulation import Simulation
 from sphve.state import FLUID
-from sphve.timestep import steps_to
 
 CHANNEL = {"domain": {"size": [0.5, 0.5, 1.0], "dx": 0.1},
            "fluid": {"eta": 1.0, "beta": 0.5, "relaxation_time": 0.2, "c_s": 10.0},
@@ -32,9 +32,14 @@ def _sim(data):
     sim = Simulation(load_scene(data), MPI.COMM_SELF)
     sim.initialise()
     sim.step()
-    sim.end = (sim.scene.time.t_end, None)
-    sim.end_step = steps_to(sim, *sim.end)
     return sim
+
+
+def _control(sim):
+    """The run control of a run to the scene's t_end, started at the simulation's present state."""
+    control = RunControl(sim.scene.time.t_end)
+    control.start(sim)
+    return control
 
 
 def _fire(sim):
@@ -129,12 +134,13 @@ def test_sphere_overlap_across_the_sheared_boundary():
 def test_automatic_dt_adapts_and_still_reaches_t_end():
     """max|a| above what dt allows: the automatic dt shrinks to an integer division of the time left."""
     sim = _sim(CHANNEL)
-    control = TimeStepControl(sim, 1.0)
+    run = _control(sim)
+    control = TimeStepControl(sim, run)
     old = sim.dt
     sim.max_accel = 16 * sim.coef.h / (0.25 * old) ** 2  # an acceleration limit of old / 4
     control(sim)
     assert control.changes == 1 and sim.dt <= old / 4
-    assert math.isclose(sim.t + (sim.end_step - sim.step_count) * sim.dt, 1.0, rel_tol=1e-12)
+    assert math.isclose(sim.t + (run.end_step - sim.step_count) * sim.dt, 1.0, rel_tol=1e-12)
 
 
 def test_fixed_dt_above_the_acceleration_limit_stops():
@@ -142,7 +148,7 @@ def test_fixed_dt_above_the_acceleration_limit_stops():
     sim = _sim(data)
     sim.max_accel = 1e12
     with pytest.raises(GuardViolation) as exc:
-        TimeStepControl(sim, 1.0)(sim)
+        TimeStepControl(sim, _control(sim))(sim)
     assert exc.value.guard == "acceleration" and "below the fixed time.dt = 1.0000e-03" in str(exc.value)
 
 
