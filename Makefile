@@ -18,14 +18,14 @@ test: setup
 	bash scripts/run_tests.sh
 
 # Exit status is the validation's (0 iff every case passed); the JSON lines are kept in docs/:
-# `make validate` (the default model) -> docs/validation.jsonl, `make validate MODEL=paper` (or morris)
-# -> docs/validation-paper.jsonl.
+# `make validate` (the default model) -> docs/data/validation.jsonl, `make validate MODEL=paper` (or morris)
+# -> docs/data/validation-paper.jsonl.
 MODEL   ?= sphve
-VJSON   := docs/validation$(if $(filter sphve,$(MODEL)),,-$(MODEL)).jsonl
+VJSON   := docs/data/validation$(if $(filter sphve,$(MODEL)),,-$(MODEL)).jsonl
 validate: setup
 	. scripts/mpi-env.sh && NUMBA_NUM_THREADS=1 mpiexec.openmpi -n $(NP) $(VENV)/bin/sphve validate --json \
-		--set model=$(MODEL) > $(VJSON); rc=$$?; grep '^{' $(VJSON) > docs/.v.tmp; \
-		mv docs/.v.tmp $(VJSON); $(PY) scripts/validation_table.py $(VJSON); exit $$rc
+		--set model=$(MODEL) > $(VJSON); rc=$$?; grep '^{' $(VJSON) > docs/data/.v.tmp; \
+		mv docs/data/.v.tmp $(VJSON); $(VENV)/bin/sphve validate --table $(VJSON); exit $$rc
 
 # The long checks the default suite leaves out (`pytest -m slow`, the full forms excepted): the quick form of
 # every validation case run to its end, and the slow quick checks (one rank, two threads).

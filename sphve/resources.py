@@ -1,6 +1,6 @@
 """What a run will cost before it starts: particles, memory (refused beyond what the machine has) and,
 for `sphve plan`, time, from the throughput and bytes per particle `sphve bench` measured on this kind
-of machine (kept in ``sphve/data/throughput.json``, refreshed by scripts/update_throughput.py)."""
+of machine (kept in ``sphve/data/throughput.json``, refreshed by `sphve bench --update-throughput`)."""
 
 import json
 import math

@@ -3,7 +3,7 @@
 # the job's task count (and the count itself), each worker started by srun, then the efficiency plot.
 #   jobs/slurm/scaling.sh strong|weak N WORKLOAD STEPS OUTDIR
 # strong: the same N^3 particles at every rank count; weak: round(N P^(1/3))^3 particles on P ranks
-# (N^3 per rank). Efficiency = throughput per core over the 1-rank throughput (scripts/scaling_plot.py).
+# (N^3 per rank). Efficiency = throughput per core over the 1-rank throughput (scripts/performance/scaling_plot.py).
 set -uo pipefail
 usage="usage: jobs/slurm/scaling.sh strong|weak N WORKLOAD STEPS OUTDIR (inside a Slurm allocation)"
 case "${1:-}" in -h|--help) echo "$usage"; sed -n '2,/^[^#]/{/^#SBATCH/d;s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
@@ -27,4 +27,4 @@ for p in "${counts[@]}"; do
     --no-start-up --launcher "$launcher" \
     | grep '"s_per_step"' >> "$lines" || { echo "bench on $p ranks failed" >&2; exit 1; }
 done
-.venv/bin/python scripts/scaling_plot.py "$lines" --png "${lines%.jsonl}.png"
+.venv/bin/python scripts/performance/scaling_plot.py "$lines" --png "${lines%.jsonl}.png"

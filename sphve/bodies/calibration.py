@@ -1,7 +1,7 @@
 """The calibrated lubrication (``lubrication.form = "calibrated"``, issue 28): the tables of the effective
 cut-off sigma(s/dx) that make SPH plus the shifted law exact, normal (pair and wall squeezes) and tangential
 (sigma_t, a sphere sliding along a wall), read from sphve/data/lubrication.json (written by
-``scripts/lubrication_calibration.py fit``).
+``scripts/studies/lubrication_calibration.py fit``).
 
 The correction F_exact(s) - F_SPH(s) is the shifted law f(s; sigma(s)): where SPH stops resolving the gap
 sigma tends to a constant (a Nguyen & Ladd (2002)-style shift), where SPH resolves it sigma tends to s

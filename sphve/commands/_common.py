@@ -104,3 +104,17 @@ def abort_job(comm, exc):
     if size > 1:
         comm.Abort(1)
     sys.exit(1)
+
+
+def print_table(comm, path, table):
+    """`--table FILE`: print ``table(rows)`` (Markdown lines) of the JSON lines in ``path``; exit 2 naming the
+    file when it cannot be read."""
+    from ..analysis.tables import read_rows
+
+    try:
+        rows = read_rows(path)
+    except (OSError, ValueError) as exc:
+        fail(comm, f"--table {path}: {exc}")
+    for line in table(rows):
+        logs.get().info(line)
+    return 0

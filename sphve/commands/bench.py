@@ -26,10 +26,20 @@ def add_arguments(p):
     p.add_argument("--no-start-up", action="store_true",
                    help="skip the cold/warm start-up measurement of a 1,000-particle run")
     p.add_argument("--launcher", default=None, help=LAUNCHER_HELP)
+    p.add_argument("--update-throughput", action="store_true",
+                   help="measure every workload on 1 rank (--n, --repeat rounds; default 3) and 1x1/2x1, and "
+                   "write sphve/data/throughput.json, which `sphve plan` reads")
+    p.add_argument("--raw", metavar="FILE", help="with --update-throughput: keep every bench run's JSON line")
 
 
 def run(args, comm):
     """Benchmark standard workloads on several layouts (each in its own mpiexec)."""
+    if args.update_throughput:
+        from ..throughput import TARGET, update
+
+        data = update(args.n, args.repeat if args.repeat > 1 else 3, args.raw)
+        logs.get().info(logs.json_line(data) if args.json else f"wrote {TARGET}: {data['source']}")
+        return 0
     from ..bench import WORKLOADS, check_size, launch
     from ..launch import LaunchError, check_template
 

@@ -1,7 +1,7 @@
 """Run the analytic validation cases: `sphve validate`."""
 
 from .. import logs
-from ._common import fail
+from ._common import fail, print_table
 
 NAME = "validate"
 HELP = "run analytic validation cases"
@@ -12,12 +12,18 @@ def add_arguments(p):
     p.add_argument("cases", nargs="*", help="case names (default: all)")
     p.add_argument("--quick", action="store_true", help="short, coarse forms (as in the test suite)")
     p.add_argument("--json", action="store_true", help="one JSON object per case and line")
+    p.add_argument("--table", metavar="FILE",
+                   help="print the Markdown table of the JSON lines in FILE (from --json); run nothing")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key in every case (sensitivity studies), e.g. walls.ratio_cap=1e9")
 
 
 def run(args, comm):
     """Run validation cases; exit 0 iff all passed."""
+    if args.table:
+        from ..analysis.tables import validation_table
+
+        return print_table(comm, args.table, validation_table)
     from ..validation.cases import CASES, run_case
 
     names = args.cases or list(CASES)

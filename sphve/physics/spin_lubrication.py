@@ -219,7 +219,7 @@ def wall_slide_roll(g, spin, eta, torques=True):
     at ``spin`` U/a above a floor (normal z), its translational resistance g: F* = -F_x/(6 pi eta a U) (a
     drag) and T* = T_y/(8 pi eta a^2 U), GCB's convention; without ``torques`` the translation-only law
     (no torque, spin ignored). The slide and roll rows' model share (`validation.shortrange_cases`,
-    `scripts/lubrication_calibration.py check-roll`)."""
+    `scripts/studies/lubrication_calibration.py check-roll`)."""
     if not torques:
         return -g / (6 * math.pi * eta), 0.0
     fa, ta, _ = mode_forces(g, (1.0, 0.0, -0.5, 1.0), np.array([1.0, 0.0, 0.0]), np.array([0.0, spin, 0.0]),

@@ -453,8 +453,8 @@ class Sphere:
         "\"rings\" (models \"paper\" and \"morris\"; the authors' placement "
         "\"psfdrm\"): polar rings about the "
         "body z axis, which leave an anisotropic static stress of 1.7e-2 p_0 phi that turns with the "
-        "sphere (`scripts/sphere_static_stress.py`, docs/validation.md). Spheres placed by `[suspension]` "
-        "take the model's placement",
+        "sphere (`scripts/studies/sphere_static_stress.py`, docs/validation.md). Spheres placed by "
+        "`[suspension]` take the model's placement",
         "from `model`"))
 
     def __post_init__(self) -> None:
@@ -555,8 +555,8 @@ class Lubrication:
         "the leading terms shifted to zero "
         "at `cutoff`. \"calibrated\": the correction F_exact - F_SPH, the same law shifted at an effective "
         "cut-off sigma(s/dx) that makes SPH plus the law exact, tabulated from prescribed squeezes "
-        "(sphve/data/lubrication.json, written by `scripts/lubrication_calibration.py`; pair and wall "
-        "tables), a constant shift below the table, tapered to zero between 2 and 2.5 dx, never "
+        "(sphve/data/lubrication.json, written by `scripts/studies/lubrication_calibration.py`; pair and "
+        "wall tables), a constant shift below the table, tapered to zero between 2 and 2.5 dx, never "
         "attractive; the tangential log law likewise at an effective cut-off sigma_t(s/dx) fitted on a "
         "sphere sliding along a wall without rotating (against Goldman, Cox & Brenner 1967; one table for "
         "pairs and walls), so `cutoff` and `tangential_fraction` are not used. The tables belong to "

@@ -47,8 +47,9 @@ def squeeze_scene(res=5, box=10, s0=1.2, U=0.05, ma=0.05, eta=1.0, wall=False, f
 def prescribed_squeeze_scene(res, box, s0, wall=False, speed=1.0, c_s=None, rho0=None,
                              boundary_pressure=None):
     """`squeeze_scene` with the spheres in prescribed motion and lubrication off, for measuring what SPH alone
-    resists along a prescribed trajectory (scripts/lubrication_calibration.py, squeeze_resolved_force.py);
-    ``speed`` scales the driving force F (returned) and so the trajectory's speed at every gap."""
+    resists along a prescribed trajectory (scripts/studies/lubrication_calibration.py and
+    squeeze_resolved_force.py); ``speed`` scales the driving force F (returned) and so the trajectory's
+    speed at every gap."""
     d, F = squeeze_scene(res, box, s0=s0, wall=wall, force_factor=speed)
     for sp in d["spheres"]:
         sp.update(motion="prescribed", force=[0.0, 0.0, 0.0])

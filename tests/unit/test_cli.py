@@ -164,3 +164,32 @@ def test_warm_runs_one_step_per_scene_and_reports_the_cache(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["warm", "no-such-scene"])
     assert exc.value.code == 2
+
+
+def test_validate_and_stability_tables_from_json_lines(tmp_path, capsys):
+    """`--table FILE` prints one Markdown row per JSON line (log lines skipped) and runs nothing: a pass, a
+    FAIL and a guard-stopped row of validate, one cell of stability; a missing file exits 2 naming it."""
+    rows = [{"case": "a", "quantity": "q", "error": 0.012, "tolerance": 0.02, "passed": True,
+             "n_particles": 10, "ranks": 2, "steps": 5, "wall_s": 1.2, "parameters": {"Re": 0.05}},
+            {"case": "b", "quantity": "x|y", "error": 0.5, "tolerance": 0.02, "passed": False,
+             "n_particles": 10, "ranks": 2, "steps": 5, "wall_s": 1.0, "parameters": {}},
+            {"case": "c", "quantity": "stopped", "error": float("inf"), "tolerance": None, "passed": False,
+             "result": "FAIL", "guard": "overlap", "n_particles": 10, "ranks": 1, "steps": 3, "wall_s": 0.5,
+             "parameters": {}}]
+    path = tmp_path / "v.jsonl"
+    path.write_text("a log line\n" + "".join(json.dumps(r) + "\n" for r in rows))
+    assert main(["validate", "--table", str(path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == 5 and out[0].startswith("| case |")
+    assert "| a | q | 1.20% | 2% | pass | 10 | 2 | 5 | 1 | Re=0.05 |" == out[2]
+    assert "| b | x\\|y | 50.00% | 2% | FAIL |" in out[3] and "FAIL (guard overlap)" in out[4]
+    cell = {"group": "g", "cell": "c", "outcome": "stable", "steps": 7, "t": 0.5, "dt0": 1e-3, "dt": 5e-4,
+            "binding": "viscous", "max_density_error": 0.01, "min_eig_c": None, "reason": ""}
+    path.write_text(json.dumps(cell) + "\n")
+    assert main(["stability", "--table", str(path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == 3
+    assert "| g | c | **stable** | 7 | 0.5 | 1.000e-03 -> 5.000e-04 | viscous | 0.01 |" in out[2]
+    with pytest.raises(SystemExit) as exc:
+        main(["validate", "--table", str(tmp_path / "none.jsonl")])
+    assert exc.value.code == 2 and "none.jsonl" in capsys.readouterr().err

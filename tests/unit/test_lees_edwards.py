@@ -110,7 +110,8 @@ def test_background_pressure_leaves_no_anisotropic_stress_on_a_sphere(tilt):
     from the sphere. A sphere (the default "fibonacci" shells) in a fluid at rest (rate 1e-9: no viscous or
     polymer stress to speak of) at the background pressure p_0 = c_s^2 (rho - rho0) = 10, turned by 0, 0.7
     or 1.05 rad about y: sigma_zx, N1 and N2 stay below 1e-3 p_0 phi (measured: 2.6e-4 at most). The
-    "rings" placement leaves 1.7e-2 p_0 phi, turning with the sphere (scripts/sphere_static_stress.py)."""
+    "rings" placement leaves 1.7e-2 p_0 phi, turning with the sphere
+    (scripts/studies/sphere_static_stress.py)."""
     assert load_scene("bulk-shear-newtonian", ["spheres=[{centre=[0.25, 0.25, 0.25], radius=0.1}]"]).spheres[
         0].shells == "fibonacci"
     T = static_sphere_stress(tilt)

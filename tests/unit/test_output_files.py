@@ -5,21 +5,17 @@ checkpoint to restart from; SIGTERM and SIGUSR1 checkpoint first)."""
 import os
 import random
 import signal
-import sys
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 
 from sphve.cli import main
+from sphve.io import kill_loop  # the kill loop and its process helpers
 from sphve.io.checkpoint import read_header
 from sphve.io.h5md import read_frame, read_observables
 from sphve.io.xdmf import sidecar_path
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-import kill_loop  # noqa: E402  (scripts/kill_loop.py: the kill loop and its process helpers)
 
 SMALL = kill_loop.SMALL
 
@@ -118,7 +114,7 @@ def test_post_writes_csv_and_plots(tmp_path, capsys):
 def test_sigkill_leaves_every_complete_frame_and_a_checkpoint(tmp_path, ranks):
     """SIGKILL of the launcher and every rank at random moments of a run writing a frame every 2 steps and
     a checkpoint every 4 steps: every time, the index opens and holds every frame before the kill (each
-    reads completely), and the checkpoint restarts and continues the files (scripts/kill_loop.py, whose
+    reads completely), and the checkpoint restarts and continues the files (sphve/io/kill_loop.py, whose
     10-kill loop is in docs/output.md)."""
     rng = random.Random(1234 + ranks)
     kills = [kill_loop.kill_trial(tmp_path / f"k{trial}", ranks, rng) for trial in range(2)]

@@ -9,12 +9,10 @@ catches a hang; it is not a timing assertion.
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-import kill_loop  # noqa: E402  (scripts/kill_loop.py: the child-process environment and launcher)
+from sphve.io import kill_loop  # the child-process environment and launcher
 
 MPIEXEC = kill_loop.MPIEXEC
 RANKS = [1, pytest.param(2, marks=pytest.mark.skipif(MPIEXEC is None, reason="needs mpiexec"))]

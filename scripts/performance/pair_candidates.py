@@ -1,0 +1,63 @@
+"""Candidates scanned, segment visits and pairs of one pair pass, per rank: what a domain split adds.
+
+    mpiexec -n P .venv/bin/python scripts/performance/pair_candidates.py [N_SIDE] [WORKLOAD]
+
+Counts, for the bench workload (sphve.bench) at N_SIDE^3 particles, what the pair kernels of this rank
+visit: candidates (the trimmed column ranges, `neighbours.segment_range`), segment visits, pairs within
+r_cut and home cells, with the rank's cell grid. Compared with the 1-rank figures halved, they show the
+work a split adds: the owned-ghost pairs that both ranks evaluate and the wider cells of a subdomain whose
+width is not a multiple of r_cut/2.
+"""
+
+import sys
+
+from mpi4py import MPI
+from numba import njit
+
+from decomposition import Halo
+from sphve.bench import _scene
+from sphve.neighbours import home_segments, new_segments, segment_range
+from sphve.simulation import Simulation
+
+
+@njit(cache=True)
+def visit_counts(table, pos, r_cut):
+    """(candidates, segment visits, pairs, home cells) of one pass over the home cells of ``table``."""
+    xs, ys, zs = pos.xs, pos.ys, pos.zs
+    rc2 = r_cut * r_cut
+    home = table.home
+    seg = new_segments(table.k)
+    cand = visits = pairs = 0
+    for h in range(home.shape[0]):
+        c = home[h]
+        ns = home_segments(c, table, seg)
+        for i in range(table.start[c], table.start[c + 1]):
+            for s in range(ns):
+                b, e = segment_range(i, s, seg, xs[i], ys[i], zs[i], zs, rc2)
+                cand += e - b
+                visits += 1
+                for j in range(b, e):
+                    if (xs[i] - xs[j]) ** 2 + (ys[i] - ys[j]) ** 2 + (zs[i] - zs[j]) ** 2 < rc2:
+                        pairs += 1
+    return cand, visits, pairs, home.shape[0]
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 50
+    workload = sys.argv[2] if len(sys.argv) > 2 else "oldroyd-b-box"
+    comm = MPI.COMM_WORLD
+    sim = Simulation(_scene(workload, n), comm)
+    sim.initialise()
+    halo = Halo(sim.decomp, sim.p["x"])
+    cols = sim.grid.columns(halo.x, sim.n_owned)
+    cand, visits, pairs, homes = visit_counts(cols.table, cols.pos, sim.r_cut)
+    rows = comm.gather((comm.rank, sim.n_owned, halo.n_total, cand, visits, pairs, homes,
+                        sim.grid.size.tolist()))
+    if comm.rank == 0:
+        for r in rows:
+            print(f"rank {r[0]} of {comm.size}: owned {r[1]:,}, rows {r[2]:,}, candidates {r[3]:,}, "
+                  f"segment visits {r[4]:,}, pairs {r[5]:,}, home cells {r[6]:,}, cell size {r[7]}")
+
+
+if __name__ == "__main__":
+    main()
