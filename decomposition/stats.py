@@ -1,5 +1,5 @@
 """Counts and times of what a rank sends, by kind (ghost halo, migration, collectives): the inputs of a
-latency-bandwidth model of the step (scripts/performance/comm_counts.py, scripts/performance/scaling_model.py) and of the
+latency-bandwidth model of the step (scripts/performance/comm_counts.py and scaling_model.py) and of the
 per-rank breakdown of where a parallel step waits."""
 
 import time

@@ -4,11 +4,11 @@ its run function); this module builds the parser from them and ends every rank a
 
 import sys
 
-from . import logs
 from .commands import COMMANDS
 from .commands._common import Parser, abort_job, closed_stdout, comm_world, fail
 from .commands._common import without_launch_options as _without_launch_options  # noqa: F401 (tests)
 from .commands.validate import verdict_of  # noqa: F401 (the validation report's callers)
+from .run import logs
 
 
 def build_parser():
@@ -30,12 +30,12 @@ def main(argv=None):
     logs.configure(comm)
     from decomposition import DecompositionError
 
-    from .guards import GuardViolation
+    from .core.timestep import TimeStepError
     from .io.checkpoint import CheckpointError
     from .io.paths import OutputPathError
-    from .resources import ResourceError
+    from .run.guards import GuardViolation
+    from .run.resources import ResourceError
     from .scene import SceneError
-    from .timestep import TimeStepError
 
     try:
         code = args.func(args, comm)

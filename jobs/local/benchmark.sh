@@ -42,7 +42,7 @@ launch="mpiexec.openmpi -n $np"
 if [ "$piece" != 0 ]; then launch="timeout --preserve-status -s USR1 $piece $launch"; fi
 rc=0
 guarded=0
-# the shortened form (SPHVE_SMOKE, sphve/smoke.py: a few steps per run) runs the table's first case only
+# the shortened form (SPHVE_SMOKE, sphve/run/smoke.py: a few steps per run) runs the table's first case only
 # unless cases are named
 if [ -n "${SPHVE_SMOKE:-}" ] && [ ${#only[@]} -eq 0 ]; then
   only=("$(sweep_cases "$table" | head -1 | awk '{print $1}')")

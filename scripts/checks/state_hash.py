@@ -15,8 +15,8 @@ from importlib import resources
 import numpy as np
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 
 
 def state_hash(sim):

@@ -11,7 +11,7 @@ import json
 import math
 import sys
 
-from sphve.resources import measured, seconds_for
+from sphve.run.resources import measured, seconds_for
 
 
 def main(paths):

@@ -35,7 +35,7 @@ def main():
                 cases.setdefault(r["case"], {}).setdefault(label, []).append(r)
                 per_file.setdefault(label, []).append(r)
         if args.cases and per_file:
-            from sphve.study import plot
+            from sphve.validation.study import plot
 
             stem = os.path.splitext(os.path.basename(path))[0]
             case = next(iter(per_file.values()))[0]["case"]
@@ -55,7 +55,7 @@ def main():
                             xytext=(3, 3), fontsize=7)
         ax.set_title(f"{case} ({rs[0]['res_name']} at the points)", fontsize=9)
         ax.set_xlabel("wall time on 2 ranks [s]")
-        from sphve.study import ylabel
+        from sphve.validation.study import ylabel
 
         ax.set_ylabel(ylabel(case).replace("error against", "error vs"), fontsize=8)
         ax.grid(True, which="both", alpha=0.3)

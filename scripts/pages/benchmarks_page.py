@@ -20,7 +20,7 @@ import h5py
 
 from sphve.analysis.paper_figures import BENCHMARKS, benchmark_figure
 from sphve.analysis.paper_figures import case_table as cases
-from sphve.resources import plan
+from sphve.run.resources import plan
 from sphve.scene import load_scene
 
 RANKS = {"small": 2, "paper": 42}

@@ -1,5 +1,6 @@
 """Interleaved A/B throughput of two commits: each round runs every workload on A then on B (1 rank,
-1 thread each, `python -m sphve.bench` of each commit's own tree), so a burst of load hits both alike.
+1 thread each, `python -m sphve.run.bench` (`sphve.bench` before the move) of each commit's own tree), so
+a burst of load hits both alike.
 
     .venv/bin/python scripts/performance/bench_ab.py REF_A REF_B [--rounds 9] [--n 50] [--steps 5] \
         [--workloads oldroyd-b-box,sphere-suspension]
@@ -24,7 +25,9 @@ def worktree(ref, root):
 
 def run(tree, workload, n, steps):
     env = dict(os.environ, PYTHONPATH=tree, NUMBA_NUM_THREADS="1")
-    cmd = [sys.executable, "-m", "sphve.bench", workload, str(n), str(steps)]
+    moved = os.path.exists(os.path.join(tree, "sphve", "run", "bench.py"))
+    module = "sphve.run.bench" if moved else "sphve.bench"
+    cmd = [sys.executable, "-m", module, workload, str(n), str(steps)]  # (the bench moved into run/)
     out = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True, check=True)
     return json.loads([ln for ln in out.stdout.splitlines() if ln.startswith("{")][-1])
 

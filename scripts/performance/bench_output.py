@@ -28,16 +28,16 @@ def main():
     ap.add_argument("--frames", type=int, default=3, help="frames and checkpoints written (default 3)")
     ap.add_argument("--dir", default=None, help="folder for the files (default: a temporary one in /tmp)")
     args = ap.parse_args()
-    from sphve import smoke
+    from sphve.run import smoke
 
     args.n, args.steps, args.frames = smoke.own_sizes(n=(args.n, 12), steps=(args.steps, 1),
                                                       frames=(args.frames, 1)).values()
-    from sphve.bench import _scene
+    from sphve.core.simulation import Simulation
     from sphve.io.checkpoint import write_checkpoint
     from sphve.io.h5md import H5MDFile, parallel_hdf5_available
-    from sphve.runner import output_meta, particle_fields
+    from sphve.run.bench import _scene
+    from sphve.run.runner import output_meta, particle_fields
     from sphve.scene import scene_to_dict
-    from sphve.simulation import Simulation
 
     comm = MPI.COMM_WORLD
     sim = Simulation(_scene("oldroyd-b-box", args.n), comm)

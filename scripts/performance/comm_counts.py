@@ -20,9 +20,9 @@ import time
 from mpi4py import MPI
 
 from decomposition import Halo
-from sphve.bench import _scene
-from sphve.neighbours import count_pairs
-from sphve.simulation import Simulation
+from sphve.core.neighbours import count_pairs
+from sphve.core.simulation import Simulation
+from sphve.run.bench import _scene
 
 
 def measure(workload, n, steps, comm, probe=False):

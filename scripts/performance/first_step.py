@@ -18,7 +18,7 @@ import sys
 import tempfile
 import time
 
-from sphve.resources import count_particles
+from sphve.run.resources import count_particles
 from sphve.scene import builtin_scenes, load_scene
 
 STEP = re.compile(r"step\s+1/\S+.*wall=\s*([0-9.]+)s")

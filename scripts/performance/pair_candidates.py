@@ -2,7 +2,7 @@
 
     mpiexec -n P .venv/bin/python scripts/performance/pair_candidates.py [N_SIDE] [WORKLOAD]
 
-Counts, for the bench workload (sphve.bench) at N_SIDE^3 particles, what the pair kernels of this rank
+Counts, for the bench workload (sphve.run.bench) at N_SIDE^3 particles, what the pair kernels of this rank
 visit: candidates (the trimmed column ranges, `neighbours.segment_range`), segment visits, pairs within
 r_cut and home cells, with the rank's cell grid. Compared with the 1-rank figures halved, they show the
 work a split adds: the owned-ghost pairs that both ranks evaluate and the wider cells of a subdomain whose
@@ -15,9 +15,9 @@ from mpi4py import MPI
 from numba import njit
 
 from decomposition import Halo
-from sphve.bench import _scene
-from sphve.neighbours import home_segments, new_segments, segment_range
-from sphve.simulation import Simulation
+from sphve.core.neighbours import home_segments, new_segments, segment_range
+from sphve.core.simulation import Simulation
+from sphve.run.bench import _scene
 
 
 @njit(cache=True)

@@ -21,9 +21,9 @@ import time
 import numba
 from mpi4py import MPI
 
-from sphve import smoke
-from sphve.bench import _scene
-from sphve.simulation import Simulation
+from sphve.core.simulation import Simulation
+from sphve.run import smoke
+from sphve.run.bench import _scene
 
 BLOCK = 3  # steps per timed block
 

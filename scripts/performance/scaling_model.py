@@ -32,8 +32,8 @@ import sys
 import numpy as np
 
 from decomposition.layout import auto_dims
-from sphve import lattice
-from sphve.resources import measured, particle_kinds, plan
+from sphve.core import lattice
+from sphve.run.resources import measured, particle_kinds, plan
 from sphve.scene import load_scene
 
 PS = (1, 2, 8, 64, 512, 4096)

@@ -17,9 +17,9 @@ import time
 
 from mpi4py import MPI
 
-from sphve import bench
+from sphve.core.simulation import Simulation
+from sphve.run import bench
 from sphve.scene import load_scene, scene_to_dict
-from sphve.simulation import Simulation
 
 
 def main():

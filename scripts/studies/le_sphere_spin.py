@@ -10,8 +10,8 @@ import sys
 
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
 from sphve.run.loop import advance_guarded
-from sphve.simulation import Simulation
 from sphve.validation.suspension_cases import _box
 
 

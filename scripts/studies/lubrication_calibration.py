@@ -57,9 +57,9 @@ def exact_factor(gap, wall):
 def measure(args):
     from mpi4py import MPI
 
-    from sphve import smoke
+    from sphve.core.simulation import Simulation
+    from sphve.run import smoke
     from sphve.scene import load_scene
-    from sphve.simulation import Simulation
     from sphve.validation.shortrange_cases import prescribed_squeeze_scene
 
     wall = args.geometry == "wall"

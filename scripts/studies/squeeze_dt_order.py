@@ -14,8 +14,8 @@ import math
 
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 from sphve.validation.shortrange_cases import squeeze_scene
 
 

@@ -17,9 +17,9 @@ import math
 import numpy as np
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
 from sphve.physics.shortrange import ShortRangeCoef, lubrication_sphere
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 from sphve.validation import analytic
 from sphve.validation.shortrange_cases import GAPS, prescribed_squeeze_scene
 

@@ -17,8 +17,8 @@ import time
 import numpy as np
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 from sphve.validation.sphere_cases import rotation_scene, start_linear_shear
 
 

@@ -15,10 +15,10 @@ import time
 
 from mpi4py import MPI
 
-from sphve import smoke
-from sphve.logs import json_line
+from sphve.core.simulation import Simulation
+from sphve.run import smoke
+from sphve.run.logs import json_line
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 from sphve.validation.suspension_cases import mean_stress
 
 WINDOWS = {0.0: (1.0, 2.0), 1.0: (3.0, 3.0)}  # Wi -> (start, length) of the averaging window, in strain

@@ -19,9 +19,9 @@ from importlib import resources
 import h5py
 import numpy as np
 
-from .. import logs
-from ..geometry import minimum_image
+from ..core.geometry import minimum_image
 from ..io.h5md import read_observables
+from ..run import logs
 from .post import _pyplot, scene_of
 
 BENCHMARKS = ("rotation", "migration", "pair", "sedimentation")

@@ -9,8 +9,8 @@ import os
 import h5py
 import numpy as np
 
+from ..core.state import FLUID
 from ..io.h5md import read_frame, read_observables
-from ..state import FLUID
 from ..validation import analytic
 from .statistics import block_average
 

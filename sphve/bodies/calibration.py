@@ -34,7 +34,7 @@ def speed_scale(scene):
     """The velocity scale U of a scene's close approaches: the fastest surface (walls, prescribed motion, the
     Lees-Edwards images; `model.max_surface_speed`), the shear rate times the radius, and the speed at which
     each sphere's external force alone would move it, F / (6 pi eta a)."""
-    from ..model import max_surface_speed
+    from ..core.model import max_surface_speed
 
     u = max_surface_speed(scene)
     eta = scene.fluid.eta

@@ -5,7 +5,7 @@ Quaternions are float64 arrays (w, x, y, z) in the last axis; all functions broa
 
 import numpy as np
 
-from ..geometry import minimum_image
+from ..core.geometry import minimum_image
 
 #: Below this rotation angle sin(|phi|/2)/|phi| is evaluated by its Taylor series.
 _SMALL_ANGLE = 1e-3

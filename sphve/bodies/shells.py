@@ -16,7 +16,7 @@ import functools
 import numpy as np
 
 from sphve.bodies.rigid import quat_normalise, quat_rotate
-from sphve.geometry import minimum_image
+from sphve.core.geometry import minimum_image
 from sphve.scene.schema import SHELL_PLACEMENTS
 
 

@@ -8,11 +8,11 @@ per-particle offset array is stored or migrated. They are placed from the state 
 
 import numpy as np
 
-from ..geometry import minimum_image, wrap_periodic
-from ..model import SphereTable
+from ..core.geometry import minimum_image, wrap_periodic
+from ..core.model import SphereTable
+from ..core.state import FLUID, SPHERE
 from ..physics.exclusion import exclude_from_spheres
 from ..scene.schema import TORQUE_ARMS
-from ..state import FLUID, SPHERE
 from .rigid import advance_orientation, body_positions, sphere_mass_inertia, surface_velocity
 from .shells import fluid_inside, sphere_shell_offsets
 

@@ -6,7 +6,7 @@ import math
 import os
 import sys
 
-from .. import logs
+from ..run import logs
 
 
 def comm_world():

@@ -1,7 +1,7 @@
 """Throughput and phase breakdown of standard workloads: `sphve bench`."""
 
-from .. import logs, smoke
-from ..launch import LAUNCHER_HELP
+from ..run import logs, smoke
+from ..run.launch import LAUNCHER_HELP
 from ._common import fail, int_list, number
 
 NAME = "bench"
@@ -35,13 +35,13 @@ def add_arguments(p):
 def run(args, comm):
     """Benchmark standard workloads on several layouts (each in its own mpiexec)."""
     if args.update_throughput:
-        from ..throughput import TARGET, update
+        from ..run.throughput import TARGET, update
 
         data = update(args.n, args.repeat if args.repeat > 1 else 3, args.raw)
         logs.get().info(logs.json_line(data) if args.json else f"wrote {TARGET}: {data['source']}")
         return 0
-    from ..bench import WORKLOADS, check_size, launch
-    from ..launch import LaunchError, check_template
+    from ..run.bench import WORKLOADS, check_size, launch
+    from ..run.launch import LaunchError, check_template
 
     workloads = args.workloads.split(",") if args.workloads else list(WORKLOADS)
     if smoke.active():  # the shortened form: the smallest box every workload builds, one timed step
@@ -68,7 +68,7 @@ def run(args, comm):
     except (LaunchError, ValueError) as exc:
         fail(comm, str(exc), code=1)
     if not args.no_start_up:
-        from ..bench import start_up
+        from ..run.bench import start_up
 
         start_up(args.json)
     return 0

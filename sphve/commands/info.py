@@ -3,7 +3,7 @@
 import os
 import sys
 
-from .. import logs
+from ..run import logs
 
 NAME = "info"
 HELP = "versions, MPI, parallel HDF5, numba threads"

@@ -1,6 +1,6 @@
 """What a run costs before it starts: `sphve plan`."""
 
-from .. import logs
+from ..run import logs
 from ._common import number
 
 NAME = "plan"
@@ -19,7 +19,7 @@ def add_arguments(p):
 
 def run(args, comm):
     """What a run costs before it starts: particles, dt and its limit, steps, memory, time."""
-    from ..resources import plan
+    from ..run.resources import plan
     from ..scene import load_scene
 
     overrides = list(args.set or [])

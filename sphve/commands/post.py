@@ -2,7 +2,7 @@
 
 import os
 
-from .. import logs
+from ..run import logs
 from ._common import fail
 
 NAME = "post"

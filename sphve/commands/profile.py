@@ -1,6 +1,6 @@
 """A channel profile against the analytic solution: `sphve profile`."""
 
-from .. import logs
+from ..run import logs
 
 NAME = "profile"
 HELP = "plot u_x(z) of a channel run against the analytic solution"

@@ -2,7 +2,7 @@
 
 import os
 
-from .. import logs
+from ..run import logs
 from ._common import fail, number
 
 NAME = "run"
@@ -36,7 +36,7 @@ RESTART_KEYS = ("time.t_end", "time.max_steps", "output.")
 
 def run(args, comm):
     """Run a scene file or built-in, or continue a checkpoint (--restart)."""
-    from ..runner import run_scene
+    from ..run.runner import run_scene
     from ..scene import SceneError, load_scene
 
     overrides = list(args.set or [])
@@ -59,7 +59,7 @@ def run(args, comm):
         scene = load_scene(read_header(args.restart)["scene"], overrides)
     max_memory = None
     if args.max_memory is not None:
-        from ..resources import parse_size
+        from ..run.resources import parse_size
 
         try:
             max_memory = parse_size(args.max_memory)
@@ -69,7 +69,7 @@ def run(args, comm):
                                     overwrite=args.overwrite, restart=args.restart,
                                     checkpoint_wall=args.checkpoint_wall, max_memory=max_memory)
     if stop_signal is not None:
-        from ..signals import name_of
+        from ..run.signals import name_of
 
         ck = os.path.join(args.out, "checkpoint.h5")
         logs.get().info(f"sphve: stopped by {name_of(stop_signal)} at step {sim.step_count} "

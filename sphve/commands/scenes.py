@@ -1,6 +1,6 @@
 """List the built-in scenes: `sphve scenes`."""
 
-from .. import logs
+from ..run import logs
 
 NAME = "scenes"
 HELP = "list built-in scenes"

@@ -1,6 +1,6 @@
 """The stability matrix: `sphve stability`."""
 
-from .. import logs
+from ..run import logs
 from ._common import print_table
 
 NAME = "stability"
@@ -21,7 +21,7 @@ def run(args, comm):
         from ..analysis.tables import stability_table
 
         return print_table(comm, args.table, stability_table)
-    from ..stability import run_matrix
+    from ..validation.stability import run_matrix
 
     def report(row):
         if args.json:

@@ -3,8 +3,8 @@
 import os
 import sys
 
-from .. import logs
-from ..launch import LAUNCHER_HELP
+from ..run import logs
+from ..run.launch import LAUNCHER_HELP
 from ._common import fail, int_list, number, without_launch_options
 
 NAME = "study"
@@ -29,15 +29,15 @@ def add_arguments(p):
 
 def run(args, comm):
     """A validation case at a ladder of resolutions: error against run time, for each model asked."""
-    from ..study import STUDIES, plot, run_study, write_tables
+    from ..validation.study import STUDIES, plot, run_study, write_tables
 
     if args.case not in STUDIES:
         fail(comm, f"unknown study case {args.case!r}; cases: {', '.join(STUDIES)}")
     if args.ranks is not None and args.ranks != comm.Get_size():
         if comm.Get_size() > 1:
             fail(comm, f"--ranks {args.ranks}: already running on {comm.Get_size()} ranks; launch once")
-        from ..launch import LaunchError, python_job
-        from ..launch import run as run_job
+        from ..run.launch import LaunchError, python_job
+        from ..run.launch import run as run_job
 
         try:
             cmd, env = python_job(args.ranks, ["-m", "sphve.cli", *without_launch_options(sys.argv[1:])],

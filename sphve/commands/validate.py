@@ -1,6 +1,6 @@
 """Run the analytic validation cases: `sphve validate`."""
 
-from .. import logs
+from ..run import logs
 from ._common import fail, print_table
 
 NAME = "validate"

@@ -17,9 +17,9 @@ def add_arguments(p):
 
 
 def run(args, comm):
-    """Compile the kernels of the built-in scenes into the kernel cache (`sphve.warm`), on rank 0 only."""
+    """Compile the kernels of the built-in scenes into the kernel cache (`sphve.run.warm`), on rank 0 only."""
+    from ..run.warm import warm
     from ..scene import builtin_scenes
-    from ..warm import warm
 
     names = args.scenes or None
     unknown = [n for n in names or [] if n not in builtin_scenes()]

@@ -161,7 +161,7 @@ def main():
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--seed", type=int, default=2026)
     args = ap.parse_args()
-    if os.environ.get("SPHVE_SMOKE") and args.trials > 1:  # the shortened form (sphve/smoke.py): one trial
+    if os.environ.get("SPHVE_SMOKE") and args.trials > 1:  # the shortened form (run/smoke.py): one trial
         print(f"smoke run (SPHVE_SMOKE): 1 trial of the {args.trials} asked")
         args.trials = 1
     rng = random.Random(args.seed)

@@ -11,9 +11,9 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from ..geometry import image_of_centre
-from ..kernel import dw_quintic
-from ..state import SPHERE
+from ..core.geometry import image_of_centre
+from ..core.kernel import dw_quintic
+from ..core.state import SPHERE
 from . import equations
 from .noslip import sphere_pair_velocity, wall_relative_velocity
 

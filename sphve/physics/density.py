@@ -3,8 +3,8 @@
 import numpy as np
 from numba import njit, prange
 
-from ..kernel import w_spline
-from ..neighbours import home_segments, new_segments, segment_range
+from ..core.kernel import w_spline
+from ..core.neighbours import home_segments, new_segments, segment_range
 
 
 @njit(cache=True, parallel=True, fastmath=True)

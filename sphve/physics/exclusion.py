@@ -7,7 +7,7 @@ dx/2 inside the surface (settle-floor, docs/validation.md)."""
 import numpy as np
 from numba import njit
 
-from ..geometry import image_of_centre
+from ..core.geometry import image_of_centre
 
 
 @njit(cache=True)

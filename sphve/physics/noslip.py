@@ -3,7 +3,7 @@
 import numpy as np
 from numba import njit
 
-from ..geometry import image_of_centre
+from ..core.geometry import image_of_centre
 
 
 @njit(inline="always", cache=True)

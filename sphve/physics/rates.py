@@ -13,9 +13,9 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from ..kernel import dw_spline
-from ..neighbours import home_segments, new_segments, segment_range
-from ..state import SPHERE
+from ..core.kernel import dw_spline
+from ..core.neighbours import home_segments, new_segments, segment_range
+from ..core.state import SPHERE
 from . import equations
 
 #: Row length of the per-home-cell scatter buffer of `fluid_pairs`. A compile-time constant, so LLVM

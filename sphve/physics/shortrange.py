@@ -17,7 +17,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from ..geometry import nearest_image
+from ..core.geometry import nearest_image
 
 #: Lubrication and repulsion constants (lengths absolute): eta of the lubrication formulas, the normal
 #: and tangential cut-offs, the gap floor s_min as a fraction of the pair's mean radius, sphere-wall

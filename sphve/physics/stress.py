@@ -17,10 +17,10 @@ kinetic part M (V - u(R))(V - u(R)).
 import numpy as np
 from numba import njit
 
-from ..geometry import image_of_centre
-from ..kernel import dw_spline
-from ..neighbours import home_segments, new_segments, segment_range
-from ..state import SPHERE
+from ..core.geometry import image_of_centre
+from ..core.kernel import dw_spline
+from ..core.neighbours import home_segments, new_segments, segment_range
+from ..core.state import SPHERE
 from . import equations
 from .boundary import cell_stencil, pair_force_parts, wall_stress
 from .noslip import sphere_relative_velocity

@@ -1,7 +1,7 @@
 """What a run does between its steps: actions on triggers (`triggers.Every`), each called when due, then
 finished at the end (last frame, last checkpoint) and closed."""
 
-from ..triggers import Every
+from .triggers import Every
 
 
 class Action:

@@ -4,8 +4,8 @@ after every step."""
 
 import math
 
-from .. import smoke
-from ..timestep import steps_to
+from ..core.timestep import steps_to
+from . import smoke
 
 
 class RunControl:

@@ -29,7 +29,7 @@ def advance(sim, control, actions=()):
 def guard_actions(sim, control, guards=None):
     """The actions of `sphve run` that watch the step: the time-step control, then the guards (when the
     scene enables them; ``guards`` true or false overrides the scene)."""
-    from ..guards import StepGuards, TimeStepControl
+    from .guards import StepGuards, TimeStepControl
 
     out = [TimeStepControl(sim, control)]
     if sim.scene.guards.enabled if guards is None else guards:
@@ -41,7 +41,7 @@ def advance_guarded(sim, t_end=None, steps=None, until=None, each=None, every=1)
     """Advance ``sim`` as `sphve run` would, under its time-step control and guards: to time ``t_end``, by
     ``steps`` steps, or until ``until(sim)``, whichever comes first, calling ``each(sim)`` after every
     ``every`` steps. A smoke run's cap raises `smoke.SmokeStop` (a validation case's smoke row)."""
-    from ..guards import GuardViolation
+    from .guards import GuardViolation
 
     max_steps = None if steps is None else sim.step_count + steps
     control = RunControl(t_end, max_steps, until, smoke_cap=False)

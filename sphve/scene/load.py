@@ -477,8 +477,8 @@ def load_scene(source: str | os.PathLike[str] | Mapping[str, Any], overrides: Se
 
 
 def _smoke_coarsen(data: dict[str, Any]) -> None:
-    """In a smoke run (`SPHVE_SMOKE`, sphve/smoke.py) coarsen a large scene's lattice, saying so once."""
-    from .. import smoke
+    """In a smoke run (`SPHVE_SMOKE`, sphve/run/smoke.py) coarsen a large scene's lattice, saying so once."""
+    from ..run import smoke
 
     before = data.get("domain", {}).get("dx") if isinstance(data.get("domain"), dict) else None
     k = smoke.coarsen(data)

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ..geometry import minimum_image
+from ..core.geometry import minimum_image
 
 #: Draws per sphere before the placement gives up (the error names suspension.phi).
 ATTEMPTS_PER_SPHERE = 100_000

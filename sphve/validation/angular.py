@@ -12,10 +12,10 @@ torque (Eq. 7) closes the balance, and the residual measures the fluid-boundary 
 
 import numpy as np
 
-from ..lattice import splitmix_uniform
+from ..core.lattice import splitmix_uniform
+from ..core.simulation import Simulation
+from ..core.state import FLUID, SPHERE
 from ..scene import load_scene
-from ..simulation import Simulation
-from ..state import FLUID, SPHERE
 
 BOX = 2.4  # periodic box side; the blob's radius 0.6 leaves 1.2 > 2 r_cut = 0.8 between images
 BLOB = 0.6

@@ -10,11 +10,11 @@ import time
 
 import numpy as np
 
-from .. import smoke
-from ..guards import GuardViolation
+from ..core.simulation import Simulation
+from ..run import smoke
+from ..run.guards import GuardViolation
 from ..run.loop import advance_guarded
 from ..scene import load_scene
-from ..simulation import Simulation
 from . import analytic
 from .report import case_result
 from .shear_cases import SHEAR_CASES

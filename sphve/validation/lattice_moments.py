@@ -9,7 +9,7 @@ while Morris's (1997) form, a second-order moment, is within 0.04%. Run
 
 import numpy as np
 
-from ..kernel import dw_quintic, kernel_constants, w_quintic
+from ..core.kernel import dw_quintic, kernel_constants, w_quintic
 
 
 def _lattice(r_cut, dx):

@@ -18,9 +18,9 @@ import time
 
 import numpy as np
 
+from ..core.simulation import Simulation
 from ..run.loop import advance_guarded
 from ..scene import load_scene
-from ..simulation import Simulation
 from .sphere_cases import rotation_scene, start_linear_shear
 
 

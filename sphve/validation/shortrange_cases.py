@@ -7,10 +7,10 @@ import time
 
 import numpy as np
 
-from ..geometry import minimum_image
+from ..core.geometry import minimum_image
+from ..core.simulation import Simulation
 from ..run.loop import advance_guarded
 from ..scene import load_scene
-from ..simulation import Simulation
 from . import analytic
 from .report import SMOKE, case_result
 

@@ -9,9 +9,9 @@ import time
 
 import numpy as np
 
+from ..core.simulation import Simulation
 from ..run.loop import advance_guarded
 from ..scene import load_scene
-from ..simulation import Simulation
 from . import analytic
 from .report import bind_case, case_result
 

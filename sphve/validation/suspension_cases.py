@@ -16,9 +16,9 @@ import numpy as np
 
 from ..analysis.statistics import block_average
 from ..bodies.rigid import quat_from_rotation_vector
+from ..core.simulation import Simulation
 from ..run.loop import advance_guarded
 from ..scene import load_scene
-from ..simulation import Simulation
 from .report import SMOKE, bind_case, case_result
 
 #: The dilute runs: resolution, fluid, shear; box sizes in dx (one sphere of radius A_DX dx each).

@@ -105,7 +105,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--per-radius", type=float, default=12.0, help="grid cells per sphere radius")
     args = ap.parse_args()
-    from .. import smoke
+    from ..run import smoke
 
     args.per_radius = smoke.own_sizes(per_radius=(args.per_radius, 4.0))["per_radius"]  # SPHVE_SMOKE: coarse
     dilute, dense = 0.008, 0.125

@@ -8,9 +8,9 @@ import pytest
 from mpi4py import MPI
 
 from decomposition import imbalance
+from sphve.core.simulation import Simulation
 from sphve.io.checkpoint import write_checkpoint
 from sphve.scene import load_scene, scene_to_dict
-from sphve.simulation import Simulation
 
 # An Oldroyd-B Couette flow with a sphere (fluid, wall and sphere particles all cross the moving edges);
 # the slab is cut along z, the longest direction with walls at its ends.
@@ -101,7 +101,7 @@ def test_run_scene_balances_by_time_when_the_scene_asks(tmp_path_factory, gather
     """`balance.every` wires the balance into `sphve run`: by measured time with threshold 1 the edges move
     (step times are never exactly equal), and 20 steps still agree with a 1-rank run of the same scene to
     1e-10 relative (reference: the 1-rank `run_scene`, on rank 0)."""
-    from sphve.runner import run_scene
+    from sphve.run.runner import run_scene
 
     world = MPI.COMM_WORLD
     over = {"balance": {"every": 5, "by": "time", "threshold": 1.0, "relax": 0.5},

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
-from sphve.lattice import splitmix_uniform
+from sphve.core.lattice import splitmix_uniform
+from sphve.core.simulation import Simulation
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 
 BOX = {"domain": {"size": [1.2, 1.2, 1.2], "dx": 0.1, "jitter": 0.2},  # splits in 3 slabs of r_cut
        "fluid": {"eta": 0.05, "beta": 0.5, "relaxation_time": 0.1, "c_s": 10.0},

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
+from sphve.core.state import FLUID
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
-from sphve.state import FLUID
 
 COUETTE = {"domain": {"size": [0.5, 0.5, 1.0], "dx": 1 / 12, "jitter": 0.1},
            "fluid": {"eta": 1.0, "beta": 0.7, "relaxation_time": 0.2, "c_s": 10.0},

@@ -8,9 +8,9 @@ import pytest
 from mpi4py import MPI
 
 from decomposition import Decomposition, migrate
+from sphve.core.simulation import Simulation
+from sphve.core.state import FLUID
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
-from sphve.state import FLUID
 
 SCENE = {"domain": {"size": [1.0, 1.0, 1.0], "dx": 1 / 12, "jitter": 0.1, "dims": [2, 2, 1]},
          "fluid": {"eta": 1.0, "beta": 0.5, "relaxation_time": 0.2, "c_s": 10.0},

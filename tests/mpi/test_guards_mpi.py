@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
-from sphve.guards import GuardViolation
-from sphve.runner import run_scene
+from sphve.run.guards import GuardViolation
+from sphve.run.runner import run_scene
 from sphve.scene import load_scene
 from sphve.validation.shortrange_cases import stiff_scene
 
@@ -59,7 +59,7 @@ def test_a_guard_stops_every_rank(tmp_path_factory):
                         "fluid": {"eta": 1.0, "c_s": 10.0, "body_force": [1.0, 0.0, 0.0]},
                         "walls": {"normal": "z"}, "time": {"t_end": 1.0, "max_steps": 5},
                         "output": {"every": 1e9}})
-    import sphve.simulation as simulation
+    import sphve.core.simulation as simulation
 
     original = simulation.Simulation.step
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 
 STEPS = 200
 

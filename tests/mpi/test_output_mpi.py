@@ -9,7 +9,7 @@ import pytest
 from mpi4py import MPI
 
 from sphve.io.h5md import ELEMENTS, parallel_hdf5_available, read_frame, read_spheres
-from sphve.runner import particle_fields, run_scene
+from sphve.run.runner import particle_fields, run_scene
 from sphve.scene import load_scene
 
 SCENE = {"domain": {"size": [0.5, 0.5, 1.0], "dx": 1 / 12},

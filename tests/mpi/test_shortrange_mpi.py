@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
+from sphve.core.simulation import Simulation
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 from sphve.validation.shortrange_cases import squeeze_scene
 
 TAU = 25.0

@@ -5,9 +5,9 @@ import pytest
 from mpi4py import MPI
 
 from sphve.bodies.rigid import quat_rotate
+from sphve.core.simulation import Simulation
+from sphve.core.state import SPHERE
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
-from sphve.state import SPHERE
 from sphve.validation.sphere_cases import rotation_scene, start_linear_shear
 
 

@@ -1,6 +1,6 @@
 """The bench worker reports the keys `sphve bench --json` promises, with self-consistent values."""
 
-from sphve.bench import worker
+from sphve.run.bench import worker
 
 
 def test_worker_keys_and_consistency():
@@ -29,7 +29,7 @@ def test_walls_add_the_boundary_pass():
 
 def test_sphere_suspension_workload_has_125_spheres_and_times_rigid_bodies():
     """The suspension workload: 125 spheres (radius >= 2 dx, clear of each other) and a rigid-body phase."""
-    from sphve.bench import _scene
+    from sphve.run.bench import _scene
 
     sc = _scene("sphere-suspension", 30)
     assert len(sc.spheres) == 125 and min(s.radius for s in sc.spheres) >= 2 * sc.domain.dx - 1e-12

@@ -15,7 +15,7 @@ from sphve.bodies.rigid import (
     surface_velocity,
 )
 from sphve.bodies.shells import fluid_inside, shell_radii, sphere_shell_offsets
-from sphve.geometry import minimum_image
+from sphve.core.geometry import minimum_image
 
 
 def _random_quats(rng, n):

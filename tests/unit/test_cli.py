@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from sphve.cli import main
+from sphve.core.state import WALL
 from sphve.io.h5md import read_frame
 from sphve.scene import load_scene
-from sphve.state import WALL
 
 
 def _sphve(*args, cwd=None):
@@ -98,7 +98,7 @@ def test_bench_bad_layouts_exit_2(layouts, capsys):
 
 def test_bench_default_layouts_per_workload():
     """Without --layouts the Oldroyd-B box runs 1x1, 2x1, 1x2 and every other workload 1x1 (issue 5)."""
-    from sphve.bench import DEFAULT_LAYOUTS, WORKLOADS
+    from sphve.run.bench import DEFAULT_LAYOUTS, WORKLOADS
 
     assert DEFAULT_LAYOUTS["oldroyd-b-box"] == [(1, 1), (2, 1), (1, 2)]
     assert set(DEFAULT_LAYOUTS) <= set(WORKLOADS)
@@ -124,7 +124,7 @@ def test_bench_bad_ranks_or_repeat_exit_2(argv, needle, capsys):
 
 def test_bench_repeat_reports_the_median_run(monkeypatch):
     """--repeat runs every layout in turn and keeps the median run's figures (noisy machines)."""
-    import sphve.bench as bench
+    import sphve.run.bench as bench
 
     times = iter([0.3, 0.1, 0.2])
 
@@ -140,7 +140,7 @@ def test_bench_repeat_reports_the_median_run(monkeypatch):
 
 
 def test_morris_form_with_free_spheres_warns():
-    from sphve.runner import model_warning
+    from sphve.run.runner import model_warning
 
     assert model_warning(load_scene("sphere-in-shear")) is None
     note = model_warning(load_scene("sphere-in-shear", ["model=morris"]))

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sphve import logs
 from sphve.cli import main
+from sphve.run import logs
 from sphve.scene import SceneError, apply_overrides, builtin_scenes, load_scene, scene_data
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -146,8 +146,8 @@ def test_slice_plot_takes_the_plane_to_a_lattice_plane(run_folder, tmp_path):
     two lattice planes; the slice uses one of them and says which, and the fluid particles it takes lie on
     that plane only; an explicit y=3.1 is taken to 3.25 and z=2.9 to 2.75."""
     from sphve.analysis.post import slice_plot
+    from sphve.core.state import FLUID
     from sphve.io.h5md import read_frame
-    from sphve.state import FLUID
 
     h5 = str(run_folder / "sphve.h5")
     field, _, lo, hi, where = slice_plot(h5, str(tmp_path / "y.png"))

@@ -5,8 +5,8 @@ radius (sphere, nearest periodic image) and x -> 2 lo - x (wall), exact."""
 import numpy as np
 import pytest
 
+from sphve.core.state import FLUID, SPHERE
 from sphve.physics.exclusion import exclude_from_spheres, exclude_from_walls
-from sphve.state import FLUID, SPHERE
 
 
 def test_fluid_inside_a_sphere_is_reflected_in_its_surface():
@@ -41,8 +41,8 @@ def test_exclusion_keeps_the_fluid_out_of_a_sphere_pushed_onto_it():
     particle is inside it after any step (the criterion of settle-floor), where without it some are."""
     from mpi4py import MPI
 
+    from sphve.core.simulation import Simulation
     from sphve.scene import load_scene
-    from sphve.simulation import Simulation
 
     def run(mode):
         d = {"domain": {"size": [3.0, 3.0, 3.0], "dx": 0.25}, "fluid": {"eta": 0.2, "c_s": 1.0,

@@ -11,12 +11,12 @@ import pytest
 from mpi4py import MPI
 
 from sphve.cli import main
-from sphve.guards import GuardViolation, StepGuards, TimeStepControl
+from sphve.core.simulation import Simulation
+from sphve.core.state import FLUID
 from sphve.physics.diagnostics import sym3_min_eigenvalue
 from sphve.run.control import RunControl
+from sphve.run.guards import GuardViolation, StepGuards, TimeStepControl
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
-from sphve.state import FLUID
 
 CHANNEL = {"domain": {"size": [0.5, 0.5, 1.0], "dx": 0.1},
            "fluid": {"eta": 1.0, "beta": 0.5, "relaxation_time": 0.2, "c_s": 10.0},
@@ -175,7 +175,7 @@ def test_quick_stability_matrix():
     """Every cell of the quick matrix ends stable or stopped with a named guard and a remedy; the two
     set-ups the issue saw diverge silently (a forced dt 10 x the limit, a Poiseuille body force x10^4)
     are stopped by a guard within their steps."""
-    from sphve.stability import run_matrix
+    from sphve.validation.stability import run_matrix
 
     rows = run_matrix(MPI.COMM_SELF, quick=True)
     for r in rows:

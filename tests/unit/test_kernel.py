@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from sphve.kernel import dw_quintic, kernel_constants, w_quintic
+from sphve.core.kernel import dw_quintic, kernel_constants, w_quintic
 
 
 def test_kernel_integrates_to_one():

@@ -12,9 +12,9 @@ import pytest
 from mpi4py import MPI
 
 from sphve.analysis import post
-from sphve.runner import run_scene
+from sphve.core.simulation import Simulation
+from sphve.run.runner import run_scene
 from sphve.scene import SceneError, load_scene
-from sphve.simulation import Simulation
 from sphve.validation.suspension_cases import static_sphere_stress
 
 SMALL = ["domain.size=[0.3, 0.3, 0.3]"]

@@ -7,7 +7,7 @@ images: the grid covers the points, as it covers a rank's owned + ghost particle
 import numpy as np
 import pytest
 
-from sphve.neighbours import CellGrid, CellTable, count_pairs
+from sphve.core.neighbours import CellGrid, CellTable, count_pairs
 from sphve.physics.rates import BUF, check_buffer
 
 

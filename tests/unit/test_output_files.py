@@ -30,7 +30,7 @@ def test_writers_on_triggers(tmp_path):
     file with the final frame."""
     from mpi4py import MPI
 
-    from sphve.runner import run_scene
+    from sphve.run.runner import run_scene
     from sphve.scene import load_scene, scene_to_dict
 
     data = scene_to_dict(load_scene("couette-startup"))

@@ -10,10 +10,10 @@ import time
 import pytest
 from mpi4py import MPI
 
-from sphve.resources import plan
+from sphve.core.simulation import Simulation
+from sphve.core.timestep import count_steps, scene_timestep, steps_to
+from sphve.run.resources import plan
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
-from sphve.timestep import count_steps, scene_timestep, steps_to
 from sphve.validation import cases, shear_cases, shortrange_cases, sphere_cases, suspension_cases
 from sphve.validation.report import SMOKE, case_result, run_fields, verdict
 

@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
-from sphve.kernel import dw_quintic, w_quintic
-from sphve.lattice import splitmix_uniform
+from sphve.core.kernel import dw_quintic, w_quintic
+from sphve.core.lattice import splitmix_uniform
+from sphve.core.simulation import Simulation
+from sphve.core.state import FLUID
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
-from sphve.state import FLUID
 
 BOX = {"domain": {"size": [0.7, 0.8, 0.9], "dx": 0.1, "jitter": 0.3},
        "fluid": {"eta": 0.3, "beta": 0.6, "relaxation_time": 0.2, "c_s": 5.0}, "time": {"t_end": 1.0}}

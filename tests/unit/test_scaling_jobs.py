@@ -36,8 +36,8 @@ def test_model_geometry_matches_the_halo_of_a_real_box():
     """One rank of the periodic Oldroyd-B bench box at 30^3: the model's periodic self-images
     rho [(1 + 2 w)^3 - 1] with w = 4 dx are the ghosts the halo builds (the lattice is exact: 38^3 - 30^3)."""
     from decomposition import Halo
-    from sphve.bench import _scene
-    from sphve.simulation import Simulation
+    from sphve.core.simulation import Simulation
+    from sphve.run.bench import _scene
 
     sim = Simulation(_scene("oldroyd-b-box", 30), MPI.COMM_SELF)
     halo = Halo(sim.decomp, sim.p["x"])

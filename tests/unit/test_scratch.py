@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from sphve.scratch import Scratch
+from sphve.core.scratch import Scratch
 
 
 def test_scratch_reuses_and_grows():

@@ -1,5 +1,5 @@
-"""The shortened form of the commands (sphve/smoke.py) and the one launcher of self-launched jobs
-(sphve/launch.py): what the docs-command test (test_docs_commands.py) rests on."""
+"""The shortened form of the commands (sphve/run/smoke.py) and the one launcher of self-launched jobs
+(sphve/run/launch.py): what the docs-command test (test_docs_commands.py) rests on."""
 
 import os
 import subprocess
@@ -8,10 +8,10 @@ import sys
 import pytest
 from mpi4py import MPI
 
-from sphve import launch, smoke
 from sphve.cli import _without_launch_options
+from sphve.core.simulation import Simulation
+from sphve.run import launch, smoke
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 from sphve.validation.cases import run_case
 
 

@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 from mpi4py import MPI
 
-from sphve import lattice
 from sphve.bodies.spheres import SphereSet
-from sphve.model import SphereTable
+from sphve.core import lattice
+from sphve.core.model import SphereTable
+from sphve.core.simulation import Simulation
+from sphve.core.state import FLUID, SPHERE
 from sphve.physics.noslip import sphere_relative_velocity
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
-from sphve.state import FLUID, SPHERE
 
 BOX = {"domain": {"size": [4.0, 4.0, 4.0], "dx": 0.25}, "fluid": {"eta": 1.0, "c_s": 10.0},
        "time": {"t_end": 1.0}}

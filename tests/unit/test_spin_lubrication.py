@@ -188,8 +188,8 @@ def _wall_split(torques):
     0.01, from a real Simulation (the wiring of ``lubrication.torques``)."""
     from mpi4py import MPI
 
+    from sphve.core.simulation import Simulation
     from sphve.scene import load_scene
-    from sphve.simulation import Simulation
     from sphve.terms import ShortRange
 
     d = {"domain": {"size": [4.0, 4.0, 4.0], "dx": 0.25}, "fluid": {"eta": 1.0, "c_s": 10.0},

@@ -6,9 +6,9 @@ import math
 import pytest
 
 from sphve.cli import main
-from sphve.resources import count_particles, plan
+from sphve.core.simulation import Simulation
+from sphve.run.resources import count_particles, plan
 from sphve.scene import load_scene
-from sphve.simulation import Simulation
 
 
 def test_study_writes_rows_tables_and_plot(tmp_path, capsys):
@@ -63,7 +63,7 @@ def test_plan_command(capsys):
 def test_richardson_recovers_limit_and_order(p):
     """A quantity f = f0 + C (1/res)^p sampled at a/dx = 3, 4, 5 (unequal ratios): the extrapolate is f0
     and the fitted order p, to the bisection's precision."""
-    from sphve.study import richardson
+    from sphve.validation.study import richardson
 
     res = [3, 4, 5]
     f0, order, how = richardson(res, [0.8 + 0.3 * (1 / r) ** p for r in res])
@@ -73,7 +73,7 @@ def test_richardson_recovers_limit_and_order(p):
 
 def test_richardson_falls_back_to_first_order_without_monotone_levels():
     """Levels that go up then down fit no order: order 1 from the two finest, and it says so."""
-    from sphve.study import richardson
+    from sphve.validation.study import richardson
 
     f0, order, how = richardson([3, 4, 5], [0.90, 0.80, 0.85])
     assert order == 1.0 and "do not converge monotonically" in how
@@ -82,7 +82,7 @@ def test_richardson_falls_back_to_first_order_without_monotone_levels():
 
 def test_study_against_extrapolate_sets_errors_and_orders():
     """A case without an analytic reference: each level's error is against the extrapolate of all."""
-    from sphve.study import _against_extrapolate
+    from sphve.validation.study import _against_extrapolate
 
     rows = [{"res": r, "value": 1.0 + 0.2 / r ** 2} for r in (3, 4, 5)]
     _against_extrapolate(rows)
@@ -97,7 +97,7 @@ def test_study_against_extrapolate_sets_errors_and_orders():
 def test_plan_times_a_scene_by_its_fluid_model_and_solids(name, workload):
     """The bench workload that times a scene follows its solids and whether it has a polymer (a Newtonian
     scene runs about twice as fast per particle: no conformation work)."""
-    from sphve.resources import workload_of
+    from sphve.run.resources import workload_of
 
     scene = load_scene(name)
     assert workload_of(scene) == workload
@@ -109,7 +109,7 @@ def test_plan_times_a_scene_by_its_fluid_model_and_solids(name, workload):
 def test_run_study_with_a_reference_from_its_levels(monkeypatch):
     """`run_study` of a case whose reference is the Richardson extrapolate: the errors and orders are set
     once every level ran, and each row carries its value, counts and the plan's predicted time."""
-    from sphve import study
+    from sphve.validation import study
 
     def runner(comm, res, overrides):
         return {"n_particles": 100 * res, "n_of_kinds": {"fluid": 90 * res, "wall": 10 * res, "sphere": 0},
@@ -132,8 +132,8 @@ def test_time_model_reproduces_the_bench_it_came_from(workload):
     """The per-kind costs of sphve/data/throughput.json, applied to the bench scenes they were measured on
     (n = 50, counted without building them), give back each workload's measured single-core throughput
     (2%: the counts are estimates, the sphere's fluid sites by its volume)."""
-    from sphve.bench import _scene
-    from sphve.resources import measured, particle_kinds, seconds_for
+    from sphve.run.bench import _scene
+    from sphve.run.resources import measured, particle_kinds, seconds_for
 
     scene = _scene(workload, 50)
     kinds = particle_kinds(scene)

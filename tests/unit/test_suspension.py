@@ -13,8 +13,8 @@ import pytest
 
 from sphve.bodies.rigid import surface_velocity
 from sphve.bodies.spheres import initial_motion
-from sphve.geometry import minimum_image, wrap_periodic
-from sphve.geometry import nearest_image as nb_minimum_image
+from sphve.core.geometry import minimum_image, wrap_periodic
+from sphve.core.geometry import nearest_image as nb_minimum_image
 from sphve.physics.shortrange import (
     Bodies,
     Pairs,

@@ -3,7 +3,7 @@ short-range term at all; and the integrator is generic."""
 
 import pytest
 
-from sphve.model import Coefficients
+from sphve.core.model import Coefficients
 from sphve.scene import load_scene
 from sphve.terms import BoundaryPairs, FluidPairs, RigidCoupling, ShortRange, build_terms
 
@@ -30,7 +30,7 @@ def test_a_registered_split_runs_between_the_half_kicks():
     (before the drift, and after the rates at the new positions), with no edit of the integrator."""
     from mpi4py import MPI
 
-    from sphve.simulation import Simulation
+    from sphve.core.simulation import Simulation
 
     sim = Simulation(load_scene(BOX), MPI.COMM_SELF)
     seen = []
@@ -55,7 +55,7 @@ def test_split_after_each_kick_gives_the_exact_terminal_velocity():
     would move it at 1.83 a/mu."""
     from contextlib import nullcontext
 
-    from sphve.integrator import VelocityVerlet
+    from sphve.core.integrator import VelocityVerlet
 
     a, mu, dt = 1.0, 2000.0, 0.01
 

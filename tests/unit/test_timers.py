@@ -2,7 +2,7 @@
 
 import time
 
-from sphve.timers import PhaseTimers
+from sphve.core.timers import PhaseTimers
 
 
 def test_nested_phases_are_exclusive():

@@ -2,8 +2,8 @@
 
 import pytest
 
+from sphve.core.timestep import TimeStepError, choose_dt
 from sphve.scene import load_scene
-from sphve.timestep import TimeStepError, choose_dt
 
 BASE = {"domain": {"size": [0.4, 0.4, 1.0], "dx": 0.05},
         "fluid": {"eta": 1.0, "c_s": 10.0, "beta": 0.5, "relaxation_time": 0.01},
@@ -32,8 +32,8 @@ def test_initial_acceleration_tightens_automatic_dt():
     import numpy as np
     from mpi4py import MPI
 
-    from sphve.lattice import splitmix_uniform
-    from sphve.simulation import Simulation
+    from sphve.core.lattice import splitmix_uniform
+    from sphve.core.simulation import Simulation
 
     scene = load_scene({"domain": {"size": [0.4, 0.4, 0.4], "dx": 0.05},
                         "fluid": {"eta": 0.01, "c_s": 10.0}, "time": {"t_end": 1.0}})
@@ -54,7 +54,7 @@ def test_overshoot_of_a_fixed_dt_is_measured_not_hidden():
     automatic one and a step cap end at or before t_end (None)."""
     from types import SimpleNamespace
 
-    from sphve.timestep import count_steps, overshoot
+    from sphve.core.timestep import count_steps, overshoot
 
     sim = SimpleNamespace(t=0.0, step_count=0, dt=1e-3)
     assert overshoot(sim, 2.5e-3, count_steps(1e-3, 2.5e-3)) == pytest.approx(5e-4)

@@ -6,8 +6,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from sphve.logs import RankFilter
-from sphve.triggers import Every
+from sphve.run.logs import RankFilter
+from sphve.run.triggers import Every
 
 
 def _fire_steps(trigger, n, dt=0.1):

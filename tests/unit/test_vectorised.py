@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from numba import njit
 
-from sphve.model import KernelCoef, PairCoef
-from sphve.neighbours import CellGrid
+from sphve.core.model import KernelCoef, PairCoef
+from sphve.core.neighbours import CellGrid
 from sphve.physics import density, rates
 
 pytestmark = pytest.mark.skipif(

@@ -15,21 +15,22 @@ import numpy as np
 
 from decomposition import ranks_on_node
 
-from . import lattice, logs, state
+from ..core import lattice, state
+from ..core.simulation import Simulation
+from ..core.timestep import TimeStepError, overshoot
+from ..io.checkpoint import CheckpointError, write_checkpoint
+from ..io.h5md import H5MDFile, OutputMeta, parallel_hdf5_available
+from ..io.paths import prepare_output, result_files
+from ..physics import diagnostics
+from ..scene import scene_to_dict
+from ..scene.schema import CHECKPOINT_FILE, GUARD_CHECKPOINT
+from . import logs
+from .actions import Action
+from .control import RunControl
 from .guards import GuardViolation
-from .io.checkpoint import CheckpointError, write_checkpoint
-from .io.h5md import H5MDFile, OutputMeta, parallel_hdf5_available
-from .io.paths import prepare_output, result_files
-from .physics import diagnostics
+from .loop import advance, guard_actions
 from .resources import check_memory
-from .run.actions import Action
-from .run.control import RunControl
-from .run.loop import advance, guard_actions
-from .scene import scene_to_dict
-from .scene.schema import CHECKPOINT_FILE, GUARD_CHECKPOINT
 from .signals import CAUGHT, StopSignals, name_of
-from .simulation import Simulation
-from .timestep import TimeStepError, overshoot
 from .triggers import Every
 
 

@@ -7,8 +7,8 @@ import math
 import os
 from importlib import resources
 
-from . import lattice
-from .scene.numbers import dimensionless
+from ..core import lattice
+from ..scene.numbers import dimensionless
 
 
 class ResourceError(ValueError):
@@ -135,7 +135,7 @@ def env_cores():
 def particle_kinds(scene):
     """The particle count of each kind without building the scene: the lattice's fluid sites less the
     fluid sites inside each sphere (its volume over dx^3), its wall layers, each sphere's boundary shells."""
-    from .bodies.spheres import sphere_offsets
+    from ..bodies.spheres import sphere_offsets
 
     dx = scene.domain.dx
     n_box = int(math.prod(int(v) for v in lattice.lattice_counts(scene)))
@@ -159,7 +159,7 @@ def plan(scene, ranks=1, threads=1):
     time and core-hours (a dict; `sphve plan` prints it). dt, its limit and the steps are the run's own
     (`timestep.scene_timestep`, as `Simulation` takes them), up to the initial accelerations a run may
     tighten dt for."""
-    from .timestep import scene_timestep
+    from ..core.timestep import scene_timestep
 
     ts = scene_timestep(scene)  # what `Simulation` takes: the plan cannot drift from the run
     steps = ts.steps

@@ -51,7 +51,7 @@ def suspension_spheres(n, grid=SUSPENSION_GRID):
 
 
 def _scene(workload, n):
-    from .scene import apply_overrides, load_scene, scene_data
+    from ..scene import apply_overrides, load_scene, scene_data
 
     dx = 1.0 / n
     over = [f"domain.dx={dx!r}", "domain.size=[1.0, 1.0, 1.0]"] + WORKLOADS[workload]
@@ -66,7 +66,7 @@ def _count_pairs(sim):
     """Unordered pairs within r_cut (at least one owned) evaluated by one pass (collective sum)."""
     from decomposition import Halo
 
-    from .neighbours import count_pairs
+    from ..core.neighbours import count_pairs
 
     halo = Halo(sim.decomp, sim.p["x"])
     cols = sim.grid.columns(halo.x, sim.n_owned)
@@ -98,7 +98,7 @@ def first_step_seconds(workload, n, cache_dir):
     """Wall seconds of a fresh process from start to the end of its first step (imports included)."""
     env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir, NUMBA_NUM_THREADS="1")
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "sphve.bench", "--first-step", workload, str(n)], env=env,
+    subprocess.run([sys.executable, "-m", "sphve.run.bench", "--first-step", workload, str(n)], env=env,
                    check=True, capture_output=True)
     return time.perf_counter() - t0
 
@@ -108,10 +108,10 @@ def worker(workload, n, steps):
     import numba
     from mpi4py import MPI
 
-    from .run.actions import EachStep
-    from .run.control import RunControl
-    from .run.loop import advance
-    from .simulation import Simulation
+    from ..core.simulation import Simulation
+    from .actions import EachStep
+    from .control import RunControl
+    from .loop import advance
 
     sim = Simulation(_scene(workload, n), MPI.COMM_WORLD)
     dec = sim.decomp
@@ -161,7 +161,7 @@ def _run_worker(workload, ranks, threads, n, steps, launcher=None):
     and {threads}, e.g. srun on a cluster) with ``threads`` numba threads per rank."""
     from .launch import python_job, run
 
-    cmd, env = python_job(ranks, ["-m", "sphve.bench", workload, str(n), str(steps)], threads, launcher)
+    cmd, env = python_job(ranks, ["-m", "sphve.run.bench", workload, str(n), str(steps)], threads, launcher)
     out = run(cmd, env, capture=True)
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
     if not lines:
@@ -231,11 +231,11 @@ def start_up(as_json, workload="oldroyd-b-box", n=10):
 
 
 def _worker_main(argv):
-    """The body of a worker process (`python -m sphve.bench ...`, launched by `launch` and `start_up`)."""
+    """The body of a worker process (`python -m sphve.run.bench ...`, launched by `launch` and `start_up`)."""
     from mpi4py import MPI
 
     if argv[1] == "--first-step":
-        from .simulation import Simulation
+        from ..core.simulation import Simulation
 
         Simulation(_scene(argv[2], int(argv[3])), MPI.COMM_WORLD).step()
     else:
@@ -252,6 +252,6 @@ if __name__ == "__main__":
     except BaseException as exc:  # one failed rank ends the whole worker job (no rank left waiting)
         from mpi4py import MPI
 
-        from .commands._common import abort_job
+        from ..commands._common import abort_job
 
         abort_job(MPI.COMM_WORLD, exc)

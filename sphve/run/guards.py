@@ -14,10 +14,11 @@ import math
 
 import numpy as np
 
-from . import logs, state
-from .geometry import minimum_image
-from .physics.diagnostics import SCAN, GuardScale, guard_scan, sym3_min_eigenvalue
-from .run.actions import Action
+from ..core import state
+from ..core.geometry import minimum_image
+from ..physics.diagnostics import SCAN, GuardScale, guard_scan, sym3_min_eigenvalue
+from . import logs
+from .actions import Action
 from .triggers import Every
 
 #: Every guard and the likely remedy it names.

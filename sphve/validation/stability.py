@@ -13,15 +13,15 @@ import time
 
 import numpy as np
 
-from . import smoke
-from .guards import GuardViolation
-from .physics.diagnostics import kinetic_energy, max_density_error, min_conformation_eigenvalue
-from .run.control import RunControl
-from .run.loop import advance, guard_actions
-from .scene import SceneError, load_scene, scene_data
-from .simulation import Simulation
-from .state import FLUID
-from .timestep import TimeStepError
+from ..core.simulation import Simulation
+from ..core.state import FLUID
+from ..core.timestep import TimeStepError
+from ..physics.diagnostics import kinetic_energy, max_density_error, min_conformation_eigenvalue
+from ..run import smoke
+from ..run.control import RunControl
+from ..run.guards import GuardViolation
+from ..run.loop import advance, guard_actions
+from ..scene import SceneError, load_scene, scene_data
 
 
 def _couette(wi, beta, res=10):
@@ -51,7 +51,7 @@ def _sphere_shear(de, beta=0.9):
 
 
 def _stiff(kind):
-    from .validation.shortrange_cases import stiff_scene
+    from .shortrange_cases import stiff_scene
 
     d, _ = stiff_scene(kind)
     return d
@@ -69,7 +69,7 @@ def _scaled(key, factor, scene="couette-startup"):
 def _fixed_dt(factor):
     """couette-startup with a fixed dt of ``factor`` times the automatic limit (forced above it): the limit
     a run takes, with the wall speed in the sound limit, before the initial-acceleration check."""
-    from .timestep import scene_timestep
+    from ..core.timestep import scene_timestep
 
     d = scene_data("couette-startup")
     limit = min(scene_timestep(load_scene(d)).limits.values())  # the run's own (plan = run)

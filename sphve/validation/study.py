@@ -19,28 +19,28 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from . import logs, smoke
-from .resources import seconds_for
+from ..run import logs, smoke
+from ..run.resources import seconds_for
 
 
 def _startup(case, kind):
     def run(comm, res, overrides):
-        from .validation.cases import _startup_case
+        from .cases import _startup_case
 
         return _startup_case(case, comm, False, overrides, kind, nz=res)
     return run
 
 
 def _rotation(comm, res, overrides):
-    from .validation.sphere_cases import _rotation as rotation
+    from .sphere_cases import _rotation as rotation
 
     return rotation("sphere-rotation-newtonian", comm, False, overrides, res=res)
 
 
 def _drag(comm, res, overrides):
     """phi = 0.125 at L/dx = res (a/dx = 0.31 res): the error of K against Zick & Homsy."""
-    from .validation.report import case_result
-    from .validation.sphere_cases import DRAG, drag_run
+    from .report import case_result
+    from .sphere_cases import DRAG, drag_run
 
     t0 = time.perf_counter()
     sim, r = drag_run("periodic-array-drag", comm, 0.125, res, overrides, DRAG["t_end"])
@@ -52,7 +52,7 @@ def _drag(comm, res, overrides):
 def _squeeze(comm, res, overrides):
     """The quick squeeze-pair geometry (8a box, from s = 1.5 a; gaps 0.5, 0.2, 0.1 a) at a/dx = res: the
     largest error of the approach speed against the exact two-sphere resistance."""
-    from .validation.shortrange_cases import _squeeze as squeeze
+    from .shortrange_cases import _squeeze as squeeze
 
     return squeeze("squeeze-pair", comm, True, overrides, res=res)
 
@@ -64,7 +64,7 @@ ROTATION_DE1_LAMBDAS = 2
 def _rotation_de1(comm, res, overrides):
     """A free sphere in Oldroyd-B shear at De = 1, beta = 0.385 (6a cube, walls at -+3a) at a/dx = res:
     its rotation rate at t = 2 lambda; the error is set against the Richardson extrapolate (`richardson`)."""
-    from .validation.rotation_studies import viscoelastic
+    from .rotation_studies import viscoelastic
 
     r = viscoelastic(comm, res=res, lambdas=ROTATION_DE1_LAMBDAS, overrides=overrides)
     return {**r, "value": r["omega_ratio_at_lambda"][str(ROTATION_DE1_LAMBDAS)], "error": None}

@@ -66,7 +66,7 @@ def reached(sim):
 def check(sim):
     """Raise SmokeStop when ``sim`` is to take a step beyond its smoke run's cap (`Simulation.step`)."""
     if reached(sim):
-        from .validation.report import run_fields  # what every result row states of its simulation
+        from ..validation.report import run_fields  # what every result row states of its simulation
 
         summary = {**run_fields(sim), "t": sim.t}
         raise SmokeStop(f"smoke run ({ENV_STEPS}={steps()}): stopped after {sim.step_count} steps at t = "

@@ -15,8 +15,8 @@ import time
 
 from mpi4py import MPI
 
+from ..scene import builtin_scenes, load_scene
 from .resources import count_particles
-from .scene import builtin_scenes, load_scene
 
 #: The largest scene warmed by running it (particles): the paper-size scenes (150,000 and more) are skipped.
 LIMIT = 120_000

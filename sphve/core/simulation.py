@@ -12,16 +12,17 @@ import numpy as np
 
 from decomposition import Decomposition, Halo, LeesEdwards, imbalance, migrate
 
-from . import lattice, smoke, state
-from .bodies.spheres import SphereGroup, SphereSet
+from ..bodies.spheres import SphereGroup, SphereSet
+from ..physics.density import number_density, polymer_stress_factors, pressure_factors
+from ..physics.rates import Factors, FinishCoef, finish_rates, solid_forces
+from ..run import smoke
+from ..terms import build_terms
+from ..terms.work import PairWork
+from . import lattice, state
 from .integrator import FluidGroup, VelocityVerlet
 from .model import Coefficients
 from .neighbours import CellGrid
-from .physics.density import number_density, polymer_stress_factors, pressure_factors
-from .physics.rates import Factors, FinishCoef, finish_rates, solid_forces
 from .scratch import Scratch
-from .terms import build_terms
-from .terms.work import PairWork
 from .timers import PhaseTimers
 from .timestep import scene_timestep
 
@@ -115,7 +116,7 @@ class Simulation:
         """The simulation saved in checkpoint ``path`` (written by `io.checkpoint.write_checkpoint`) on
         ``comm``. On the same rank count and process grid it continues bit-identically (rows, their order,
         the rates of the last evaluation); on another the rows, rates included, are migrated first."""
-        from .io.checkpoint import read_header, read_state
+        from ..io.checkpoint import read_header, read_state
 
         head = read_header(path)
         sim = cls(scene, comm, particles={"x": np.zeros((0, 3))})  # no lattice: the rows come from the file
@@ -240,9 +241,9 @@ class Simulation:
         their lever from the sphere's centre (in the pressure, viscous and polymer parts), the sphere pairs'
         lubrication (averaged over the steps since the last call) and repulsion, and the kinetic parts of
         fluid and spheres. Wall pairs are not counted. Uses the densities of the last rate evaluation."""
-        from .physics.boundary import BoundaryCells, Rows
-        from .physics.rates import FluidInputs, sorted_inputs
-        from .physics.stress import PARTS, boundary_virial, kinetic, pair_virial, sphere_kinetic
+        from ..physics.boundary import BoundaryCells, Rows
+        from ..physics.rates import FluidInputs, sorted_inputs
+        from ..physics.stress import PARTS, boundary_virial, kinetic, pair_virial, sphere_kinetic
 
         self.decomp.set_time(self.t)
         p, coef, n = self.p, self.coef, self.n_owned

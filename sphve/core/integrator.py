@@ -15,7 +15,7 @@ c = c~ + dt/2 cdot. The bodies take the same split and place their boundary part
 import numpy as np
 from numba import njit, prange
 
-from .physics.exclusion import exclude_from_walls
+from ..physics.exclusion import exclude_from_walls
 from .state import FLUID
 
 

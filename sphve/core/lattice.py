@@ -6,7 +6,7 @@ jitter is a hash of the global id, so the initial state does not depend on the n
 
 import numpy as np
 
-from .bodies import spheres
+from ..bodies import spheres
 from .state import FLUID, SPHERE, WALL
 
 _M1 = np.uint64(0x9E3779B97F4A7C15)
