@@ -20,8 +20,10 @@ timeout 900 mpiexec.openmpi -n 4 $V -m pytest --with-mpi -m "mpi and not slow" -
   tests/mpi/test_grid4_mpi.py
 rc_mpi4=$?
 [ $rc_mpi4 -eq 5 ] && rc_mpi4=0
-unset NUMBA_NUM_THREADS
-NUMBA_NUM_THREADS=2 timeout 1800 $V -m pytest -q --color=no -p no:cacheprovider --durations=15 tests
+# The serial suite on two worker processes of one thread each (pytest-xdist, whole modules per worker):
+# most tests are a small scene and a few steps, where two processes beat one of two threads.
+NUMBA_NUM_THREADS=1 timeout 1800 $V -m pytest -n 2 --dist loadfile -q --color=no -p no:cacheprovider \
+  --durations=15 tests
 rc_ser=$?
 [ $rc_mpi -eq 0 ] || echo "ERROR: the 2-rank MPI suite failed (rc=$rc_mpi)" >&2
 [ $rc_mpi4 -eq 0 ] || echo "ERROR: the 4-rank MPI test failed (rc=$rc_mpi4)" >&2

@@ -12,7 +12,7 @@ PINS=(numpy==2.4.6 numba==0.68.1 llvmlite==0.50.0 mpi4py==4.1.2 Cython==3.3.2 pk
       setuptools==84.2.1 packaging==26.4)
 # the optional extras of pyproject.toml, [test] and [plot], pinned here, and the linter `make lint` runs;
 # MDAnalysis is the independent H5MD reader the output tests read a 2-rank file with
-EXTRAS=(pytest==9.2.0 pytest-mpi==0.6 MDAnalysis==2.11.0 matplotlib==3.11.2 ruff==0.17.7)
+EXTRAS=(pytest==9.2.0 pytest-mpi==0.6 pytest-xdist==3.8.0 MDAnalysis==2.11.0 matplotlib==3.11.2 ruff==0.17.7)
 APT_PKGS=(openmpi-bin libopenmpi-dev libhdf5-openmpi-dev pkgconf)
 PARALLEL_HDF5=1
 

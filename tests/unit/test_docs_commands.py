@@ -4,7 +4,7 @@ The commands are parsed from the pages themselves: a code block whose first line
 of commands (continuation lines joined, trailing comments dropped). Each runs in a scratch copy of the
 checkout (README, docs/, scripts/, jobs/, Makefile; the same .venv), in page order, after `source
 scripts/mpi-env.sh` (README: once per terminal) and the `source` lines above it on its page, with
-`SPHVE_SMOKE=3` (sphve/smoke.py: three steps per simulation, scenes above 50,000 lattice sites
+`SPHVE_SMOKE=3` (sphve/run/smoke.py: three steps per simulation, scenes above 50,000 lattice sites
 coarsened; results are marked as smoke runs). Each must exit 0 and leave the files it names (`--out DIR`,
 `--png`, `--csv`, `> FILE`). A command added to a page runs here too; the few that cannot run on this
 machine are listed in NOT_HERE with the reason, and that list is checked against the pages so that it
@@ -174,6 +174,9 @@ def test_page_commands_run(page, sandbox):
     """Each command of the page exits 0 and writes what it names, in its shortened form."""
     env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_"))}  # a fresh terminal's
     env.update(SMOKE)
+    # `make demo`/`make validate` run against the installed environment, never reinstall it from the
+    # scratch copy (the .venv is shared: a stale stamp would point the editable install at the copy)
+    env["MAKEFLAGS"] = "-o .venv/.stamp"
     # the pages assume a terminal where README's `source scripts/mpi-env.sh` ran (Open MPI as root)
     sourced, failures, times = ["source scripts/mpi-env.sh"], [], []
     for n, cmd in page_commands(page):

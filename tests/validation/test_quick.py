@@ -10,21 +10,38 @@ at t ~ 0.28).
 import pytest
 from mpi4py import MPI
 
+from sphve.validation import shear_cases, shortrange_cases
 from sphve.validation.cases import CASES, run_case
 
 #: The quick forms' bounds, pinned here (a loosened tolerance in sphve/validation fails this test):
 #: 1% of V for couette-startup and couette-steady, 1% relative for the Lees-Edwards stress.
 QUICK = {"couette-startup": 0.01, "couette-steady": 0.01, "lees-edwards-newtonian": 0.01,
          "lees-edwards-oldroyd-b": 0.01}
+#: the quick forms of `make validate-quick` only (about a minute each on one core); the default suite runs
+#: their code paths at a size that takes seconds (below)
+SLOW_QUICK = ("lees-edwards-newtonian", "lees-edwards-oldroyd-b")
 
 
-@pytest.mark.parametrize("case", list(QUICK))
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c in SLOW_QUICK else c
+                                  for c in QUICK])
 def test_quick_case_passes(case):
     res = run_case(case, MPI.COMM_SELF, quick=True)
     print(res)
     assert res["error"] <= QUICK[case] and res["tolerance"] == QUICK[case], res
     assert res["passed"]
     assert res["steps"] > 100 and res["n_particles"] > 1000
+
+
+@pytest.mark.parametrize("case", SLOW_QUICK)
+def test_lees_edwards_quick_forms_at_l_over_dx_10(case, monkeypatch):
+    """The Lees-Edwards quick forms through the whole case path (`sphve validate`'s row) in seconds: the
+    same box at L/dx = 10 instead of 20, against the same exact references (Newtonian: sigma_xz = eta rate;
+    Oldroyd-B: the start-up of homogeneous shear, physics.md 8.3) and the same 1% bound, which homogeneous
+    shear keeps at this resolution too (measured 0.37% and 0.12%)."""
+    monkeypatch.setitem(shear_cases.SIZE, "dx", 0.05)
+    res = run_case(case, MPI.COMM_SELF, quick=True)
+    assert res["tolerance"] == QUICK[case] and res["error"] <= QUICK[case] and res["passed"], res
+    assert res["n_particles"] == 1000 and res["steps"] > 100
 
 
 @pytest.mark.slow
@@ -143,6 +160,7 @@ def test_quick_stiff_short_range():
     assert all(r["min_gap"] > 0 and r["dt_limit"] == "viscous" for r in res["runs"])
 
 
+@pytest.mark.slow  # ~1 min on one core: `make validate-quick`; its code path in seconds below
 def test_quick_settle_floor():
     """A heavy sphere settles onto the floor of a z-channel (the closed box in the full case) with
     sphere-wall repulsion: at rest at the gap where Eq. 9 balances its net weight (within 10%; the reference
@@ -152,3 +170,17 @@ def test_quick_settle_floor():
     print({k: res[k] for k in ("gap", "gap_ref", "min_gap", "fluid_inside", "fluid_speed_over_settling")})
     assert res["passed"] and res["fluid_inside"] == 0 and res["stopped_at"] is not None, res
     assert abs(res["gap"] / res["gap_ref"] - 1) <= 0.10
+
+
+def test_settle_floor_path_at_a_over_dx_3(monkeypatch):
+    """settle-floor's whole case path in seconds: a/dx = 3, a 3a cube, from s = 0.4 a. The sphere must come
+    to rest (the case's at-rest stop) between the floor and its start, with no fluid particle inside it or
+    the walls at any sampled step (the case's criterion, exact at any resolution). The 10% gap bound is the
+    a/dx = 4 quick form's (`make validate-quick`): at a/dx = 3 the gap is measured 14% above the balance,
+    which the row reports as a FAIL; only the path is checked here."""
+    monkeypatch.setitem(shortrange_cases.SETTLE, "res_quick", 3)
+    monkeypatch.setitem(shortrange_cases.SETTLE, "box_quick", (3.0, 3.0, 3.0))
+    monkeypatch.setitem(shortrange_cases.SETTLE, "s0_quick", 0.4)
+    res = run_case("settle-floor", MPI.COMM_SELF, quick=True)
+    assert res["result"] in ("pass", "FAIL") and res["stopped_at"] is not None, res
+    assert res["fluid_inside"] == 0 and 0 < res["min_gap"] <= res["gap"] < 0.4, res
