@@ -50,7 +50,7 @@ def main():
         u = speed(gap)
         s.velocity[0] = [u, 0.0, 0.0]
         s.velocity[1] = [-u, 0.0, 0.0]
-        if not sim._have_rates:
+        if not sim.have_rates:
             sim.initialise()
         sim.step()
         gap = float(np.linalg.norm(s.centre[1] - s.centre[0]) - 2.0)

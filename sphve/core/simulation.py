@@ -107,6 +107,18 @@ class Simulation:
         local = np.array([np.count_nonzero(self.p["kind"][:self.n_owned] == k) for k in kinds], dtype=float)
         return {state.KIND_NAMES[k]: int(v) for k, v in zip(kinds, self.decomp.sum(local), strict=True)}
 
+    @property
+    def have_rates(self):
+        """Whether the rates of the present state are evaluated (a checkpoint records it)."""
+        return self._have_rates
+
+    def set_rows(self, rows, with_rates=False):
+        """Replace this rank's particle rows (a tool that traces or trims them: `run.bench`'s memory count,
+        `validation.angular`'s blob); unless they carry the present rates (``with_rates``: copies of the
+        rows), the rates are evaluated again at the next step."""
+        self.p = rows
+        self._have_rates = self._have_rates and with_rates
+
     def fluid_mask(self):
         """Boolean mask of this rank's fluid particles."""
         return self.p["kind"] == state.FLUID

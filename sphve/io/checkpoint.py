@@ -40,7 +40,7 @@ def write_checkpoint(sim, path, reason, scene_dict, extra=None):
              "dims": np.asarray(decomp.dims, dtype=np.int64), "edges": np.concatenate(decomp.edges),
              "reason": reason,
              "scene_json": json.dumps(json_safe(scene_dict), allow_nan=False),
-             "have_rates": bool(sim._have_rates)}
+             "have_rates": bool(sim.have_rates)}
     attrs.update(extra or {})
     parallel = parallel_hdf5_available() and decomp.size > 1
     if parallel:

@@ -85,7 +85,7 @@ def _step_array_bytes(sim):
     import tracemalloc
 
     tracemalloc.start()
-    sim.p = {k: (None if a is None else a.copy()) for k, a in sim.p.items()}
+    sim.set_rows({k: (None if a is None else a.copy()) for k, a in sim.p.items()}, with_rates=True)
     sim.scratch.clear()  # the reused work arrays are allocated again, traced, in this step
     tracemalloc.reset_peak()
     sim.step()

@@ -51,7 +51,8 @@ def blob_simulation(comm, model="sphve", polymer=False, sphere=False, shear=None
     p = sim.p
     r = p["x"] - BOX / 2
     keep = (np.einsum("ij,ij->i", r, r) < BLOB**2) | (p["kind"] == SPHERE)
-    sim.p = p = {k: a[keep] for k, a in p.items()}
+    sim.set_rows({k: a[keep] for k, a in p.items()})
+    p = sim.p
     fluid = p["kind"] == FLUID
     u = 0.3 * _random(p["gid"], 11, 3)
     if shear is not None:
