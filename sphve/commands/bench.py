@@ -35,9 +35,14 @@ def add_arguments(p):
 def run(args, comm):
     """Benchmark standard workloads on several layouts (each in its own mpiexec)."""
     if args.update_throughput:
+        import subprocess
+
         from ..run.throughput import TARGET, update
 
-        data = update(args.n, args.repeat if args.repeat > 1 else 3, args.raw)
+        try:
+            data = update(args.n, args.repeat if args.repeat > 1 else 3, args.raw)
+        except (ValueError, subprocess.CalledProcessError) as exc:
+            fail(comm, f"--update-throughput: {exc}", code=1)
         logs.get().info(logs.json_line(data) if args.json else f"wrote {TARGET}: {data['source']}")
         return 0
     from ..run.bench import WORKLOADS, check_size, launch

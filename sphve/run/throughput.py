@@ -22,6 +22,7 @@ TARGET = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "throu
 
 
 def bench(args):
+    """The measurement rows of one `sphve bench --json` child process with ``args``."""
     cmd = [sys.executable, "-m", "sphve.cli", "bench", "--json", "--no-start-up", *args]
     out = subprocess.run(cmd, capture_output=True, text=True, check=True)
     rows = [json.loads(line) for line in out.stdout.splitlines() if line.startswith("{")]

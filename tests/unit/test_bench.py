@@ -1,5 +1,7 @@
 """The bench worker reports the keys `sphve bench --json` promises, with self-consistent values."""
 
+import json
+
 from sphve.run.bench import worker
 
 
@@ -36,3 +38,33 @@ def test_sphere_suspension_workload_has_125_spheres_and_times_rigid_bodies():
     res = worker("sphere-suspension", 30, 1)
     assert "rigid bodies" in res["phase_share"]
     assert res["n_particles"] < 30**3 + 125 * 40  # fluid inside the spheres was replaced, not added to
+
+
+def test_update_throughput_writes_the_plan_file(tmp_path, monkeypatch):
+    """`sphve bench --update-throughput`'s arithmetic on synthetic bench rows: the per-core rates, the
+    per-kind costs (a sphere particle: the suspension's time beyond its fluid at the box's cost), the
+    parallel efficiency of the 2 x 1 run and the fixed step cost; the file `sphve plan` reads is written."""
+    from sphve.run import throughput
+    from sphve.run.bench import WORKLOADS
+
+    def row(w, ranks=1, rate=1e5, n=1000):
+        kinds = {"fluid": 900, "wall": 0, "sphere": 100} if "suspension" in w else {"fluid": n, "wall": 0,
+                                                                                    "sphere": 0}
+        return {"workload": w, "ranks": ranks, "threads": 1, "n_particles": n, "n_of_kinds": kinds,
+                "particle_steps_per_s": rate * ranks * (0.9 if ranks == 2 else 1.0),
+                "particle_steps_per_s_per_core": rate * (0.5 if "suspension" in w else 1.0),
+                "s_per_step": n / rate, "bytes_per_particle": 700.0}
+
+    def fake(args):
+        ws = args[args.index("--workloads") + 1].split(",")
+        layouts = args[args.index("--layouts") + 1].split(",")
+        return [row(w, int(lay[0])) for w in ws for lay in layouts]
+
+    monkeypatch.setattr(throughput, "bench", fake)
+    target = tmp_path / "throughput.json"
+    data = throughput.update(n=10, repeat=1, target=str(target))
+    assert json.loads(target.read_text()) == data and data["parallel_efficiency"] == 0.9
+    assert set(data["particle_steps_per_s_per_core"]) == set(WORKLOADS)
+    # suspension: 1000 particles at 5e4/s = 0.02 s, its 900 fluid at 1e-5 s each = 0.009 s: 0.011 s / 100
+    assert data["s_per_particle_step"]["oldroyd-b"] == {"periodic": 1e-5, "walled": 1e-5, "sphere": 1.1e-4}
+    assert data["source"].startswith("sphve bench --update-throughput --n 10 --repeat 1")
