@@ -528,6 +528,13 @@ def pair_separation(s):
     return float(d[0]), float(d[2]), float(np.linalg.norm(d))
 
 
+def unwrapped(prev_unwrapped, prev_raw, raw, length):
+    """The next value of a minimum-image coordinate followed continuously (its step wrapped into
+    [-length/2, length/2]): a pair that ends past half the box is not imaged back to the far side."""
+    step = raw - prev_raw
+    return prev_unwrapped + step - length * round(step / length)
+
+
 def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every=10, reverse=False):
     """One Lees-Edwards pair trajectory: rows (t, X, Z) every ``every`` steps until the outgoing branch has
     passed |X| = 0.85 X0 (or ``strain``), and its `fore_aft_asymmetry` at 0.8 X0; (dict, sim). With
@@ -542,11 +549,13 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
     x0, z0, _ = pair_separation(s)
     x0 = x_start = abs(x0)  # they start half a box apart (X = -+L_x/2 alike): the approach has X > 0
     path, min_gap, turned, t_rev = [], np.inf, False, None
-    X_prev = x_start
+    X_prev = X_far = x_start  # X_far: X followed continuously (the return error's)
+    Lx = scene.domain.size[0]
 
     def sample(sim):
-        nonlocal min_gap, turned, t_rev, X_prev
+        nonlocal min_gap, turned, t_rev, X_prev, X_far
         X, Z, r = pair_separation(s)
+        X_far = unwrapped(X_far, X_prev, X, Lx)
         min_gap = min(min_gap, r - 2.0)
         if sim.step_count % every == 0:
             path.append((sim.t, X, Z))
@@ -564,8 +573,8 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
     advance_guarded(sim, scene.time.t_end, until=ended, each=sample)
     path.append((sim.t, *pair_separation(s)[:2]))
     X, Z, _ = pair_separation(s)
-    back = {"t_reversed": t_rev, "return_error": math.hypot(X - x_start, Z - z0) if t_rev else None,
-            "X_end": X, "Z_end": Z}
+    back = {"t_reversed": t_rev, "return_error": math.hypot(X_far - x_start, Z - z0) if t_rev else None,
+            "X_end": X, "X_end_unwrapped": X_far, "Z_end": Z}
     if reverse:
         kind, err, z_in, z_out = "reversed", None, None, None
     else:

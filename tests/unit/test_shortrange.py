@@ -168,3 +168,17 @@ def test_approach_limit_halves_the_room_and_keeps_momentum():
     assert (V[0, 0] - V[1, 0]) * dt == pytest.approx(-0.5 * (1e-4 - stop), rel=1e-12)
     assert V[0, 1] == 0.2 and np.allclose(V[2:], [[1.0, 0, 0], [-1.0, 0, 0]])  # separating: untouched
     assert np.allclose(mass @ V, p0, rtol=0, atol=1e-15)
+
+
+def test_pair_le_return_error_follows_x_past_half_the_box():
+    """The reversal test's X is followed continuously: a pair ending 1.17 a past its start at X0 = 10 a in a
+    20 a box (imaged to -8.83 a, the a/dx 3 run's end) is 11.17 a away, not -8.83 a (its error 1.17 a, not
+    18.8 a); ordinary steps are unchanged."""
+    from sphve.validation.shortrange_cases import unwrapped
+
+    assert unwrapped(9.9, 9.9, 9.95, 20.0) == pytest.approx(9.95)
+    assert unwrapped(9.99, 9.99, -9.98, 20.0) == pytest.approx(10.02)
+    x, raw = 9.0, 9.0
+    for new in (9.5, 9.99, -9.6, -9.2, -8.83):
+        x, raw = unwrapped(x, raw, new, 20.0), new
+    assert x == pytest.approx(11.17)
