@@ -7,7 +7,7 @@ the standard error of 5 block averages (``*_error``, in the same units). One JSO
 line per run on stdout (rank 0), with its wall time.
 
     NUMBA_NUM_THREADS=1 mpiexec -n 2 python scripts/studies/suspension_table.py --phi 0.05 0.1 0.2 \
-        > docs/data/suspension-rheology.jsonl
+        [--set lubrication.torques=false] > docs/data/suspension-rheology.jsonl
 """
 
 import argparse
@@ -43,13 +43,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--phi", type=float, nargs="+", default=[0.05, 0.1, 0.2])
     ap.add_argument("--wi", type=float, nargs="+", default=[0.0, 1.0])
+    ap.add_argument("--set", action="append", default=[], help="scene override key=value for every run, "
+                    "the fluid-only references too (repeatable)")
     args = ap.parse_args()
     comm = MPI.COMM_WORLD
     for wi in args.wi:
         # the fluid alone: the suspension scene's fluid, box and lattice (no spheres: phi -> its own row)
         t0 = time.perf_counter()
         try:
-            _, ref = run("bulk-shear-newtonian", comm, wi, ["fluid.viscous_form='hu-adams'"])
+            _, ref = run("bulk-shear-newtonian", comm, wi, ["fluid.viscous_form='hu-adams'", *args.set])
         except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): one row says so, nothing measured
             if comm.rank == 0:
                 print(json_line({"Wi": wi, "phi": 0.0, **smoke.result(exc, t0)}), flush=True)
@@ -57,7 +59,7 @@ def main():
         if comm.rank == 0:
             print(json_line({"Wi": wi, "phi": 0.0, **ref}), flush=True)
         for phi in args.phi:
-            sim, r = run("suspension-rheology", comm, wi, [f"suspension.phi={phi}"])
+            sim, r = run("suspension-rheology", comm, wi, [f"suspension.phi={phi}", *args.set])
             sc = sim.scene
             phi_actual = len(sc.spheres) * sc.spheres[0].volume / float(sim.decomp.length.prod())
             z = ref["sigma_zx"]
@@ -67,7 +69,8 @@ def main():
                      N1_ratio=r["N1"] / ref["N1"] if wi > 0 else None, spheres=len(sc.spheres),
                      n_particles=sim.n_total())
             if comm.rank == 0:
-                print(json_line({"Wi": wi, "phi": phi_actual, "phi_asked": phi, **r}), flush=True)
+                row = {"Wi": wi, "phi": phi_actual, "phi_asked": phi, **r, "set": args.set}
+                print(json_line(row), flush=True)
 
 
 if __name__ == "__main__":

@@ -459,6 +459,36 @@ def fore_aft_asymmetry(path, x_match):
     return ("passing" if passing else "swapping"), err, z_in, z_out
 
 
+#: |X| / a at which a reversal run's return is compared with its way in (`return_offsets`)
+RETURN_XS = (9.5, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0, 0.5)
+
+
+def return_offsets(path, t_rev, length, xs=RETURN_XS):
+    """A reversal run's Z on the way back minus Z on the way in at equal X (the path's rows t, X, Z; X of the
+    way back followed continuously over the box ``length`` along x, so past half the box it is not imaged):
+    {x: Z_back(x) - Z_in(x)} for each x both branches reach. Stokes flow retraces its path: every entry 0."""
+    t, X, Z = np.asarray(path, dtype=float).T
+    back = t > t_rev
+    Xb = X[back].copy()
+    for j in range(1, len(Xb)):  # undo the minimum image's jump at half the box
+        Xb[j] = unwrapped(Xb[j - 1], X[back][j - 1], X[back][j], length)
+
+    def z_at(Xs, Zs, x):
+        hit = np.flatnonzero((Xs[:-1] - x) * (Xs[1:] - x) <= 0)
+        if not len(hit):
+            return None
+        j = hit[0]
+        w = 0.0 if Xs[j + 1] == Xs[j] else (x - Xs[j]) / (Xs[j + 1] - Xs[j])
+        return float(Zs[j] + w * (Zs[j + 1] - Zs[j]))
+
+    out = {}
+    for x in xs:
+        zi, zb = z_at(X[~back], Z[~back], x), z_at(Xb, Z[back], x)
+        if zi is not None and zb is not None:
+            out[x] = zb - zi
+    return out
+
+
 def _pair_shear(case, comm, quick, overrides):
     """Two spheres meeting in Newtonian shear: Stokes flow is reversible, so the trajectory is fore-aft
     symmetric (Batchelor & Green 1972, physics.md 8.7). The measure compares the offsets at |X| = 0.8 of
@@ -535,13 +565,15 @@ def unwrapped(prev_unwrapped, prev_raw, raw, length):
     return prev_unwrapped + step - length * round(step / length)
 
 
-def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every=10, reverse=False):
+def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every=10, reverse=False,
+                re=PAIR_LE["re"]):
     """One Lees-Edwards pair trajectory: rows (t, X, Z) every ``every`` steps until the outgoing branch has
     passed |X| = 0.85 X0 (or ``strain``), and its `fore_aft_asymmetry` at 0.8 X0; (dict, sim). With
     ``reverse``, the shear and every velocity are reversed (`Simulation.reverse_shear`) when the pair is
     aligned in the gradient direction (X changes sign near contact) and the run goes on as long again: the
-    pair must come back to its start (``return_error``: |(X, Z) - (X0, Z0)| / a)."""
-    d = pair_le_scene(res, offset, strain=strain)
+    pair must come back to its start (``return_error``: |(X, Z) - (X0, Z0)| / a). ``re``: the Reynolds
+    number gamma a^2 / nu (the case's 0.05; lower values test whether a shift is inertial)."""
+    d = pair_le_scene(res, offset, re=re, strain=strain)
     scene = load_scene(d, overrides)
     sim = Simulation(scene, comm)
     sim.initialise()
@@ -577,6 +609,8 @@ def pair_le_run(comm, res, offset, strain=PAIR_LE["strain"], overrides=(), every
             "X_end": X, "X_end_unwrapped": X_far, "Z_end": Z}
     if reverse:
         kind, err, z_in, z_out = "reversed", None, None, None
+        if t_rev is not None:
+            back["return_offsets"] = {str(x): v for x, v in return_offsets(path, t_rev, Lx).items()}
     else:
         kind, err, z_in, z_out = fore_aft_asymmetry(path, 0.8 * x0)
     out = {"res": res, "offset": offset, "box": list(scene.domain.size),

@@ -182,3 +182,22 @@ def test_pair_le_return_error_follows_x_past_half_the_box():
     for new in (9.5, 9.99, -9.6, -9.2, -8.83):
         x, raw = unwrapped(x, raw, new, 20.0), new
     assert x == pytest.approx(11.17)
+
+
+def test_reversal_return_offsets_at_equal_x():
+    """`return_offsets` compares the way back with the way in at equal X: a synthetic path that comes in on
+    Z = -0.8 from X = 10 to 0 and goes back on Z = -0.8 - 0.01 X past half the 20 a box (imaged to negative
+    X) reads -0.01 x at each x; a path that retraces itself reads 0 everywhere (the Stokes reference)."""
+    from sphve.validation.shortrange_cases import return_offsets
+
+    xin = np.linspace(10.0, 0.05, 200)
+    xback = np.linspace(0.05, 11.0, 220)
+    t = np.arange(420, dtype=float)
+    X = np.concatenate([xin, np.where(xback > 10.0, xback - 20.0, xback)])
+    Z = np.concatenate([np.full(200, -0.8), -0.8 - 0.01 * xback])
+    out = return_offsets(np.column_stack([t, X, Z]), 199.5, 20.0)
+    assert set(out) == {9.5, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0, 0.5}
+    for x, dz in out.items():
+        assert dz == pytest.approx(-0.01 * x, abs=1e-12)
+    same = np.column_stack([t[:400], np.concatenate([xin, xin[::-1]]), np.full(400, -0.8)])
+    assert all(abs(v) < 1e-15 for v in return_offsets(same, 199.5, 20.0).values())
