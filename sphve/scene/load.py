@@ -244,6 +244,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
     fluid_values.setdefault("viscous_form", preset["viscous_form"])
     fluid_values.setdefault("boundary_viscous_form", preset["boundary_viscous_form"])
     fluid_values.setdefault("boundary_pressure", preset["boundary_pressure"])
+    fluid_values.setdefault("exclusion", preset["exclusion"])
     fluid = Fluid(**fluid_values)
     walls = []
     for wall_values in _read_table_or_array("walls", data.get("walls"), Walls):

@@ -63,3 +63,51 @@ def test_exclusion_keeps_the_fluid_out_of_a_sphere_pushed_onto_it():
     with_, sim = run("reflect")
     assert max(without) > 0  # the set-up does push fluid in
     assert max(with_) == 0
+
+
+def _reflect_direct(x, kind, centre, radius, box, periodic, offset):
+    """The reference: every fluid row against the nearest image of every sphere (O(rows x spheres))."""
+    x = x.copy()
+    moved = 0
+    for i in np.flatnonzero(kind == FLUID):
+        for c, a in zip(centre, radius):
+            r_c = c.astype(float).copy()
+            if periodic[2]:
+                k = np.floor((x[i, 2] - r_c[2]) / box[2] + 0.5)
+                r_c[2] += box[2] * k
+                r_c[0] += offset * k
+            for m in (0, 1):
+                if periodic[m]:
+                    r_c[m] += box[m] * np.floor((x[i, m] - r_c[m]) / box[m] + 0.5)
+            d = x[i] - r_c
+            r = np.linalg.norm(d)
+            if r < a:
+                x[i] = r_c + d * (2 * a - r) / r
+                moved += 1
+    return x, moved
+
+
+@pytest.mark.parametrize("offset", [0.0, 1.3, 7.9])
+def test_binned_exclusion_matches_the_direct_search(offset):
+    """The grid-binned `exclude_from_spheres` moves the same rows to the same places as a direct search over
+    every sphere's nearest image (periodic box, Lees-Edwards offsets 0, 1.3 and 7.9 > L_x, spheres across
+    the boundaries, sphere rows untouched)."""
+    rng = np.random.default_rng(7)
+    box = np.array([4.0, 3.0, 5.0])
+    per = np.array([True, True, True])
+    x = rng.random((3000, 3)) * box
+    kind = np.where(rng.random(3000) < 0.9, FLUID, SPHERE).astype(np.int8)
+    centre = np.array([[0.1, 1.5, 2.5], [2.0, 2.9, 4.9], [3.5, 0.4, 0.2], [2.0, 1.5, 2.5]])
+    radius = np.array([0.6, 0.5, 0.7, 0.4])
+    ref, n_ref = _reflect_direct(x, kind, centre, radius, box, per, offset)
+    got = x.copy()
+    n = exclude_from_spheres(got, kind, len(x), FLUID, centre, radius, (box, per, offset))
+    assert n_ref > 50 and n == n_ref
+    assert np.allclose(got, ref, rtol=0, atol=1e-12)
+    # a walled z (no z images) and the owned rows only (the last 500 rows are ghosts: untouched)
+    per = np.array([True, True, False])
+    ref, n_ref = _reflect_direct(x[:2500], kind[:2500], centre, radius, box, per, 0.0)
+    got = x.copy()
+    n = exclude_from_spheres(got, kind, 2500, FLUID, centre, radius, (box, per, 0.0))
+    assert n == n_ref and np.allclose(got[:2500], ref, rtol=0, atol=1e-12)
+    assert np.array_equal(got[2500:], x[2500:])
