@@ -2,14 +2,43 @@
 row: its fore-aft asymmetry, closest gap and path. Usage (2 ranks):
 
     mpiexec -n 2 python scripts/studies/pair_le.py --res 3 --offset 0.8 \\
-        [--set lubrication.torques=true] >> rows.jsonl
+        [--reverse] [--re 0.025] [--set lubrication.torques=true] >> rows.jsonl
+
+The reversal rows' return, Z back minus Z in at equal X (`return_offsets`), as a Markdown table:
+
+    python scripts/studies/pair_le.py --returns docs/data/pair-le.jsonl
 """
 
 import argparse
 import json
 
 
+def returns_table(path):
+    """The Markdown table of every reversal row in ``path``: Z_back - Z_in at the `RETURN_XS`."""
+    from sphve.validation.shortrange_cases import RETURN_XS, return_offsets
+
+    head = " | ".join(f"{x:g}" for x in RETURN_XS)
+    lines = [f"| a/dx | Re | offset / a | torques | {head} | Z_end - Z_0 | steps |",
+             "|" + "---|" * (len(RETURN_XS) + 6)]
+    with open(path) as f:
+        for line in f:
+            r = json.loads(line)
+            if not r.get("t_reversed"):
+                continue
+            o = return_offsets(r["path"], r["t_reversed"], r["box"][0])
+            cells = " | ".join(f"{o[x]:+.3f}" if x in o else "-" for x in RETURN_XS)
+            torques = "on" if r["torques"] else "off"
+            lines.append(f"| {r['res']} | {r['Re']:g} | {r['offset']:g} | {torques} | {cells} | "
+                         f"{r['Z_end'] - r['offset_initial']:+.3f} | {r['steps']:,} |")
+    return "\n".join(lines)
+
+
 def main():
+    import sys
+
+    if len(sys.argv) == 3 and sys.argv[1] == "--returns":
+        print(returns_table(sys.argv[2]))
+        return
     from mpi4py import MPI
 
     from sphve.validation.shortrange_cases import PAIR_LE, pair_le_run

@@ -57,12 +57,12 @@ SHELL_PLACEMENTS = ("rings", "fibonacci")
 #: the authors' polar rings (SHELL_PLACEMENTS). "sphve" balances the background pressure between solids
 #: (BOUNDARY_PRESSURES), "paper" and "morris" keep the paper's "absolute" form. "sphve" lets the tangential
 #: lubrication act on the surface velocities and as torques (``lubrication.torques``, issue 29), the others
-#: on the translation only (the paper's, physics.md 4.5). "sphve" puts fluid found inside a solid back out
-#: (``fluid.exclusion = "reflect"``, issue 29), the others leave it to the boundary pressure (the paper's).
+#: on the translation only (the paper's, physics.md 4.5). Every preset leaves fluid that enters a solid to the
+#: boundary pressure (``fluid.exclusion = "none"``): the lubrication tables were calibrated so (issue 29).
 MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                     "d_floor": 0.5, "shells": "fibonacci", "boundary_pressure": "balanced",
                     "torque_arm": "fluid", "lubrication_form": "calibrated", "lubrication_torques": True,
-                    "exclusion": "reflect"},
+                    "exclusion": "none"},
           "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
                     "d_floor": 0.0, "shells": "rings", "boundary_pressure": "absolute",
                     "torque_arm": "boundary", "lubrication_form": "shifted", "lubrication_torques": False,
@@ -255,14 +255,15 @@ class Fluid:
         "docs/validation.md measures both",
         "from `model` (\"balanced\")"))
     # EXCLUSIONS: fluid found inside a solid after the drift
-    exclusion: str = field(default="reflect", metadata=doc(
-        "\"reflect\" (the default model's): a fluid particle found inside a sphere or beyond a wall plane "
-        "after the drift is put back outside by its depth (its position reflected in the surface, velocity "
-        "untouched: momentum kept); sphve's, not the paper's (`sphve.physics.exclusion`): settle-floor lets "
-        "up to 8 particles graze into a settling sphere without it and none with it, its gap and currents "
-        "unchanged; the quick forms of `sphve validate` are identical to every digit (docs/validation.md). "
-        "\"none\" (\"paper\", \"morris\"): only the boundary pressure keeps fluid out",
-        "from `model` (\"reflect\")"))
+    exclusion: str = field(default="none", metadata=doc(
+        "\"reflect\": a fluid particle found inside a sphere or beyond a wall plane after the drift is put "
+        "back outside by its depth (its position reflected in the surface, velocity untouched: momentum "
+        "kept); sphve's, not the paper's (`sphve.physics.exclusion`). settle-floor lets up to 8 particles "
+        "graze into a settling sphere with \"none\" and none with \"reflect\" (gap and currents "
+        "unchanged), but particles enter squeezed spheres too, and the calibrated squeeze-pair moves by "
+        "-1.6 to -2.8 points with it (the tables were fitted with \"none\"): off by default until the "
+        "tables are refitted with it (docs/validation.md)",
+        "\"none\" (every `model`)"))
 
     def __post_init__(self) -> None:
         _tuple3(self, "body_force", "fluid.body_force")
