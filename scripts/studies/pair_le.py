@@ -7,6 +7,11 @@ row: its fore-aft asymmetry, closest gap and path. Usage (2 ranks):
 The reversal rows' return, Z back minus Z in at equal X (`return_offsets`), as a Markdown table:
 
     python scripts/studies/pair_le.py --returns docs/data/pair-le.jsonl
+
+Each row's way in against Batchelor & Green's far-field trajectory from the same start (report only,
+`sphve.validation.pair_trajectory`; |X| >= 3 a, where the far-field series holds):
+
+    python scripts/studies/pair_le.py --way-in docs/data/pair-le.jsonl
 """
 
 import argparse
@@ -33,11 +38,42 @@ def returns_table(path):
     return "\n".join(lines)
 
 
+WAY_IN_XS = (9.5, 8.0, 6.0, 4.0, 3.0)
+
+
+def way_in_table(path):
+    """The Markdown table of every row's Z on the way in at `WAY_IN_XS`, with Batchelor & Green's far-field
+    trajectory from the first row's start as the first line."""
+    import numpy as np
+
+    from sphve.validation.pair_trajectory import trajectory, z_at
+
+    with open(path) as f:
+        rows = [json.loads(line) for line in f]
+    head = " | ".join(f"{x:g}" for x in WAY_IN_XS)
+    lines = [f"| run | {head} |", "|" + "---|" * (len(WAY_IN_XS) + 1)]
+    p0 = rows[0]["path"][0]
+    bg = trajectory((p0[1], 0.0, rows[0]["offset_initial"]), min(WAY_IN_XS) - 0.1, dt=2e-3)
+    cells = " | ".join(f"{z_at(bg, x):+.3f}" for x in WAY_IN_XS)
+    lines.append(f"| Batchelor & Green, far field | {cells} |")
+    for r in rows:
+        p = np.asarray(r["path"])
+        if r.get("t_reversed"):
+            p = p[p[:, 0] <= r["t_reversed"]]
+        else:
+            p = p[: int(np.argmin(np.abs(p[:, 1]))) + 1]
+        torques = "on" if r["torques"] else "off"
+        rev = ", reversed" if r.get("t_reversed") else ""
+        name = f"a/dx {r['res']}, Re {r['Re']:g}, torques {torques}{rev}"
+        lines.append(f"| {name} | " + " | ".join(f"{z_at(p, x):+.3f}" for x in WAY_IN_XS) + " |")
+    return "\n".join(lines)
+
+
 def main():
     import sys
 
-    if len(sys.argv) == 3 and sys.argv[1] == "--returns":
-        print(returns_table(sys.argv[2]))
+    if len(sys.argv) == 3 and sys.argv[1] in ("--returns", "--way-in"):
+        print((returns_table if sys.argv[1] == "--returns" else way_in_table)(sys.argv[2]))
         return
     from mpi4py import MPI
 

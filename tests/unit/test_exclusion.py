@@ -70,7 +70,7 @@ def _reflect_direct(x, kind, centre, radius, box, periodic, offset):
     x = x.copy()
     moved = 0
     for i in np.flatnonzero(kind == FLUID):
-        for c, a in zip(centre, radius):
+        for c, a in zip(centre, radius, strict=True):
             r_c = c.astype(float).copy()
             if periodic[2]:
                 k = np.floor((x[i, 2] - r_c[2]) / box[2] + 0.5)
