@@ -8,6 +8,10 @@ line per run on stdout (rank 0), with its wall time.
 
     NUMBA_NUM_THREADS=1 mpiexec -n 2 python scripts/studies/suspension_table.py --phi 0.05 0.1 0.2 \
         [--set lubrication.torques=false] > docs/data/suspension-rheology.jsonl
+
+Two such files side by side, run by run (Wi, phi), as a Markdown table:
+
+    python scripts/studies/suspension_table.py --compare BEFORE.jsonl AFTER.jsonl
 """
 
 import argparse
@@ -39,7 +43,39 @@ def run(scene, comm, wi, extra=()):
                  "steps": sim.step_count, "dt": sim.dt}
 
 
+def compare_table(before, after):
+    """eta_r, N1 and N2 (over the fluid's sigma_zx, with their block errors) of the runs in two row files,
+    matched by (Wi, phi asked); the fluid-only rows are left out."""
+    import json
+
+    def rows(path):
+        with open(path) as f:
+            return {(r["Wi"], r["phi_asked"]): r for r in map(json.loads, f) if "phi_asked" in r}
+
+    b, a = rows(before), rows(after)
+    out = ["| Wi | phi | spheres | eta_r before | eta_r after | N1 before | N1 after | N2 before "
+           "| N2 after |", "|---|---|---|---|---|---|---|---|---|"]
+
+    def pm(r, key, err):
+        return f"{r[key]:.3f} +- {r[err]:.3f}" if key == "eta_r" else f"{r[key]:+.3f} +- {r[err]:.3f}"
+
+    for key in sorted(set(b) & set(a)):
+        rb, ra = b[key], a[key]
+        out.append(f"| {key[0]:g} | {ra['phi']:.4f} | {ra['spheres']} | "
+                   f"{pm(rb, 'eta_r', 'eta_r_error')} | {pm(ra, 'eta_r', 'eta_r_error')} | "
+                   f"{pm(rb, 'N1_over_fluid_sigma_zx', 'N1_over_fluid_error')} | "
+                   f"{pm(ra, 'N1_over_fluid_sigma_zx', 'N1_over_fluid_error')} | "
+                   f"{pm(rb, 'N2_over_fluid_sigma_zx', 'N2_over_fluid_error')} | "
+                   f"{pm(ra, 'N2_over_fluid_sigma_zx', 'N2_over_fluid_error')} |")
+    return "\n".join(out)
+
+
 def main():
+    import sys
+
+    if len(sys.argv) == 4 and sys.argv[1] == "--compare":
+        print(compare_table(sys.argv[2], sys.argv[3]))
+        return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--phi", type=float, nargs="+", default=[0.05, 0.1, 0.2])
     ap.add_argument("--wi", type=float, nargs="+", default=[0.0, 1.0])
