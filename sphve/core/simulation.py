@@ -18,7 +18,7 @@ from ..physics.rates import Factors, FinishCoef, finish_rates, solid_forces
 from ..run import smoke
 from ..terms import build_terms
 from ..terms.work import PairWork
-from . import lattice, state
+from . import lattice, state, timestep
 from .integrator import FluidGroup, VelocityVerlet
 from .model import Coefficients
 from .neighbours import CellGrid
@@ -317,8 +317,9 @@ class Simulation:
         return parts
 
     def acceleration_limit(self):
-        """0.25 sqrt(h / max|a|) for the accelerations of the last rate evaluation (physics.md 7.2)."""
-        return 0.25 * np.sqrt(self.coef.h / self.max_accel) if self.max_accel > 0 else np.inf
+        """time.acceleration_factor 0.25 sqrt(h / max|a|) for the accelerations of the last rate evaluation
+        (physics.md 7.2; `timestep.acceleration_limit`)."""
+        return timestep.acceleration_limit(self.coef.h, self.max_accel, self.scene.time.acceleration_factor)
 
     # --- the parts of a rate evaluation ---------------------------------------------------------------
     def _migrate(self):

@@ -10,6 +10,17 @@ from dataclasses import dataclass
 
 from .model import max_surface_speed
 
+#: Morris et al. (1997)'s constants of the sound (CFL), viscous-diffusion and acceleration limits (physics.md
+#: 7.2); a scene scales each by its `time.*_factor` (1 by default: these constants).
+SOUND = 0.25
+VISCOUS = 0.125
+ACCELERATION = 0.25
+
+
+def acceleration_limit(h, max_accel, factor=1.0):
+    """factor 0.25 sqrt(h / max|a|) (inf without acceleration)."""
+    return factor * ACCELERATION * math.sqrt(h / max_accel) if max_accel > 0 else math.inf
+
 
 class TimeStepError(ValueError):
     """A fixed time step above the stability limits, without time.force_dt."""
@@ -34,26 +45,27 @@ class TimeStep:
 
 
 def stability_limits(scene, max_speed=0.0, max_accel=0.0):
-    """Every dt limit of the scene: sound CFL, viscous, polymer, relaxation and acceleration.
+    """Every dt limit of the scene: sound CFL, viscous, polymer, relaxation and acceleration, each of the
+    first four scaled by its `time.*_factor`.
 
     The acceleration limit uses the larger of the body force and `max_accel` (the largest particle
     acceleration seen, e.g. at an impulsive start).
     """
-    fl = scene.fluid
+    fl, tm = scene.fluid, scene.time
     h = scene.domain.r_cut * scene.domain.dx / 3.0
     lim = {
-        "sound": 0.25 * h / (fl.c_s + max_speed),  # Morris 1997 CFL
-        "viscous": 0.125 * h * h * fl.rho / fl.eta_s,  # Morris 1997 viscous diffusion (solvent)
+        "sound": tm.sound_factor * SOUND * h / (fl.c_s + max_speed),  # Morris 1997 CFL
+        "viscous": tm.viscous_factor * VISCOUS * h * h * fl.rho / fl.eta_s,  # Morris 1997 (solvent)
     }
     if fl.polymer:
         # Polymer modes: overdamped ones diffuse with eta_p, underdamped ones are elastic shear waves of
         # speed c_e = sqrt(eta_p/(rho lambda)); the physical limit is the looser of the two.
         c_e = math.sqrt(fl.eta_p / (fl.rho * fl.relaxation_time))
-        lim["polymer"] = max(0.125 * h * h * fl.rho / fl.eta_p, 0.25 * h / c_e)
+        lim["polymer"] = tm.polymer_factor * max(VISCOUS * h * h * fl.rho / fl.eta_p, SOUND * h / c_e)
         lim["relaxation"] = 0.1 * fl.relaxation_time  # explicit relaxation term: dt << lambda
     g = max(math.sqrt(sum(b * b for b in fl.body_force)), max_accel)
     if g > 0:
-        lim["acceleration"] = 0.25 * math.sqrt(h / g)
+        lim["acceleration"] = acceleration_limit(h, g, tm.acceleration_factor)
     return lim
 
 

@@ -771,10 +771,29 @@ class Time:
     max_steps: int = field(default=0, metadata=doc(
         "stop at this step of the whole simulation (a restart continues to it)",
         "0 (none)"))
+    # the automatic dt's limits (physics.md 7.2), each scaled by its factor; `sphve plan` states the result
+    sound_factor: float = field(default=1.0, metadata=doc(
+        "factor on the sound (CFL) limit 0.25 h/(c_s + fastest surface) of the automatic dt",
+        "1 (Morris et al. 1997)"))
+    viscous_factor: float = field(default=1.0, metadata=doc(
+        "factor on the viscous limit 0.125 h^2 rho/eta_s of the automatic dt",
+        "1 (Morris et al. 1997)"))
+    polymer_factor: float = field(default=1.0, metadata=doc(
+        "factor on the polymer limit, the looser of 0.125 h^2 rho/eta_p and 0.25 h/c_e (c_e the elastic "
+        "shear-wave speed)",
+        "1"))
+    acceleration_factor: float = field(default=1.0, metadata=doc(
+        "factor on the acceleration limit 0.25 sqrt(h/max|a|), for the automatic dt and for the guard on a "
+        "fixed one",
+        "1 (Morris et al. 1997)"))
 
     def __post_init__(self) -> None:
         if not self.t_end > 0:
             raise out_of_range("time.t_end", self.t_end, "> 0")
+        for key in ("sound_factor", "viscous_factor", "polymer_factor", "acceleration_factor"):
+            value = getattr(self, key)
+            if not (math.isfinite(value) and value > 0):
+                raise out_of_range(f"time.{key}", value, "finite and > 0 (1: the limit as published)")
         if not self.dt >= 0:
             raise out_of_range("time.dt", self.dt, ">= 0 (0 = automatic)")
         if not self.max_steps >= 0:

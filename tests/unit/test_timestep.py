@@ -62,3 +62,37 @@ def test_overshoot_of_a_fixed_dt_is_measured_not_hidden():
     assert overshoot(sim, 2.5e-3, count_steps(1e-3, 2.5e-3, max_steps=2)) is None
     sim = SimpleNamespace(t=1.0, step_count=10, dt=1e-3)  # a restart: the time left counts, not t_end
     assert overshoot(sim, 1.0001, count_steps(1e-3, 1.0001, None, 1.0, 10)) == pytest.approx(9e-4)
+
+
+@pytest.mark.parametrize("key,limit", [("sound_factor", "sound"), ("viscous_factor", "viscous"),
+                                       ("polymer_factor", "polymer")])
+def test_a_limit_factor_scales_its_limit_only(key, limit):
+    """`time.<limit>_factor` multiplies that limit of physics.md 7.2 and nothing else; at 1 every limit is the
+    published constant's to the bit (the default leaves every run unchanged)."""
+    from sphve.core.timestep import stability_limits
+
+    base = stability_limits(load_scene(BASE))
+    h = 4 * 0.05 / 3
+    assert base["sound"] == 0.25 * h / 10.0 and base["viscous"] == 0.125 * h * h * 1.0 / (0.5 * 1.0)
+    scaled = stability_limits(load_scene(BASE, [f"time.{key}=2.5"]))
+    for name, value in base.items():  # the factor multiplies first: equal to rounding
+        assert scaled[name] == (pytest.approx(2.5 * value, rel=1e-15) if name == limit else value), name
+
+
+def test_acceleration_factor_scales_the_acceleration_limit():
+    """The acceleration limit 0.25 sqrt(h/max|a|) of the automatic dt (and of the guard on a fixed dt,
+    `Simulation.acceleration_limit`) takes `time.acceleration_factor`."""
+    from sphve.core.timestep import acceleration_limit, stability_limits
+
+    sc = load_scene(BASE, ["fluid.body_force=[0, 0, 4.0]", "time.acceleration_factor=0.5"])
+    h = 4 * 0.05 / 3
+    assert stability_limits(sc)["acceleration"] == pytest.approx(0.5 * 0.25 * (h / 4.0) ** 0.5, rel=1e-15)
+    assert acceleration_limit(h, 0.0, 3.0) == float("inf")
+
+
+@pytest.mark.parametrize("value", ["0", "-1.5", "inf", "nan"])
+def test_a_limit_factor_must_be_positive_and_finite(value):
+    from sphve.scene import SceneError
+
+    with pytest.raises(SceneError, match=r"time\.viscous_factor"):
+        load_scene(BASE, [f"time.viscous_factor={value}"])
