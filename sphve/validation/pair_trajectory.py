@@ -48,12 +48,18 @@ def trajectory(start, x_end, dt=1e-3, mobility=far_field_mobility, max_steps=10 
     return np.asarray(rows)
 
 
-def z_at(path, x):
-    """Z where the path (rows t, X, Z, |X| decreasing) crosses |X| = x, linearly interpolated; None if not."""
-    ax = np.abs(path[:, 1])
-    hit = np.flatnonzero((ax[:-1] - x) * (ax[1:] - x) <= 0)
+def crossing(xs, zs, x, last=False):
+    """zs where the sampled curve xs first (``last``: last) crosses x, linearly interpolated; None if it
+    does not. The one interpolation of the pair trajectories' measures (`z_at`, `shortrange_cases`)."""
+    xs = np.asarray(xs, dtype=float)
+    hit = np.flatnonzero((xs[:-1] - x) * (xs[1:] - x) <= 0)
     if not len(hit):
         return None
-    j = hit[0]
-    w = 0.0 if ax[j + 1] == ax[j] else (x - ax[j]) / (ax[j + 1] - ax[j])
-    return float(path[j, 2] + w * (path[j + 1, 2] - path[j, 2]))
+    j = hit[-1] if last else hit[0]
+    w = 0.0 if xs[j + 1] == xs[j] else (x - xs[j]) / (xs[j + 1] - xs[j])
+    return float(zs[j] + w * (zs[j + 1] - zs[j]))
+
+
+def z_at(path, x):
+    """Z where the path (rows t, X, Z, |X| decreasing) crosses |X| = x, linearly interpolated; None if not."""
+    return crossing(np.abs(path[:, 1]), path[:, 2], x)

@@ -12,6 +12,7 @@ from ..core.simulation import Simulation
 from ..run.loop import advance_guarded
 from ..scene import load_scene
 from . import analytic
+from .pair_trajectory import crossing
 from .report import SMOKE, case_result
 
 GAPS = (1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01)  # gaps s/a at which the approach velocity is compared
@@ -443,16 +444,8 @@ def fore_aft_asymmetry(path, x_match):
     passing = bool(len(flips))  # X changes sign near contact (not at the half box, the minimum image's jump)
     sigma = 1.0 if passing else -1.0
 
-    def z_at(branch):
-        ax = np.abs(X[branch])
-        hit = np.flatnonzero((ax[:-1] - x_match) * (ax[1:] - x_match) <= 0)
-        if not len(hit):
-            return None
-        j = hit[0] if branch.start == k else hit[-1]  # the crossing nearest the turning point
-        a0, a1 = ax[j], ax[j + 1]
-        w = 0.0 if a1 == a0 else (x_match - a0) / (a1 - a0)
-        z = Z[branch]
-        return float(z[j] + w * (z[j + 1] - z[j]))
+    def z_at(branch):  # the crossing nearest the turning point
+        return crossing(np.abs(X[branch]), Z[branch], x_match, last=branch.start != k)
 
     z_in, z_out = z_at(slice(0, k + 1)), z_at(slice(k, len(X)))
     err = None if z_in is None or z_out is None else abs(z_out - sigma * z_in)
@@ -473,17 +466,9 @@ def return_offsets(path, t_rev, length, xs=RETURN_XS):
     for j in range(1, len(Xb)):  # undo the minimum image's jump at half the box
         Xb[j] = unwrapped(Xb[j - 1], X[back][j - 1], X[back][j], length)
 
-    def z_at(Xs, Zs, x):
-        hit = np.flatnonzero((Xs[:-1] - x) * (Xs[1:] - x) <= 0)
-        if not len(hit):
-            return None
-        j = hit[0]
-        w = 0.0 if Xs[j + 1] == Xs[j] else (x - Xs[j]) / (Xs[j + 1] - Xs[j])
-        return float(Zs[j] + w * (Zs[j + 1] - Zs[j]))
-
     out = {}
     for x in xs:
-        zi, zb = z_at(X[~back], Z[~back], x), z_at(Xb, Z[back], x)
+        zi, zb = crossing(X[~back], Z[~back], x), crossing(Xb, Z[back], x)
         if zi is not None and zb is not None:
             out[x] = zb - zi
     return out
