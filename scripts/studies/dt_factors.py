@@ -1,0 +1,106 @@
+"""Validation rows against the time-step factor (issue 31): each case at each factor f, every limit of the
+automatic dt (sound, viscous, polymer, acceleration) scaled by f, so that dt = f x the binding limit.
+
+Each (case, form, f) runs as its own `sphve validate CASE [--quick] --json` process (a run that blows up
+or stops on a guard costs its row, not the series); one JSON line per run goes to stdout with ``dt_factor``
+and ``form`` added (a run that failed to finish: ``result`` "error" and its last log line).
+
+    NUMBA_NUM_THREADS=1 python scripts/studies/dt_factors.py --cases couette-startup squeeze-pair \
+        --forms full quick --factors 1 1.5 2 3 >> docs/data/dt-factors.jsonl
+
+    python scripts/studies/dt_factors.py --table docs/data/dt-factors.jsonl     # the Markdown table
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+KEYS = ("sound_factor", "viscous_factor", "polymer_factor", "acceleration_factor")
+
+
+def factor_overrides(f):
+    """The `--set` pairs that scale every limit of the automatic dt by ``f``."""
+    return [f"time.{k}={f:g}" for k in KEYS]
+
+
+def run_one(case, form, f, extra, ranks):
+    """One validation run: its JSON row with ``dt_factor`` and ``form``, or an "error" row."""
+    sphve = os.path.join(os.path.dirname(sys.executable), "sphve")
+    cmd = [sphve, "validate", case, "--json"] + (["--quick"] if form == "quick" else [])
+    for s in factor_overrides(f) + list(extra):
+        cmd += ["--set", s]
+    if ranks > 1:
+        cmd = ["mpiexec.openmpi", "-n", str(ranks)] + cmd
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    rows = [json.loads(line) for line in p.stdout.splitlines() if line.startswith("{")]
+    if rows:
+        row = rows[-1]
+    else:
+        tail = (p.stderr.strip().splitlines() or ["(no output)"])[-1]
+        row = {"case": case, "result": "error", "error": None, "tolerance": None, "why": tail[-300:],
+               "wall_s": time.perf_counter() - t0, "ranks": ranks}
+    return {"dt_factor": f, "form": form, "extra": list(extra), **row}
+
+
+def _pct(x):
+    return "-" if x is None else f"{x:.3%}"
+
+
+def table(path):
+    """Markdown: one line per (case, form), one column per factor (error, verdict, dt and core-seconds)."""
+    rows = [json.loads(line) for line in open(path) if line.startswith("{")]
+    factors = sorted({r["dt_factor"] for r in rows})
+    keyed = {}
+    for r in rows:  # the last row of a (case, form, extra, factor) wins: a rerun replaces its row
+        keyed[(r["case"], r["form"], " ".join(r.get("extra", [])), r["dt_factor"])] = r
+    lines = ["| case | form | tolerance | " + " | ".join(f"x{f:g}" for f in factors) + " | limit at x1 |",
+             "|---|---|---|" + "---|" * len(factors) + "---|"]
+    for case, form, extra in dict.fromkeys(k[:3] for k in keyed):
+        cells, tol, limit = [], "-", "-"
+        for f in factors:
+            r = keyed.get((case, form, extra, f))
+            if r is None:
+                cells.append("")
+                continue
+            if r.get("tolerance") is not None:
+                tol = _pct(r["tolerance"])
+            if f == 1 and r.get("dt_limit"):
+                limit = r["dt_limit"]
+            if r.get("result") == "error":
+                cells.append("stopped")
+                continue
+            verdict = {"pass": "", "FAIL": " **FAIL**", "report": " (report)", "smoke": " (smoke)"}.get(
+                r.get("result"), "")
+            cells.append(f"{_pct(r.get('error'))}{verdict}, {r['wall_s'] * r['ranks']:.0f} core-s")
+        name = case + (f" [{extra}]" if extra else "")
+        lines.append(f"| {name} | {form} | {tol} | " + " | ".join(cells) + f" | {limit} |")
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--cases", nargs="+", help="validation case names")
+    ap.add_argument("--forms", nargs="+", default=["full"], choices=["full", "quick"])
+    ap.add_argument("--factors", nargs="+", type=float, default=[1.0, 1.5, 2.0, 3.0])
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an extra override")
+    ap.add_argument("--ranks", type=int, default=1)
+    ap.add_argument("--table", metavar="FILE", help="print the Markdown table of FILE's rows; run nothing")
+    args = ap.parse_args()
+    if args.table:
+        print(table(args.table))
+        return 0
+    if not args.cases:
+        ap.error("--cases: at least one validation case (or --table FILE)")
+    for case in args.cases:
+        for form in args.forms:
+            for f in args.factors:
+                print(json.dumps(run_one(case, form, f, args.set, args.ranks)), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
