@@ -12,6 +12,7 @@ import math
 import sys
 
 from sphve.run.resources import measured, seconds_for
+from sphve.validation.study import row_settings
 
 
 def main(paths):
@@ -34,12 +35,12 @@ def main(paths):
         for r in rs:
             order = "" if r.get("order") is None else f"{r['order']:.2f}"
             value = f"{r.get('value', math.nan):.4f} | " if valued else ""
-            print(f"| {' '.join(r['overrides'])} | {r['res_name']} = {r['res']} | {r['n_particles']} | "
+            print(f"| {row_settings(r)} | {r['res_name']} = {r['res']} | {r['n_particles']} | "
                   f"{r['steps']} | {r['dt']:.3e} | {r['wall_s']:.1f} | {r['core_s']:.1f} | "
                   f"{r['predicted_wall_s']:.1f} s ({r['predicted_wall_s'] / r['wall_s'] - 1:+.0%}) | "
                   f"{value}{r['error']:.3%} | {order} |")
         if valued:
-            refs = {" ".join(r["overrides"]): r["reference"] for r in rs}
+            refs = {row_settings(r): r["reference"] for r in rs}
             print("\nThe reference of each settings: " + "; ".join(
                 f"{k}: {v['richardson_extrapolate']:.4f} (order {v['order']:.2f}, {v['how']})"
                 for k, v in refs.items()) + ".")

@@ -18,12 +18,7 @@ import subprocess
 import sys
 import time
 
-KEYS = ("sound_factor", "viscous_factor", "polymer_factor", "acceleration_factor")
-
-
-def factor_overrides(f):
-    """The `--set` pairs that scale every limit of the automatic dt by ``f``."""
-    return [f"time.{k}={f:g}" for k in KEYS]
+from sphve.core.timestep import factor_overrides
 
 
 def run_one(case, form, f, extra, ranks):

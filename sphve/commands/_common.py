@@ -67,6 +67,23 @@ def int_list(low, shape="1,2", parts=1):
     return parse
 
 
+def float_list(shape="1,1.5"):
+    """An argparse type: comma-separated finite numbers > 0, as a list."""
+    def parse(text):
+        try:
+            items = [float(v) for v in text.split(",")]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a comma-separated list like {shape}") \
+                from None
+        if not all(math.isfinite(v) and v > 0 for v in items):
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a comma-separated list like {shape}, "
+                                             "every number finite and > 0")
+        return items
+
+    parse.__name__ = "list"
+    return parse
+
+
 def without_launch_options(argv):
     """A command line without its --ranks/--launcher options (either `--opt V` or `--opt=V`): what the
     launched ranks run."""

@@ -5,7 +5,7 @@ import sys
 
 from ..run import logs
 from ..run.launch import LAUNCHER_HELP
-from ._common import fail, int_list, number, without_launch_options
+from ._common import fail, float_list, int_list, number, without_launch_options
 
 NAME = "study"
 HELP = "a validation case at a ladder of resolutions: error against run time"
@@ -19,6 +19,9 @@ def add_arguments(p):
                    help="comma-separated resolution levels (default: the case's ladder)")
     p.add_argument("--models", default="sphve",
                     help="comma-separated models, e.g. sphve,paper (default sphve)")
+    p.add_argument("--dt-factors", type=float_list("1,1.5,2,3"),
+                   help="comma-separated factors on every limit of the automatic dt (dt = f x the binding "
+                        "limit): each factor is a series of its own (default: the scene's, 1 series)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key at every level")
     p.add_argument("--ranks", type=number(1), help="launch the study on N ranks (see --launcher)")
     p.add_argument("--launcher", default=None, help=LAUNCHER_HELP)
@@ -29,7 +32,7 @@ def add_arguments(p):
 
 def run(args, comm):
     """A validation case at a ladder of resolutions: error against run time, for each model asked."""
-    from ..validation.study import STUDIES, plot, run_study, write_tables
+    from ..validation.study import STUDIES, plot, row_settings, run_study, write_tables
 
     if args.case not in STUDIES:
         fail(comm, f"unknown study case {args.case!r}; cases: {', '.join(STUDIES)}")
@@ -61,7 +64,7 @@ def run(args, comm):
             logs.get().info(logs.json_line(row))
         else:
             order = "" if row.get("order") is None else f", order {row['order']:.2f}"
-            head = f"{row['case']} [{' '.join(row['overrides'])}] {row['res_name']} = {row['res']}"
+            head = f"{row['case']} [{row_settings(row)}] {row['res_name']} = {row['res']}"
             logs.get().info(f"{head}: {row['n_particles']} particles, {row['steps']} steps, wall "
                             f"{row['wall_s']:.1f} s (predicted {row['predicted_wall_s']:.1f} s), "
                             + ("smoke run (SPHVE_SMOKE), nothing measured" if row.get("result") == "smoke"
@@ -69,8 +72,10 @@ def run(args, comm):
 
     series = []
     for m in models:
-        rows = run_study(args.case, comm, levels, [f"model={m}", *(args.set or [])], report)
-        series.append((f"model = {m!r}" + (f", {' '.join(args.set)}" if args.set else ""), rows))
+        for f in args.dt_factors or [None]:
+            rows = run_study(args.case, comm, levels, [f"model={m}", *(args.set or [])], report, dt_factor=f)
+            label = f"model = {m!r}" + (f", {' '.join(args.set)}" if args.set else "")
+            series.append((label + (f", dt x {f:g}" if f is not None else ""), rows))
     if comm.Get_rank() == 0 and args.out:
         stem = f"study-{args.case}" + (f"-{args.tag}" if args.tag else "")
         paths = write_tables([r for _, rows in series for r in rows], args.out, stem)

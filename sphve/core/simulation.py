@@ -209,6 +209,13 @@ class Simulation:
             raise ValueError(f"time step {dt!r}: must be > 0")
         self.dt = float(dt)
 
+    def dt_binding(self):
+        """The limit that sets the present dt: the scene's binding limit (`timestep.scene_timestep`), or
+        "acceleration" once the run's time-step control has shrunk dt below it."""
+        if self.scene.time.dt == 0 and self.dt < self.timestep.dt * (1 - 1e-9):
+            return "acceleration"
+        return self.timestep.binding
+
     def advance_clock(self, dt):
         """The integrator's drift has moved everything by dt."""
         self.t += dt

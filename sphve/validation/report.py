@@ -18,7 +18,8 @@ _RUN_FIELDS = {
     "ranks": lambda sim: sim.decomp.size,
     "steps": lambda sim: sim.step_count,
     "dt": lambda sim: sim.dt,
-    "dt_limit": lambda sim: sim.timestep.binding,
+    "dt_start": lambda sim: sim.timestep.dt,
+    "dt_limit": lambda sim: sim.dt_binding(),
 }
 
 

@@ -675,7 +675,7 @@ def stiff_run(kind, comm, steps=200, overrides=()):
     advance_guarded(sim, steps=steps, each=sample)
     drift = float(np.abs(momentum() - p0).max())
     return {"kind": kind, "min_gap": min_gap, "finite": finite, "momentum_drift": drift / scale,
-            "max_substeps": max_sub, "max_sweeps": max_sweeps, "dt": sim.dt, "dt_limit": sim.timestep.binding,
+            "max_substeps": max_sub, "max_sweeps": max_sweeps, "dt": sim.dt, "dt_limit": sim.dt_binding(),
             "steps": sim.step_count}, sim
 
 

@@ -139,9 +139,14 @@ def _order(prev, row):
     return None
 
 
-def run_study(case, comm, levels=None, overrides=(), report=None):
-    """Run ``case`` at each level; returns the rows (the same on every rank)."""
+def run_study(case, comm, levels=None, overrides=(), report=None, dt_factor=None):
+    """Run ``case`` at each level; returns the rows (the same on every rank). ``dt_factor`` f scales every
+    limit of the automatic dt (`timestep.factor_overrides`; None: the scene's own factors)."""
+    from ..core.timestep import factor_overrides
+
     st = STUDIES[case]
+    if dt_factor is not None:
+        overrides = [*overrides, *factor_overrides(dt_factor)]
     rows = []
     levels = list(levels or st.levels)
     if smoke.active() and len(levels) > 2:  # the shortened form: the two coarsest levels make a study
@@ -153,18 +158,19 @@ def run_study(case, comm, levels=None, overrides=(), report=None):
         except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): it ran, nothing measured
             r = smoke.result(exc, t0, case=case)
         row = {"case": case, "res": res, "res_name": st.res_name, "overrides": list(overrides),
+               "dt_factor": dt_factor,
                "n_particles": r["n_particles"], "steps": r["steps"], "dt": r["dt"], "wall_s": r["wall_s"],
                "core_s": r["wall_s"] * r["ranks"], "ranks": r["ranks"], "error": r["error"],
                "n_of_kinds": r["n_of_kinds"], "polymer": r["polymer"],
                "predicted_wall_s": seconds_for(r["n_of_kinds"], r["steps"], r["ranks"], 1, r["polymer"])}
         # the quantity, its sign, the squeeze's per-gap errors, "smoke" for a smoke run
-        for key in ("value", "signed_error", "gaps", "result"):
+        for key in ("value", "signed_error", "gaps", "result", "dt_start", "dt_limit"):
             if key in r:
                 row[key] = r[key]
         rows.append(row)
         if st.finish is not None:  # the errors come from all the levels: say where it stands meanwhile
             value = r.get("value", math.nan)  # none in a smoke run's row
-            logs.get().info(f"{case} [{' '.join(overrides)}] {st.res_name} = {res}: {value:.6g} after "
+            logs.get().info(f"{case} [{row_settings(row)}] {st.res_name} = {res}: {value:.6g} after "
                             f"{r['wall_s']:.1f} s ({r['n_particles']} particles, {r['steps']} steps)")
         else:
             if len(rows) > 1:
@@ -181,11 +187,23 @@ def run_study(case, comm, levels=None, overrides=(), report=None):
     return rows
 
 
+def row_settings(row, with_factor=True):
+    """A row's overrides as one string, its dt factor's four keys as "dt x f" (or left out)."""
+    from ..core.timestep import factor_overrides
+
+    f = row.get("dt_factor")
+    keys = set(factor_overrides(f)) if f is not None else set()
+    parts = [o for o in row["overrides"] if o not in keys]
+    if f is not None and with_factor:
+        parts.append(f"dt x {f:g}")
+    return " ".join(parts)
+
+
 def write_tables(rows, out_dir, stem):
     """CSV and Markdown tables of a study's rows; returns their paths."""
     os.makedirs(out_dir, exist_ok=True)
-    keys = ["case", "res", "res_name", "overrides", "n_particles", "steps", "dt", "wall_s", "core_s", "ranks",
-            "error", "order", "predicted_wall_s"]
+    keys = ["case", "res", "res_name", "overrides", "dt_factor", "n_particles", "steps", "dt", "dt_limit",
+            "wall_s", "core_s", "ranks", "error", "order", "predicted_wall_s"]
     csv_path = os.path.join(out_dir, stem + ".csv")
     with open(csv_path, "w", newline="") as f:
         w = csv.writer(f)
@@ -194,12 +212,14 @@ def write_tables(rows, out_dir, stem):
             w.writerow([json.dumps(r.get(k)) if k == "overrides" else r.get(k, "") for k in keys])
     md_path = os.path.join(out_dir, stem + ".md")
     with open(md_path, "w") as f:
-        f.write("| case | settings | level | particles | steps | dt | wall s | core-s | predicted s | "
-                "error | order |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+        f.write("| case | settings | dt factor | level | particles | steps | dt | wall s | core-s | "
+                "predicted s | error | order |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
             order = "" if r.get("order") is None else f"{r['order']:.2f}"
-            settings = " ".join(r["overrides"]) or "default"
-            f.write(f"| {r['case']} | {settings} | {r['res_name']} = {r['res']} | {r['n_particles']} | "
+            f_dt = r.get("dt_factor")
+            settings = row_settings(r, with_factor=False) or "default"
+            f.write(f"| {r['case']} | {settings} | {'scene' if f_dt is None else f'{f_dt:g}'} | "
+                    f"{r['res_name']} = {r['res']} | {r['n_particles']} | "
                     f"{r['steps']} | {r['dt']:.3e} | {r['wall_s']:.1f} | {r['core_s']:.1f} | "
                     f"{r['predicted_wall_s']:.1f} | {r['error']:.3%} | {order} |\n")
     return csv_path, md_path

@@ -27,13 +27,30 @@ def test_study_writes_rows_tables_and_plot(tmp_path, capsys):
     lines = (tmp_path / "study-couette-startup.csv").read_text().splitlines()
     assert len(lines) == 5 and lines[0].startswith("case,res,")
     table = (tmp_path / "study-couette-startup.md").read_text()
-    assert "| couette-startup | model=paper | L/dx = 12 |" in table
+    assert "| couette-startup | model=paper | scene | L/dx = 12 |" in table
     assert (tmp_path / "study-couette-startup.png").stat().st_size > 10_000
+
+
+def test_study_dt_factors_scale_every_limit(tmp_path, capsys):
+    """`--dt-factors 1,1.5`: a series per factor, each row naming its factor, the four limit keys set to it
+    and a starting dt 1.5 times the factor-1 one (to the rounding that makes t_end a whole number of steps:
+    1/steps); the table names the factor and leaves the four keys out of the settings."""
+    assert main(["study", "couette-startup", "--res", "8,12", "--dt-factors", "1,1.5", "--json",
+                 "--out", str(tmp_path)]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines() if line.startswith("{")]
+    assert [(r["dt_factor"], r["res"]) for r in rows] == [(1.0, 8), (1.0, 12), (1.5, 8), (1.5, 12)]
+    assert {"time.viscous_factor=1.5", "time.acceleration_factor=1.5"} <= set(rows[2]["overrides"])
+    for one, more in zip(rows[:2], rows[2:], strict=True):
+        assert more["dt_start"] / one["dt_start"] == pytest.approx(1.5, rel=1.5 / more["steps"])
+    table = (tmp_path / "study-couette-startup.md").read_text()
+    assert "| couette-startup | model=sphve | 1.5 | L/dx = 12 |" in table
 
 
 def test_study_bad_arguments_exit_2(capsys):
     for argv in (["study", "no-such-case"], ["study", "couette-startup", "--res", "10"],
-                 ["study", "couette-startup", "--res", "a,b"], ["study", "couette-startup", "--models", "x"]):
+                 ["study", "couette-startup", "--res", "a,b"], ["study", "couette-startup", "--models", "x"],
+                 ["study", "couette-startup", "--dt-factors", "1,0"],
+                 ["study", "couette-startup", "--dt-factors", "x"]):
         with pytest.raises(SystemExit) as exc:
             main(argv)
         assert exc.value.code == 2
