@@ -8,7 +8,8 @@ and ``form`` added (a run that failed to finish: ``result`` "error" and its last
     NUMBA_NUM_THREADS=1 python scripts/studies/dt_factors.py --cases couette-startup squeeze-pair \
         --forms full quick --factors 1 1.5 2 3 >> docs/data/dt-factors.jsonl
 
-    python scripts/studies/dt_factors.py --table docs/data/dt-factors.jsonl     # the Markdown table
+    python scripts/studies/dt_factors.py --table docs/data/dt-factors.jsonl \
+        --png docs/accuracy/dt-factors.png                       # the Markdown table and the plot
 """
 
 import argparse
@@ -76,6 +77,45 @@ def table(path):
     return "\n".join(lines)
 
 
+def plot(path, png):
+    """Each (case, form) row's error over its tolerance against the factor, log scale; a run that was
+    stopped or blew up (no error, or one above 10 tolerances) drawn at the top, crossed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [json.loads(line) for line in open(path) if line.startswith("{")]
+    tol = {}  # a stopped run's row has no tolerance: its case and form's other rows have
+    for r in rows:
+        if r.get("tolerance"):
+            tol[(r["case"], r["form"])] = r["tolerance"]
+    keyed = {(r["case"], r["form"], r["dt_factor"]): r for r in rows if (r["case"], r["form"]) in tol}
+    top = 10.0
+    fig, ax = plt.subplots(figsize=(7.0, 4.8))
+    for case, form in dict.fromkeys(k[:2] for k in keyed):
+        fs = sorted(f for c, m, f in keyed if (c, m) == (case, form))
+        ys = []
+        for f in fs:
+            r = keyed[(case, form, f)]
+            e = r.get("error")
+            t = tol[(case, form)]
+            ys.append(top if e is None or r.get("result") == "error" or e / t > top else e / t)
+        line, = ax.semilogy(fs, ys, "o-" if form == "full" else "s--", ms=4, lw=1,
+                            label=f"{case} ({form})")
+        ax.plot([f for f, y in zip(fs, ys, strict=True) if y == top], [top] * ys.count(top), "x",
+                color=line.get_color(), ms=9)
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xlabel("dt factor (every limit of the automatic dt x f)")
+    ax.set_ylabel("error / tolerance (x at the top: failed or stopped)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    return png
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", nargs="+", help="validation case names")
@@ -84,9 +124,12 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an extra override")
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--table", metavar="FILE", help="print the Markdown table of FILE's rows; run nothing")
+    ap.add_argument("--png", help="with --table: also plot error / tolerance against the factor")
     args = ap.parse_args()
     if args.table:
         print(table(args.table))
+        if args.png:
+            plot(args.table, args.png)
         return 0
     if not args.cases:
         ap.error("--cases: at least one validation case (or --table FILE)")

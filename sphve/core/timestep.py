@@ -8,6 +8,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from ..scene.schema import DT_FACTOR_KEYS
 from .model import max_surface_speed
 
 #: Morris et al. (1997)'s constants of the sound (CFL), viscous-diffusion and acceleration limits (physics.md
@@ -18,7 +19,7 @@ ACCELERATION = 0.25
 
 
 #: the scene keys of those factors (and of the polymer limit's): `factor_overrides` scales them all
-FACTOR_KEYS = ("sound_factor", "viscous_factor", "polymer_factor", "acceleration_factor")
+FACTOR_KEYS = DT_FACTOR_KEYS
 
 
 def factor_overrides(f):

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 from .placement import random_centres, sphere_count
 from .schema import (
     DEFAULT_MODEL,
+    DT_FACTOR_KEYS,
     MODELS,
     Balance,
     Domain,
@@ -266,7 +267,10 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         suspension = _suspension(tables["suspension"], fluid, domain, walls, spheres, preset)
         spheres.extend(suspension[1])
         suspension = suspension[0]
-    time = Time(**tables["time"])
+    time_values = tables["time"]
+    for key in DT_FACTOR_KEYS:  # the automatic dt's factors (issue 31)
+        time_values.setdefault(key, preset["dt_factor"])
+    time = Time(**time_values)
     output_values = tables.get("output", {})
     output_values.setdefault("every", time.t_end / 10)
     output = Output(**output_values)

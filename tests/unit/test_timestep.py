@@ -12,10 +12,10 @@ BASE = {"domain": {"size": [0.4, 0.4, 1.0], "dx": 0.05},
 
 def test_relaxation_limit_binds_for_short_lambda():
     ts = choose_dt(load_scene(BASE))
-    # 0.1 lambda = 1e-3 < sound 0.25 h / c = 1.667e-3 (h = 4 dx / 3)
+    # 0.1 lambda = 1e-3 < sound 1.5 x 0.25 h / c = 2.5e-3 (h = 4 dx / 3; the default model's factor 1.5)
     assert ts.binding == "relaxation"
     assert ts.dt <= 1e-3 and ts.dt > 0.99e-3
-    assert abs(ts.limits["sound"] - 0.25 * (0.2 / 3) / 10.0) < 1e-12
+    assert abs(ts.limits["sound"] - 1.5 * 0.25 * (0.2 / 3) / 10.0) < 1e-12
 
 
 def test_fixed_dt_above_limit_refused_unless_forced():
@@ -45,7 +45,8 @@ def test_initial_acceleration_tightens_automatic_dt():
     sim.initialise()
     assert sim.timestep.binding == "acceleration"
     assert sim.dt < before
-    assert sim.dt <= 0.25 * (sim.coef.h / sim.max_accel) ** 0.5 * (1 + 1e-12)
+    factor = sim.scene.time.acceleration_factor  # 1.5 in the default model (issue 31)
+    assert sim.dt <= factor * 0.25 * (sim.coef.h / sim.max_accel) ** 0.5 * (1 + 1e-12)
 
 
 def test_overshoot_of_a_fixed_dt_is_measured_not_hidden():
@@ -69,12 +70,12 @@ def test_overshoot_of_a_fixed_dt_is_measured_not_hidden():
 def test_a_limit_factor_scales_its_limit_only(key, limit):
     """`time.<limit>_factor` multiplies that limit of physics.md 7.2 and nothing else; at 1 every limit is the
     published constant's to the bit (the default leaves every run unchanged)."""
-    from sphve.core.timestep import stability_limits
+    from sphve.core.timestep import factor_overrides, stability_limits
 
-    base = stability_limits(load_scene(BASE))
+    base = stability_limits(load_scene(BASE, factor_overrides(1)))
     h = 4 * 0.05 / 3
     assert base["sound"] == 0.25 * h / 10.0 and base["viscous"] == 0.125 * h * h * 1.0 / (0.5 * 1.0)
-    scaled = stability_limits(load_scene(BASE, [f"time.{key}=2.5"]))
+    scaled = stability_limits(load_scene(BASE, [*factor_overrides(1), f"time.{key}=2.5"]))
     for name, value in base.items():  # the factor multiplies first: equal to rounding
         assert scaled[name] == (pytest.approx(2.5 * value, rel=1e-15) if name == limit else value), name
 
@@ -96,3 +97,23 @@ def test_a_limit_factor_must_be_positive_and_finite(value):
 
     with pytest.raises(SceneError, match=r"time\.viscous_factor"):
         load_scene(BASE, [f"time.viscous_factor={value}"])
+
+
+def test_the_models_factors():
+    """The default model takes every limit at 1.5 x Morris's constant (issue 31's measured choice,
+    docs/accuracy.md), "paper" and "morris" at Morris's own (1); a factor the scene gives wins over its
+    model's; a factor that is not finite and > 0 is refused, naming the key."""
+    from sphve.core.timestep import stability_limits
+    from sphve.scene.schema import SceneError
+
+    paper = stability_limits(load_scene(BASE, ["model=paper"]))
+    sphve = stability_limits(load_scene(BASE))
+    for name in ("sound", "viscous", "polymer"):
+        assert sphve[name] == pytest.approx(1.5 * paper[name], rel=1e-15), name
+    assert sphve["relaxation"] == paper["relaxation"]  # 0.1 lambda: not a Morris limit, not scaled
+    assert stability_limits(load_scene(BASE, ["model=morris"]))["viscous"] == paper["viscous"]
+    own = load_scene(BASE, ["time.viscous_factor=1.2"]).time
+    assert (own.viscous_factor, own.sound_factor) == (1.2, 1.5)
+    for bad in ("0", "-1", "inf"):
+        with pytest.raises(SceneError, match="time.viscous_factor"):
+            load_scene(BASE, [f"time.viscous_factor={bad}"])
