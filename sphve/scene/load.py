@@ -269,7 +269,7 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
         suspension = suspension[0]
     time_values = tables["time"]
     for key in DT_FACTOR_KEYS:  # the automatic dt's factors (issue 31)
-        time_values.setdefault(key, preset["dt_factor"])
+        time_values.setdefault(key, preset["dt_factors"][key])
     time = Time(**time_values)
     output_values = tables.get("output", {})
     output_values.setdefault("every", time.t_end / 10)

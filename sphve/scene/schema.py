@@ -59,24 +59,28 @@ SHELL_PLACEMENTS = ("rings", "fibonacci")
 #: lubrication act on the surface velocities and as torques (``lubrication.torques``, issue 29), the others
 #: on the translation only (the paper's, physics.md 4.5). Every preset leaves fluid that enters a solid to the
 #: boundary pressure (``fluid.exclusion = "none"``): the lubrication tables were calibrated so (issue 29).
-#: "sphve" takes its automatic dt at 1.5 x every Morris limit (``time.*_factor``, issue 31: the largest factor
-#: that keeps every validation row within its tolerance; 2 puts the wall cases over, docs/accuracy.md);
+#: "sphve" scales Morris's limits of the automatic dt by DT_FACTORS (``time.*_factor``, issue 31: the
+#: largest factors that keep every validation row within its tolerance, docs/accuracy.md "The time step");
 #: "paper" and "morris" keep Morris's constants (factor 1).
+DT_FACTOR_KEYS = ("sound_factor", "viscous_factor", "polymer_factor", "acceleration_factor")
+#: the default model's factors: sound 2 (every sound-bound row passes at 3); viscous, polymer and acceleration
+#: 1.25 (the stiff short-range cell goes unstable at 1.5 in its near-contact gap, walled cases at 2)
+DT_FACTORS = {"sound_factor": 2.0, "viscous_factor": 1.25, "polymer_factor": 1.25,
+              "acceleration_factor": 1.25}
+MORRIS_DT = dict.fromkeys(DT_FACTOR_KEYS, 1.0)
 MODELS = {"sphve": {"viscous_form": "hu-adams", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                     "d_floor": 0.5, "shells": "fibonacci", "boundary_pressure": "balanced",
                     "torque_arm": "fluid", "lubrication_form": "calibrated", "lubrication_torques": True,
-                    "exclusion": "none", "dt_factor": 1.5},
+                    "exclusion": "none", "dt_factors": DT_FACTORS},
           "paper": {"viscous_form": "hu-adams", "boundary_viscous_form": "hu-adams", "ratio_cap": 0.5,
                     "d_floor": 0.0, "shells": "rings", "boundary_pressure": "absolute",
                     "torque_arm": "boundary", "lubrication_form": "shifted", "lubrication_torques": False,
-                    "exclusion": "none", "dt_factor": 1.0},
+                    "exclusion": "none", "dt_factors": MORRIS_DT},
           "morris": {"viscous_form": "morris", "boundary_viscous_form": "morris", "ratio_cap": math.inf,
                      "d_floor": 0.25, "shells": "rings", "boundary_pressure": "absolute",
                      "torque_arm": "boundary", "lubrication_form": "shifted", "lubrication_torques": False,
-                     "exclusion": "none", "dt_factor": 1.0}}
+                     "exclusion": "none", "dt_factors": MORRIS_DT}}
 DEFAULT_MODEL = "sphve"
-#: the `time` keys of the automatic dt's factors, each set from its model's ``dt_factor`` unless given
-DT_FACTOR_KEYS = ("sound_factor", "viscous_factor", "polymer_factor", "acceleration_factor")
 #: Particle elements an output writer can store (``output.fields``; `sphve.io.h5md.ELEMENTS` writes them).
 OUTPUT_ELEMENTS = ("position", "velocity", "id", "species", "body", "density", "conformation",
                    "conformation_trace")
@@ -779,18 +783,18 @@ class Time:
     # the automatic dt's limits (physics.md 7.2), each scaled by its factor; `sphve plan` states the result
     sound_factor: float = field(default=1.0, metadata=doc(
         "factor on the sound (CFL) limit 0.25 h/(c_s + fastest surface) of the automatic dt",
-        "from `model` (1.5; 1 in \"paper\" and \"morris\", Morris et al. 1997)"))
+        "from `model` (2; 1 in \"paper\" and \"morris\", Morris et al. 1997)"))
     viscous_factor: float = field(default=1.0, metadata=doc(
         "factor on the viscous limit 0.125 h^2 rho/eta_s of the automatic dt",
-        "from `model` (1.5; 1 in \"paper\" and \"morris\", Morris et al. 1997)"))
+        "from `model` (1.25; 1 in \"paper\" and \"morris\", Morris et al. 1997)"))
     polymer_factor: float = field(default=1.0, metadata=doc(
         "factor on the polymer limit, the looser of 0.125 h^2 rho/eta_p and 0.25 h/c_e (c_e the elastic "
         "shear-wave speed)",
-        "from `model` (1.5; 1 in \"paper\" and \"morris\")"))
+        "from `model` (1.25; 1 in \"paper\" and \"morris\")"))
     acceleration_factor: float = field(default=1.0, metadata=doc(
         "factor on the acceleration limit 0.25 sqrt(h/max|a|), for the automatic dt and for the guard on a "
         "fixed one",
-        "from `model` (1.5; 1 in \"paper\" and \"morris\", Morris et al. 1997)"))
+        "from `model` (1.25; 1 in \"paper\" and \"morris\", Morris et al. 1997)"))
 
     def __post_init__(self) -> None:
         if not self.t_end > 0:

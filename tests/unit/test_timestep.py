@@ -12,10 +12,10 @@ BASE = {"domain": {"size": [0.4, 0.4, 1.0], "dx": 0.05},
 
 def test_relaxation_limit_binds_for_short_lambda():
     ts = choose_dt(load_scene(BASE))
-    # 0.1 lambda = 1e-3 < sound 1.5 x 0.25 h / c = 2.5e-3 (h = 4 dx / 3; the default model's factor 1.5)
+    # 0.1 lambda = 1e-3 < sound 2 x 0.25 h / c = 3.3e-3 (h = 4 dx / 3; the default model's sound factor 2)
     assert ts.binding == "relaxation"
     assert ts.dt <= 1e-3 and ts.dt > 0.99e-3
-    assert abs(ts.limits["sound"] - 1.5 * 0.25 * (0.2 / 3) / 10.0) < 1e-12
+    assert abs(ts.limits["sound"] - 2 * 0.25 * (0.2 / 3) / 10.0) < 1e-12
 
 
 def test_fixed_dt_above_limit_refused_unless_forced():
@@ -45,7 +45,7 @@ def test_initial_acceleration_tightens_automatic_dt():
     sim.initialise()
     assert sim.timestep.binding == "acceleration"
     assert sim.dt < before
-    factor = sim.scene.time.acceleration_factor  # 1.5 in the default model (issue 31)
+    factor = sim.scene.time.acceleration_factor  # 1.25 in the default model (issue 31)
     assert sim.dt <= factor * 0.25 * (sim.coef.h / sim.max_accel) ** 0.5 * (1 + 1e-12)
 
 
@@ -100,20 +100,20 @@ def test_a_limit_factor_must_be_positive_and_finite(value):
 
 
 def test_the_models_factors():
-    """The default model takes every limit at 1.5 x Morris's constant (issue 31's measured choice,
-    docs/accuracy.md), "paper" and "morris" at Morris's own (1); a factor the scene gives wins over its
-    model's; a factor that is not finite and > 0 is refused, naming the key."""
+    """The default model takes the sound limit at 2 x Morris's constant and the viscous and polymer limits at
+    1.25 x (issue 31's measured choice, docs/accuracy.md), "paper" and "morris" at Morris's own (1); a factor
+    the scene gives wins over its model's; a factor that is not finite and > 0 is refused, naming the key."""
     from sphve.core.timestep import stability_limits
     from sphve.scene.schema import SceneError
 
     paper = stability_limits(load_scene(BASE, ["model=paper"]))
     sphve = stability_limits(load_scene(BASE))
-    for name in ("sound", "viscous", "polymer"):
-        assert sphve[name] == pytest.approx(1.5 * paper[name], rel=1e-15), name
+    for name, f in (("sound", 2.0), ("viscous", 1.25), ("polymer", 1.25)):
+        assert sphve[name] == pytest.approx(f * paper[name], rel=1e-15), name
     assert sphve["relaxation"] == paper["relaxation"]  # 0.1 lambda: not a Morris limit, not scaled
     assert stability_limits(load_scene(BASE, ["model=morris"]))["viscous"] == paper["viscous"]
     own = load_scene(BASE, ["time.viscous_factor=1.2"]).time
-    assert (own.viscous_factor, own.sound_factor) == (1.2, 1.5)
+    assert (own.viscous_factor, own.sound_factor, own.acceleration_factor) == (1.2, 2.0, 1.25)
     for bad in ("0", "-1", "inf"):
         with pytest.raises(SceneError, match="time.viscous_factor"):
             load_scene(BASE, [f"time.viscous_factor={bad}"])
