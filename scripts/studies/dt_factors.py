@@ -1,5 +1,6 @@
 """Validation rows against the time-step factor (issue 31): each case at each factor f, every limit of the
-automatic dt (sound, viscous, polymer, acceleration) scaled by f, so that dt = f x the binding limit.
+automatic dt (sound, viscous, polymer, acceleration) scaled by f, so that dt = f x the binding limit;
+``--factors default`` runs a case at its model's own factors (the defaults' validation).
 
 Each (case, form, f) runs as its own `sphve validate CASE [--quick] --json` process (a run that blows up
 or stops on a guard costs its row, not the series); one JSON line per run goes to stdout with ``dt_factor``
@@ -26,7 +27,7 @@ def run_one(case, form, f, extra, ranks):
     """One validation run: its JSON row with ``dt_factor`` and ``form``, or an "error" row."""
     sphve = os.path.join(os.path.dirname(sys.executable), "sphve")
     cmd = [sphve, "validate", case, "--json"] + (["--quick"] if form == "quick" else [])
-    for s in factor_overrides(f) + list(extra):
+    for s in (factor_overrides(f) if f != "default" else []) + list(extra):
         cmd += ["--set", s]
     if ranks > 1:
         cmd = ["mpiexec.openmpi", "-n", str(ranks)] + cmd
@@ -42,6 +43,10 @@ def run_one(case, form, f, extra, ranks):
     return {"dt_factor": f, "form": form, "extra": list(extra), **row}
 
 
+def _factor(text):
+    return text if text == "default" else float(text)
+
+
 def _pct(x):
     return "-" if x is None else f"{x:.3%}"
 
@@ -49,11 +54,12 @@ def _pct(x):
 def table(path):
     """Markdown: one line per (case, form), one column per factor (error, verdict, dt and core-seconds)."""
     rows = [json.loads(line) for line in open(path) if line.startswith("{")]
-    factors = sorted({r["dt_factor"] for r in rows})
+    factors = sorted({r["dt_factor"] for r in rows}, key=lambda f: (f == "default", 0 if f == "default" else f))
     keyed = {}
     for r in rows:  # the last row of a (case, form, extra, factor) wins: a rerun replaces its row
         keyed[(r["case"], r["form"], " ".join(r.get("extra", [])), r["dt_factor"])] = r
-    lines = ["| case | form | tolerance | " + " | ".join(f"x{f:g}" for f in factors) + " | limit at x1 |",
+    lines = ["| case | form | tolerance | " + " | ".join(f if f == "default" else f"x{f:g}" for f in factors)
+             + " | limit at x1 |",
              "|---|---|---|" + "---|" * len(factors) + "---|"]
     for case, form, extra in dict.fromkeys(k[:3] for k in keyed):
         cells, tol, limit = [], "-", "-"
@@ -94,7 +100,7 @@ def plot(path, png):
     top = 10.0
     fig, ax = plt.subplots(figsize=(7.0, 4.8))
     for case, form in dict.fromkeys(k[:2] for k in keyed):
-        fs = sorted(f for c, m, f in keyed if (c, m) == (case, form))
+        fs = sorted(f for c, m, f in keyed if (c, m) == (case, form) and f != "default")
         ys = []
         for f in fs:
             r = keyed[(case, form, f)]
@@ -120,7 +126,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", nargs="+", help="validation case names")
     ap.add_argument("--forms", nargs="+", default=["full"], choices=["full", "quick"])
-    ap.add_argument("--factors", nargs="+", type=float, default=[1.0, 1.5, 2.0, 3.0])
+    ap.add_argument("--factors", nargs="+", type=_factor, default=[1.0, 1.5, 2.0, 3.0],
+                    help="factors, or 'default' for the model's own (no override)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="an extra override")
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--table", metavar="FILE", help="print the Markdown table of FILE's rows; run nothing")
