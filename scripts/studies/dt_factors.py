@@ -54,7 +54,8 @@ def _pct(x):
 def table(path):
     """Markdown: one line per (case, form), one column per factor (error, verdict, dt and core-seconds)."""
     rows = [json.loads(line) for line in open(path) if line.startswith("{")]
-    factors = sorted({r["dt_factor"] for r in rows}, key=lambda f: (f == "default", 0 if f == "default" else f))
+    factors = sorted({r["dt_factor"] for r in rows},
+                     key=lambda f: (f == "default", 0 if f == "default" else f))
     keyed = {}
     for r in rows:  # the last row of a (case, form, extra, factor) wins: a rerun replaces its row
         keyed[(r["case"], r["form"], " ".join(r.get("extra", [])), r["dt_factor"])] = r
