@@ -31,8 +31,9 @@ def run(args, comm):
         return 0
     log = logs.get()
     kinds = ", ".join(f"{n:,} {k}" for k, n in r["n_of_kinds"].items() if n)
+    factor = "" if r["dt_factor"] is None else f" x {r['dt_factor']:g} (time.{r['dt_limit']}_factor)"
     log.info(f"{r['scene']}: {r['n_particles']:,} particles ({kinds}); dt = {r['dt']:.4e} set by the "
-             f"{r['dt_limit']} limit (the run may shrink it after its first accelerations); "
+             f"{r['dt_limit']} limit{factor} (the run may shrink it after its first accelerations); "
              f"{r['steps']:,} steps to t = {r['t_end']:g}")
     if r["numbers"]:
         from ..scene.numbers import describe

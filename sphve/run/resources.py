@@ -154,6 +154,13 @@ def count_particles(scene):
     return sum(particle_kinds(scene).values())
 
 
+def _factor_of(scene, limit):
+    """The `time.*_factor` on ``limit`` (None for the limits without one: relaxation, a fixed dt)."""
+    key = {"sound": "sound_factor", "viscous": "viscous_factor", "polymer": "polymer_factor",
+           "acceleration": "acceleration_factor"}.get(limit)
+    return getattr(scene.time, key) if key else None
+
+
 def plan(scene, ranks=1, threads=1):
     """What a run of ``scene`` costs: particles, dt and its binding limit, steps, memory, predicted wall
     time and core-hours (a dict; `sphve plan` prints it). dt, its limit and the steps are the run's own
@@ -168,7 +175,8 @@ def plan(scene, ranks=1, threads=1):
     m = measured()
     kinds = particle_kinds(scene)
     return {"scene": scene.name, "n_particles": sum(kinds.values()), "n_of_kinds": kinds, "dt": ts.dt,
-            "dt_limit": ts.binding, "limits": ts.limits, "steps": steps, "t_end": scene.time.t_end,
+            "dt_limit": ts.binding, "limits": ts.limits, "dt_factor": _factor_of(scene, ts.binding),
+            "steps": steps, "t_end": scene.time.t_end,
             "memory_bytes": total, "bytes_per_particle": per, "ranks": ranks, "threads": threads,
             "predicted_wall_s": wall, "predicted_core_hours": wall * ranks * threads / 3600.0,
             "workload": workload_of(scene), "throughput_source": m.get("source", ""),
