@@ -15,6 +15,7 @@ from mpi4py import MPI
 
 from sphve.core.simulation import Simulation
 from sphve.core.timestep import factor_overrides
+from sphve.run import smoke
 from sphve.scene import load_scene
 from sphve.validation.shortrange_cases import stiff_scene
 
@@ -31,7 +32,11 @@ def main():
     sim.initialise()
     h, rho0 = sim.coef.h, sim.scene.fluid.rho
     for k in range(1, args.steps + 1):
-        sim.step()
+        try:
+            sim.step()
+        except smoke.SmokeStop:  # the shortened form (SPHVE_SMOKE): it ran, nothing measured
+            print(f"smoke run (SPHVE_SMOKE): stopped after step {sim.step_count}")
+            return 0
         if k % args.every == 0 or k == args.steps:
             a = sim.p["a"]
             am = np.sqrt(np.einsum("ij,ij->i", a, a))
@@ -46,4 +51,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())
