@@ -76,8 +76,14 @@ def test_unsheared_box_has_no_shear_stress():
 
 
 def _one_sphere(z):
-    """A free sphere (a/dx = 2.5) on the affine motion at height z in the Newtonian bulk-shear box."""
-    over = ["domain.jitter=0.0", f"spheres=[{{centre=[0.25, 0.25, {z}], radius=0.0625}}]"]
+    """A free sphere (a/dx = 2.5) on the affine motion at height z in the Newtonian bulk-shear box, at
+    Morris's dt (factor 1): the test's 30 steps then end at t = 0.024, where its rotation check was set (at
+    the default model's 2 x the sound limit they end at 0.049, Omega_y 0.613: it still rises there, to
+    0.62 at t = 0.07, at either dt; time, not dt, moves it)."""
+    from sphve.core.timestep import factor_overrides
+
+    over = ["domain.jitter=0.0", f"spheres=[{{centre=[0.25, 0.25, {z}], radius=0.0625}}]",
+            *factor_overrides(1)]
     return Simulation(load_scene("bulk-shear-newtonian", over), MPI.COMM_SELF)
 
 

@@ -38,11 +38,13 @@ def test_plan_states_the_time_step_and_steps_of_the_run(name, overrides):
 
 
 def test_couette_startup_plan_counts_the_wall_speed():
-    """couette-startup: walls at -+1 with c_s = 10, h = 4 dx / 3 = 1/15: sound limit 0.25 h / (c_s + 1)
-    = 1.515e-3, so 2 / dt rounds up to 1320 steps (the plan gave 1.6667e-3 and 1200 without the walls)."""
-    ts = scene_timestep(load_scene("couette-startup"))
+    """couette-startup at Morris's constants (model "paper"): walls at -+1 with c_s = 10, h = 4 dx / 3 =
+    1/15: sound limit 0.25 h / (c_s + 1) = 1.515e-3, so 2 / dt rounds up to 1320 steps (the plan gave
+    1.6667e-3 and 1200 without the walls); the default model's sound factor 2 doubles that limit."""
+    ts = scene_timestep(load_scene("couette-startup", ["model=paper"]))
     assert ts.binding == "sound" and ts.limits["sound"] == pytest.approx(0.25 / 15 / 11)
     assert ts.steps == 1320 and ts.dt == pytest.approx(2.0 / 1320)
+    assert scene_timestep(load_scene("couette-startup")).limits["sound"] == pytest.approx(2 * 0.25 / 15 / 11)
 
 
 def test_count_steps_caps_and_continues():

@@ -92,7 +92,9 @@ def test_file_values_and_defaults(tmp_path):
         normal="z", velocity_low=(-1.0, 0.0, 0.0), velocity_high=(1.0, 0.0, 0.0), layers=5
     ),)
     assert scene.periodic == (True, True, False)
-    assert scene.time == Time(t_end=2.0)
+    # the automatic dt's factors come from the model (issue 31: sound 2, the others 1.25)
+    assert scene.time == Time(t_end=2.0, sound_factor=2.0, viscous_factor=1.25, polymer_factor=1.25,
+                              acceleration_factor=1.25)
     assert scene.output == Output(every=0.2)
 
 

@@ -74,8 +74,8 @@ def test_plan_command(capsys):
     assert "1,920 particles" in out and "set by the viscous limit x 1.25" in out and "core-hours" in out
     r = plan(load_scene("couette-startup"), ranks=2)
     # t_end 2 over 1.25 x the viscous limit 0.125 h^2 rho/eta_s = 2.315e-3 (h = 4 dx/3, dx = 0.05, rho 1,
-    # eta_s = (1 - beta) eta = 0.3; the sound limit x 2 is 3.03e-3): 864 steps; Morris's constants (model "paper") take 1,320,
-    # set by the sound limit 0.25 h/(c_s + wall speed)
+    # eta_s = (1 - beta) eta = 0.3; the sound limit x 2 is 3.03e-3): 864 steps; Morris's constants (model
+    # "paper") take 1,320, set by the sound limit 0.25 h/(c_s + wall speed)
     assert r["steps"] == 864 and r["dt_limit"] == "viscous" and r["dt_factor"] == 1.25
     assert r["predicted_wall_s"] > 0 and r["memory_bytes"] > 1920 * 100
     paper = plan(load_scene("couette-startup", ["model=paper"]), ranks=2)
