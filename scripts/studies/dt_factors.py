@@ -48,7 +48,9 @@ def _factor(text):
 
 
 def _pct(x):
-    return "-" if x is None else f"{x:.3%}"
+    if x is None:
+        return "-"
+    return f"{x:.3%}" if x == 0 or abs(x) >= 1e-4 else f"{x:.1e}"
 
 
 def table(path):
@@ -60,10 +62,10 @@ def table(path):
     for r in rows:  # the last row of a (case, form, extra, factor) wins: a rerun replaces its row
         keyed[(r["case"], r["form"], " ".join(r.get("extra", [])), r["dt_factor"])] = r
     lines = ["| case | form | tolerance | " + " | ".join(f if f == "default" else f"x{f:g}" for f in factors)
-             + " | limit at x1 |",
+             + " | limit (x1, default) |",
              "|---|---|---|" + "---|" * len(factors) + "---|"]
     for case, form, extra in dict.fromkeys(k[:3] for k in keyed):
-        cells, tol, limit = [], "-", "-"
+        cells, tol, limit = [], "-", ["-", "-"]
         for f in factors:
             r = keyed.get((case, form, extra, f))
             if r is None:
@@ -71,17 +73,35 @@ def table(path):
                 continue
             if r.get("tolerance") is not None:
                 tol = _pct(r["tolerance"])
-            if f == 1 and r.get("dt_limit"):
-                limit = r["dt_limit"]
+            if f in (1, "default") and r.get("dt_limit"):
+                limit[f == "default"] = r["dt_limit"]
             if r.get("result") == "error":
                 cells.append("stopped")
                 continue
             verdict = {"pass": "", "FAIL": " **FAIL**", "report": " (report)", "smoke": " (smoke)"}.get(
                 r.get("result"), "")
-            cells.append(f"{_pct(r.get('error'))}{verdict}, {r['wall_s'] * r['ranks']:.0f} core-s")
+            cells.append(f"{_pct(r.get('error'))}{verdict}, {r['steps']:,} steps, "
+                         f"{r['wall_s'] * r['ranks']:.0f} core-s")
         name = case + (f" [{extra}]" if extra else "")
-        lines.append(f"| {name} | {form} | {tol} | " + " | ".join(cells) + f" | {limit} |")
+        lines.append(f"| {name} | {form} | {tol} | " + " | ".join(cells) + f" | {', '.join(limit)} |")
     return "\n".join(lines)
+
+
+def summary(path, base=1.0, new="default"):
+    """The cost of the rows run at both ``base`` and ``new`` factors: summed particle-steps (exact) and
+    core-seconds (this machine's noise included), and their ratios; one line."""
+    rows = [json.loads(line) for line in open(path) if line.startswith("{")]
+    keyed = {(r["case"], r["form"], " ".join(r.get("extra", [])), r["dt_factor"]): r for r in rows
+             if r.get("result") != "error"}
+    pairs = [(keyed[k[:3] + (base,)], r) for k, r in keyed.items()
+             if k[3] == new and k[:3] + (base,) in keyed]
+    if not pairs:
+        return f"no row run at both factor {base:g} and {new}"
+    ps = [sum(r["n_particles"] * r["steps"] for r in side) for side in zip(*pairs, strict=True)]
+    cs = [sum(r["wall_s"] * r["ranks"] for r in side) for side in zip(*pairs, strict=True)]
+    names = ", ".join(sorted({f"{a['case']} ({a['form']})" for a, _ in pairs}))
+    return (f"{len(pairs)} rows ({names}) at factor {base:g} and {new}: particle-steps {ps[0]:.4g} -> "
+            f"{ps[1]:.4g} (x{ps[1] / ps[0]:.3f}), core-seconds {cs[0]:.0f} -> {cs[1]:.0f} (x{cs[1] / cs[0]:.3f})")
 
 
 def plot(path, png):
@@ -136,6 +156,8 @@ def main():
     args = ap.parse_args()
     if args.table:
         print(table(args.table))
+        print()
+        print(summary(args.table))
         if args.png:
             plot(args.table, args.png)
         return 0
