@@ -101,7 +101,8 @@ def summary(path, base=1.0, new="default"):
     cs = [sum(r["wall_s"] * r["ranks"] for r in side) for side in zip(*pairs, strict=True)]
     names = ", ".join(sorted({f"{a['case']} ({a['form']})" for a, _ in pairs}))
     return (f"{len(pairs)} rows ({names}) at factor {base:g} and {new}: particle-steps {ps[0]:.4g} -> "
-            f"{ps[1]:.4g} (x{ps[1] / ps[0]:.3f}), core-seconds {cs[0]:.0f} -> {cs[1]:.0f} (x{cs[1] / cs[0]:.3f})")
+            f"{ps[1]:.4g} (x{ps[1] / ps[0]:.3f}), core-seconds {cs[0]:.0f} -> {cs[1]:.0f} "
+            f"(x{cs[1] / cs[0]:.3f})")
 
 
 def plot(path, png):
