@@ -89,19 +89,26 @@ def table(path):
 
 def summary(path, base=1.0, new="default"):
     """The cost of the rows run at both ``base`` and ``new`` factors: summed particle-steps (exact) and
-    core-seconds (this machine's noise included), and their ratios; one line."""
+    core-seconds (this machine's noise included: the median of a row's repeats), and their ratios."""
+    import statistics
+
     rows = [json.loads(line) for line in open(path) if line.startswith("{")]
-    keyed = {(r["case"], r["form"], " ".join(r.get("extra", [])), r["dt_factor"]): r for r in rows
-             if r.get("result") != "error"}
-    pairs = [(keyed[k[:3] + (base,)], r) for k, r in keyed.items()
+    keyed = {}
+    for r in rows:
+        if r.get("result") != "error":
+            key = (r["case"], r["form"], " ".join(r.get("extra", [])), r["dt_factor"])
+            keyed.setdefault(key, []).append(r)
+    pairs = [(keyed[k[:3] + (base,)], rs) for k, rs in keyed.items()
              if k[3] == new and k[:3] + (base,) in keyed]
     if not pairs:
         return f"no row run at both factor {base:g} and {new}"
-    ps = [sum(r["n_particles"] * r["steps"] for r in side) for side in zip(*pairs, strict=True)]
-    cs = [sum(r["wall_s"] * r["ranks"] for r in side) for side in zip(*pairs, strict=True)]
-    names = ", ".join(sorted({f"{a['case']} ({a['form']})" for a, _ in pairs}))
-    return (f"{len(pairs)} rows ({names}) at factor {base:g} and {new}: particle-steps {ps[0]:.4g} -> "
-            f"{ps[1]:.4g} (x{ps[1] / ps[0]:.3f}), core-seconds {cs[0]:.0f} -> {cs[1]:.0f} "
+    ps = [sum(rs[-1]["n_particles"] * rs[-1]["steps"] for rs in side) for side in zip(*pairs, strict=True)]
+    cs = [sum(statistics.median(r["wall_s"] * r["ranks"] for r in rs) for rs in side)
+          for side in zip(*pairs, strict=True)]
+    runs = max(len(rs) for pair in pairs for rs in pair)
+    names = ", ".join(sorted({f"{a[0]['case']} ({a[0]['form']})" for a, _ in pairs}))
+    return (f"{len(pairs)} rows ({names}) at factor {base:g} and {new}, up to {runs} runs each: "
+            f"particle-steps {ps[0]:.4g} -> {ps[1]:.4g} (x{ps[1] / ps[0]:.3f}), core-seconds {cs[0]:.0f} -> {cs[1]:.0f} "
             f"(x{cs[1] / cs[0]:.3f})")
 
 
@@ -154,7 +161,11 @@ def main():
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--table", metavar="FILE", help="print the Markdown table of FILE's rows; run nothing")
     ap.add_argument("--png", help="with --table: also plot error / tolerance against the factor")
+    ap.add_argument("--summary", metavar="FILE", help="print the cost summary of FILE's rows; run nothing")
     args = ap.parse_args()
+    if args.summary:
+        print(summary(args.summary))
+        return 0
     if args.table:
         print(table(args.table))
         print()
