@@ -108,7 +108,8 @@ def summary(path, base=1.0, new="default"):
     runs = max(len(rs) for pair in pairs for rs in pair)
     names = ", ".join(sorted({f"{a[0]['case']} ({a[0]['form']})" for a, _ in pairs}))
     return (f"{len(pairs)} rows ({names}) at factor {base:g} and {new}, up to {runs} runs each: "
-            f"particle-steps {ps[0]:.4g} -> {ps[1]:.4g} (x{ps[1] / ps[0]:.3f}), core-seconds {cs[0]:.0f} -> {cs[1]:.0f} "
+            f"particle-steps {ps[0]:.4g} -> {ps[1]:.4g} (x{ps[1] / ps[0]:.3f}), "
+            f"core-seconds {cs[0]:.0f} -> {cs[1]:.0f} "
             f"(x{cs[1] / cs[0]:.3f})")
 
 
