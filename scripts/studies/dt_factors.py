@@ -131,19 +131,24 @@ def plot(path, png):
     fig, ax = plt.subplots(figsize=(7.0, 4.8))
     for case, form in dict.fromkeys(k[:2] for k in keyed):
         fs = sorted(f for c, m, f in keyed if (c, m) == (case, form) and f != "default")
+        if not fs:  # run at the defaults only: no factor to draw it against
+            continue
         ys = []
         for f in fs:
             r = keyed[(case, form, f)]
             e = r.get("error")
-            t = tol[(case, form)]
-            ys.append(top if e is None or r.get("result") == "error" or e / t > top else e / t)
+            failed = e is None or r.get("result") in ("error", "FAIL")  # a FAIL on another criterion too
+            ys.append(top if failed or e / tol[(case, form)] > top else max(e / tol[(case, form)], 1e-3))
         line, = ax.semilogy(fs, ys, "o-" if form == "full" else "s--", ms=4, lw=1,
                             label=f"{case} ({form})")
         ax.plot([f for f, y in zip(fs, ys, strict=True) if y == top], [top] * ys.count(top), "x",
                 color=line.get_color(), ms=9)
+    for f, what in ((1.25, "viscous default"), (2.0, "sound default")):
+        ax.axvline(f, color="grey", ls=":", lw=1)
+        ax.text(f, 1.5e-3, f" {what}", rotation=90, fontsize=7, color="grey", va="bottom")
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xlabel("dt factor (every limit of the automatic dt x f)")
-    ax.set_ylabel("error / tolerance (x at the top: failed or stopped)")
+    ax.set_ylabel("error / tolerance (x at the top: failed or stopped; floor 1e-3)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
