@@ -18,14 +18,10 @@ VISCOUS = 0.125
 ACCELERATION = 0.25
 
 
-#: the scene keys of those factors (and of the polymer limit's): `factor_overrides` scales them all
-FACTOR_KEYS = DT_FACTOR_KEYS
-
-
 def factor_overrides(f):
     """The scene overrides that scale every limit of the automatic dt by ``f`` (so dt = f x the binding
     limit): `sphve study --dt-factors` and scripts/studies/dt_factors.py."""
-    return [f"time.{k}={f:g}" for k in FACTOR_KEYS]
+    return [f"time.{k}={f:g}" for k in DT_FACTOR_KEYS]
 
 
 def acceleration_limit(h, max_accel, factor=1.0):

@@ -156,9 +156,10 @@ def count_particles(scene):
 
 def _factor_of(scene, limit):
     """The `time.*_factor` on ``limit`` (None for the limits without one: relaxation, a fixed dt)."""
-    key = {"sound": "sound_factor", "viscous": "viscous_factor", "polymer": "polymer_factor",
-           "acceleration": "acceleration_factor"}.get(limit)
-    return getattr(scene.time, key) if key else None
+    from ..scene.schema import DT_FACTOR_KEYS
+
+    key = f"{limit}_factor"
+    return getattr(scene.time, key) if key in DT_FACTOR_KEYS else None
 
 
 def plan(scene, ranks=1, threads=1):
