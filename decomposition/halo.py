@@ -1,5 +1,6 @@
 """Ghost layer built dimension by dimension, with recorded send lists that refresh (get) and reduce (put)."""
 
+from copy import copy as shallow_copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -165,9 +166,18 @@ class Halo:
 
     # --- ghost -> owner accumulation ------------------------------------------------------------------------
 
-    def put(self, arr_ext):
-        """Sum each ghost row back onto the row it copies, stage by stage in reverse; returns n_owned rows."""
-        acc = np.array(arr_ext, order="C", copy=True)
+    def reverse(self):
+        """This halo without its positions: enough to `put` sums home, without holding the ghost rows."""
+        r = shallow_copy(self)
+        r.x = None
+        return r
+
+    def put(self, arr_ext, copy=True):
+        """Sum each ghost row back onto the row it copies, stage by stage in reverse; returns n_owned rows.
+
+        copy=False sums in place into ``arr_ext`` (C-contiguous) and returns a view of its owned rows.
+        """
+        acc = np.array(arr_ext, order="C", copy=True) if copy else np.ascontiguousarray(arr_ext)
         if acc.ndim == 0 or acc.shape[0] != self.n_total:
             raise DecompositionError(f"array has shape {acc.shape}, expected {self.n_total} rows")
         for st in reversed(self.stages):
@@ -180,4 +190,4 @@ class Halo:
                     self.comm.Sendrecv([byte_rows(ghosts), MPI.BYTE], st.source, st.tag + 1,
                                        [byte_rows(back), MPI.BYTE], st.dest, st.tag + 1)
             acc[st.send] += back  # send lists of one stage hold distinct rows, so += equals np.add.at
-        return acc[:self.n_owned].copy()
+        return acc[:self.n_owned].copy() if copy else acc[:self.n_owned]

@@ -1,14 +1,15 @@
 """Candidates scanned, segment visits and pairs of one pair pass, per rank: what a domain split adds.
 
-    mpiexec -n P .venv/bin/python scripts/performance/pair_candidates.py [N_SIDE] [WORKLOAD]
+    mpiexec -n P .venv/bin/python scripts/performance/pair_candidates.py [N_SIDE] [WORKLOAD] [--both]
 
 Counts, for the bench workload (sphve.run.bench) at N_SIDE^3 particles, what the pair kernels of this rank
 visit: candidates (the trimmed column ranges, `neighbours.segment_range`), segment visits, pairs within
 r_cut (and of those, the pairs with a ghost partner) and home cells, with the rank's cell grid. Compared
 with the 1-rank figures halved, they show the work a split adds: the owned-ghost pairs that both ranks
 evaluate (and a 1-rank periodic box evaluates twice, once from each side of its images) and the wider cells
-of a subdomain whose width is not a multiple of r_cut/2. "pairs once" is what a pass that evaluated each
-owned-ghost pair on one side only would do: pairs - ghost pairs / 2.
+of a subdomain whose width is not a multiple of r_cut/2. "once" is what a pass that evaluated each
+owned-ghost pair on one side only would do (pairs - ghost pairs / 2) where the pass is the double one:
+the simulation's, or with --both the rule of both sides forced (`core.pair_rule` off) for comparison.
 """
 
 import sys
@@ -16,7 +17,6 @@ import sys
 from mpi4py import MPI
 from numba import njit
 
-from decomposition import Halo
 from sphve.core.neighbours import home_segments, new_segments, segment_range
 from sphve.core.simulation import Simulation
 from sphve.run.bench import _scene
@@ -48,21 +48,26 @@ def visit_counts(table, pos, perm, n_owned, r_cut):
 
 
 def main():
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 50
-    workload = sys.argv[2] if len(sys.argv) > 2 else "oldroyd-b-box"
+    args = [a for a in sys.argv[1:] if a != "--both"]
+    n = int(args[0]) if args else 50
+    workload = args[1] if len(args) > 1 else "oldroyd-b-box"
     comm = MPI.COMM_WORLD
     sim = Simulation(_scene(workload, n), comm)
+    if "--both" in sys.argv:
+        sim.once = None  # the rule of both sides: every owned-ghost pair on each of its ranks
     sim.initialise()
-    halo = Halo(sim.decomp, sim.p["x"])
-    cols = sim.grid.columns(halo.x, sim.n_owned)
+    halo, _, keys = sim.ghosts([], [])
+    cols = sim.columns(halo, keys)
     cand, visits, pairs, ghost, homes = visit_counts(cols.table, cols.pos, cols.perm, sim.n_owned, sim.r_cut)
     rows = comm.gather((comm.rank, sim.n_owned, halo.n_total, cand, visits, pairs, ghost, homes,
                         sim.grid.size.tolist()))
     if comm.rank == 0:
+        rule = "one side (core.pair_rule)" if cols.table.once else "both sides"
+        print(f"owned-ghost pairs evaluated on {rule}")
         for r in rows:
+            once = "" if cols.table.once else f"; once {r[5] - r[6] // 2:,}"
             print(f"rank {r[0]} of {comm.size}: owned {r[1]:,}, rows {r[2]:,}, candidates {r[3]:,}, "
-                  f"segment visits {r[4]:,}, pairs {r[5]:,} (with a ghost {r[6]:,}; "
-                  f"once {r[5] - r[6] // 2:,}), "
+                  f"segment visits {r[4]:,}, pairs {r[5]:,} (with a ghost {r[6]:,}{once}), "
                   f"home cells {r[7]:,}, cell size {r[8]}")
 
 

@@ -1,12 +1,14 @@
 """Cell list over a rank's owned + ghost particles as contiguous z-columns, for vectorised pair loops.
 
-Particles are sorted by cell (z fastest) and by z inside each cell, so the 2k+1 cells of a column of
-the stencil are one contiguous, z-sorted index range. A home cell (one holding owned particles)
-visits the columns of its upper half stencil whole, its own column from the next particle on, and of
-its lower half only the cells that hold no owned particle: each unordered pair with an owned
-particle is then visited exactly once. For each particle and column a binary search trims the range
-to the z-interval that can hold neighbours (about half the candidates are neighbours, instead of a
-quarter), and the inner loop over the range is branch-free and contiguous, so LLVM vectorises it.
+Particles are sorted by cell (z fastest) and by z inside each cell, so the 2k+1 cells of a column of the
+stencil are one contiguous, z-sorted index range. A home cell (one holding owned particles) visits the
+columns of its upper half stencil whole, its own column from the next particle on, and of its lower half
+only the cells that hold no owned particle: each unordered pair with an owned particle is then visited
+exactly once. Under the owned-ghost rule (`pair_rule`, ``once``) the lower half is skipped whole: the
+rank across the face visits those pairs, and the ghosts' sums go home. For each particle and column a
+binary search trims the range to the z-interval that can hold neighbours (about half the candidates are
+neighbours, instead of a quarter), and the inner loop over the range is branch-free and contiguous, so
+LLVM vectorises it.
 """
 
 from collections import namedtuple
@@ -18,8 +20,9 @@ from .kernel import pos
 
 #: The cell table the pair kernels read: cell starts in sorted order, whether a cell holds an owned
 #: particle, the x/y bounding box of each cell's particles (4 rows: x0, x1, y0, y1), the home cells (those
-#: with owned particles), the grid shape and the stencil half-width k (cells of at least r_cut/k).
-CellTable = namedtuple("CellTable", "start owned box home ncell k")
+#: with owned particles), the grid shape, the stencil half-width k (cells of at least r_cut/k) and ``once``:
+#: whether the pass follows the owned-ghost rule of `pair_rule` (each pair with a ghost on one rank only).
+CellTable = namedtuple("CellTable", "start owned box home ncell k once")
 #: Sorted particle coordinates, one array per axis.
 Positions = namedtuple("Positions", "xs ys zs")
 
@@ -65,14 +68,19 @@ class CellGrid:
         c = np.clip(np.floor((x - self.lo) / self.size).astype(np.int64), 0, self.ncell - 1)
         return (c[:, 0] * self.ncell[1] + c[:, 1]) * self.ncell[2] + c[:, 2]
 
-    def columns(self, x, n_owned):
-        """Sort all rows of x (owned if row < n_owned) into cells and columns; see `Columns`."""
+    def columns(self, x, n_owned, keys=None):
+        """Sort all rows of x (owned if row < n_owned) into cells and columns; see `Columns`.
+
+        ``keys`` (cell-centre positions, `pair_rule.OncePairs.centres`, ghost-extended) place the rows in
+        cells instead of x and switch the pair passes to the owned-ghost rule (``CellTable.once``).
+        """
         n = x.shape[0]
         perm = np.empty(n, np.int64)
-        start = sort_cells(x, self.lo, self.size, self.ncell, np.empty(n, np.int64), perm)
+        start = sort_cells(x if keys is None else keys, x, self.lo, self.size, self.ncell,
+                           np.empty(n, np.int64), perm)
         xs, ys, zs = np.empty(n), np.empty(n), np.empty(n)
         _gather_positions(x, perm, xs, ys, zs)
-        return Columns(start, perm, xs, ys, zs, self.ncell, self.k, n_owned)
+        return Columns(start, perm, xs, ys, zs, self.ncell, self.k, n_owned, keys is not None)
 
 
 class Columns:
@@ -82,11 +90,11 @@ class Columns:
     (`home_segments`), so no per-segment table is stored. ``pos`` holds xs, ys, zs as `Positions`.
     """
 
-    def __init__(self, start, perm, xs, ys, zs, ncell, k, n_owned):
+    def __init__(self, start, perm, xs, ys, zs, ncell, k, n_owned, once=False):
         self.start, self.perm, self.xs, self.ys, self.zs = start, perm, xs, ys, zs
         self.n_owned = n_owned
         owned, box, home = cell_table(start, perm, n_owned, xs, ys)
-        self.table = CellTable(start, owned, box, home, ncell, k)
+        self.table = CellTable(start, owned, box, home, ncell, k, bool(once))
         self.pos = Positions(xs, ys, zs)
 
     def select(self, keep):
@@ -97,7 +105,7 @@ class Columns:
         count = np.concatenate(([0], np.cumsum(keep)))
         t = self.table
         return Columns(count[t.start], self.perm[keep], self.xs[keep], self.ys[keep], self.zs[keep], t.ncell,
-                       t.k, self.n_owned)
+                       t.k, self.n_owned, t.once)
 
     def unsort(self, values):
         """Owned rows of a per-sorted-particle array, back in row order."""
@@ -124,8 +132,9 @@ def _unsort(values, perm, n_owned, out):
 
 
 @njit(cache=True)
-def sort_cells(x, lo, size, ncell, flat, order):
-    """Counting sort of the rows of x by cell (z fastest), then insertion sort by z inside each cell.
+def sort_cells(keys, x, lo, size, ncell, flat, order):
+    """Counting sort of the rows by the cell of ``keys`` (z fastest), then insertion sort by the z of x
+    inside each cell (keys is x itself, or cell centres under the owned-ghost rule).
 
     Positions outside the grid are clamped to the edge cells. Fills ``order`` (sorted -> row) using
     the scratch ``flat``; returns the cell starts.
@@ -136,7 +145,7 @@ def sort_cells(x, lo, size, ncell, flat, order):
     for i in range(n):
         f = 0
         for d in range(3):
-            c = int(np.floor((x[i, d] - lo[d]) / size[d]))
+            c = int(np.floor((keys[i, d] - lo[d]) / size[d]))
             if c < 0:
                 c = 0
             elif c >= ncell[d]:
@@ -242,6 +251,8 @@ def home_segments(c, table, seg):
                 if forward:
                     continue
                 z1 = cz - 1
+            if table.once:
+                continue  # the owned-ghost rule: the rank across the face visits the lower half
             zz = z0
             while zz <= z1:
                 if owned[base + zz] or start[base + zz] == start[base + zz + 1]:

@@ -22,6 +22,7 @@ from . import lattice, state, timestep
 from .integrator import FluidGroup, VelocityVerlet
 from .model import Coefficients
 from .neighbours import CellGrid
+from .pair_rule import OncePairs
 from .scratch import Scratch
 from .timers import PhaseTimers
 from .timestep import scene_timestep
@@ -42,7 +43,7 @@ class Simulation:
                                     layout=scene.domain.layout, dims=scene.domain.dims, shear=shear)
         self.timestep = scene_timestep(scene)  # the dt and steps `sphve plan` states
         self.dt = self.timestep.dt
-        self.grid = self._cell_grid()
+        self._set_grid()
         self.timers = PhaseTimers()
         self.scratch = Scratch()  # pair-pass work arrays kept between steps
         self.threads = numba.get_num_threads()  # private accumulators per thread in the pair kernels
@@ -133,7 +134,7 @@ class Simulation:
         head = read_header(path)
         sim = cls(scene, comm, particles={"x": np.zeros((0, 3))})  # no lattice: the rows come from the file
         rows, spheres, same = read_state(path, sim.decomp)  # same layout: the edges it was written with
-        sim.grid = sim._cell_grid()
+        sim._set_grid()
         sim.p = rows
         sim.t, sim.step_count, sim.dt = float(head["time"]), int(head["step"]), float(head["dt"])
         sim.first_step = sim.step_count
@@ -177,14 +178,33 @@ class Simulation:
             self._relayout()
         return before, True
 
-    def _cell_grid(self):
-        """The cell grid around this rank's subdomain (rebuilt whenever the edges move)."""
-        return CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, self.coef.r_cut)
+    def _set_grid(self):
+        """The cell grid around this rank's subdomain and, where the ranks' grids form one global grid, the
+        owned-ghost pair rule (`pair_rule`; ``once`` None otherwise). Rebuilt whenever the edges move;
+        collective."""
+        self.grid = CellGrid.around(self.decomp.sub_lo, self.decomp.sub_hi, self.coef.r_cut)
+        self.once = OncePairs.for_grid(self.decomp, self.grid)
+
+    def ghosts(self, arrays, kinds):
+        """The halo of the owned positions, the given owned fields extended by their ghost rows, and the
+        rows' cell keys (cell centres under the owned-ghost rule, else None): one exchange for all."""
+        halo = Halo(self.decomp, self.p["x"])
+        arrays, kinds = list(arrays), list(kinds)
+        if self.once is not None:
+            arrays.append(self.once.centres(self.p["x"]))
+            kinds.append("position")  # the centres cross periodic faces with the positions' whole-box shift
+        outs = halo.get_many(arrays, kinds)
+        keys = outs.pop() if self.once is not None else None
+        return halo, outs, keys
+
+    def columns(self, halo, keys):
+        """The cell columns of the halo's rows (`neighbours.CellGrid.columns`) placed by ``keys``."""
+        return self.grid.columns(halo.x, self.n_owned, keys)
 
     def _relayout(self):
         """After the edges moved: the rows (rates included) to their owners, the cell grid, the groups."""
         self.p = migrate(self.decomp, self.p)
-        self.grid = self._cell_grid()
+        self._set_grid()
         for g in self.integrator.groups:
             g.refresh(self)
 
@@ -267,9 +287,8 @@ class Simulation:
         self.decomp.set_time(self.t)
         p, coef, n = self.p, self.coef, self.n_owned
         fluid = p["kind"] == state.FLUID
-        halo = Halo(self.decomp, p["x"])
-        v_ext, d_ext = halo.get_many([p["v"], p["d"]], ["velocity", "scalar"])
-        cols = self.grid.columns(halo.x, n)
+        halo, (v_ext, d_ext), keys = self.ghosts([p["v"], p["d"]], ["velocity", "scalar"])
+        cols = self.columns(halo, keys)
         fac = Factors(*pressure_factors(d_ext, coef.mass, coef.c_s2, coef.rho0))
         taud2 = None
         if coef.polymer:
@@ -352,15 +371,22 @@ class Simulation:
         p, coef = self.p, self.coef
         n = self.n_owned
         with self.timers("ghost exchange"):
-            halo = Halo(self.decomp, p["x"])
             names, kinds = zip(*state.ghost_fields(coef.polymer), strict=True)
-            rows = dict(zip(names, halo.get_many([p[k] for k in names], list(kinds)), strict=True))
+            halo, ext, keys = self.ghosts([p[k] for k in names], kinds)
+            rows = dict(zip(names, ext, strict=True))
         with self.timers("neighbour search"):
-            cols = self.grid.columns(halo.x, n)
+            cols = self.columns(halo, keys)
         with self.timers("density"):
             part = self.scratch.array("density", (self.threads, len(cols.xs)))  # per-thread sums
             number_density(cols.pos, cols.table, coef.kernel, part)
-            p["d"] = cols.unsort(part[0])
+            if cols.table.once:  # the ghosts' shares of the pairs evaluated here, summed at their owners
+                d = np.empty(halo.n_total)
+                d[cols.perm] = part[0]
+                with self.timers("ghost exchange"):
+                    p["d"] = halo.put(d, copy=False).copy()
+                del d
+            else:
+                p["d"] = cols.unsort(part[0])
             del part
         with self.timers("ghost exchange"):
             d_ext = halo.get(p["d"])
@@ -379,7 +405,8 @@ class Simulation:
         shape = (self.threads, 12 if coef.polymer else 3, len(fcols.perm))
         return PairWork(halo=halo, rows=rows, fcols=fcols, bcols=bcols, fac=fac, taud2=taud2, sums=None,
                         sums_shape=shape, scratch=self.scratch, sf=np.zeros((self.threads, 0, 6)),
-                        wf=np.zeros((self.threads, 0, 3)), n=n)
+                        wf=np.zeros((self.threads, 0, 3)), n=n,
+                        reverse=halo.reverse() if fcols.table.once else None)
 
     def _finish(self, work):
         """Acceleration and dc/dt of the owned fluid from the pair sums; the SPH force on each owned

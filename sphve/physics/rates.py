@@ -207,6 +207,34 @@ def sorted_inputs(perm, v, fac, taud2, out, S):
                 S[m, k] = taud2[i, m]
 
 
+@njit(cache=True)
+def take_ghost_sums(sums, fperm, n_owned, ext):
+    """Move the pair sums of the ghost rows (summed over threads) to their rows of ``ext`` (n_total, na) and
+    zero them: under the owned-ghost rule (`core.pair_rule`) they are shares their owners lack."""
+    nt, na = sums.shape[0], sums.shape[1]
+    for kf in range(fperm.shape[0]):
+        g = fperm[kf]
+        if g < n_owned:
+            continue
+        for m in range(na):
+            s = 0.0
+            for t in range(nt):
+                s += sums[t, m, kf]
+                sums[t, m, kf] = 0.0
+            ext[g, m] = s
+
+
+@njit(cache=True, parallel=True)
+def add_home_sums(sums, fperm, n_owned, back):
+    """Add the shares sent home from other ranks' ghosts, ``back`` (n_owned, na), to the owned rows' sums."""
+    na = sums.shape[1]
+    for kf in prange(fperm.shape[0]):
+        i = fperm[kf]
+        if i < n_owned:
+            for m in range(na):
+                sums[0, m, kf] += back[i, m]
+
+
 @njit(cache=True, parallel=True)
 def finish_rates(sums, fperm, n_owned, fin, c, acc, cdot):
     """Sum the per-thread pair sums into the acceleration (Eq. 1) and dc/dt (Eq. 5-6) of the owned fluid.

@@ -62,7 +62,8 @@ def pair_virial(table, pos, perm, n_owned, inp, S, coef, mvisc, out):
                         r2 = rx * rx + ry * ry + rz * rz
                         if r2 >= rc2:
                             continue
-                        w = 1.0 if perm[j] < n_owned else 0.5
+                        # a pair with a ghost is the other rank's too, unless only this one evaluates it
+                        w = 1.0 if perm[j] < n_owned or table.once else 0.5
                         r = np.sqrt(r2)
                         fw = dw_norm * dw_spline(r * hinv) / r  # W'/r
                         gx, gy, gz = fw * rx, fw * ry, fw * rz  # W' e_ij

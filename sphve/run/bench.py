@@ -64,12 +64,10 @@ def _scene(workload, n):
 
 def _count_pairs(sim):
     """Unordered pairs within r_cut (at least one owned) evaluated by one pass (collective sum)."""
-    from decomposition import Halo
-
     from ..core.neighbours import count_pairs
 
-    halo = Halo(sim.decomp, sim.p["x"])
-    cols = sim.grid.columns(halo.x, sim.n_owned)
+    halo, _, keys = sim.ghosts([], [])
+    cols = sim.columns(halo, keys)
     pairs = count_pairs(cols.table, cols.pos, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 

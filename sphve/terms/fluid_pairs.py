@@ -1,6 +1,15 @@
 """The fluid-fluid pair term: Eq. 1 (pressure, viscous, polymer) and Eq. 5's velocity gradient."""
 
-from ..physics.rates import FluidInputs, check_buffer, fluid_pairs, sorted_inputs
+import numpy as np
+
+from ..physics.rates import (
+    FluidInputs,
+    add_home_sums,
+    check_buffer,
+    fluid_pairs,
+    sorted_inputs,
+    take_ghost_sums,
+)
 
 
 class FluidPairs:
@@ -20,4 +29,16 @@ class FluidPairs:
         inp = FluidInputs(*gathered)  # contiguous row views
         work.release()
         mvisc = coef.pair.eta_s if coef.fluid_morris else None  # None: the paper's Hu-Adams term
-        fluid_pairs(cols.table, cols.pos, inp, S, coef.pair, mvisc, work.pair_sums())
+        sums = work.pair_sums()
+        fluid_pairs(cols.table, cols.pos, inp, S, coef.pair, mvisc, sums)
+        if work.reverse is not None:
+            with sim.timers("ghost exchange"):
+                send_ghost_sums_home(work.reverse, sums, cols.perm, work.n)
+
+
+def send_ghost_sums_home(halo, sums, fperm, n_owned):
+    """Under the owned-ghost rule: each ghost row's share of the pairs evaluated here, summed onto its owner's
+    row through the halo's reverse exchange; the ghost rows of ``sums`` are left zero."""
+    ext = np.zeros((halo.n_total, sums.shape[1]))
+    take_ghost_sums(sums, fperm, n_owned, ext)
+    add_home_sums(sums, fperm, n_owned, halo.put(ext, copy=False))

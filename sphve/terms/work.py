@@ -9,10 +9,12 @@ class PairWork:
 
     Entries: ``halo`` (the `decomposition.Halo`), ``rows`` (ghost-extended fields by name), ``fcols`` and
     ``bcols`` (fluid and boundary `neighbours.Columns`; bcols None without boundaries), ``fac``
-    (`rates.Factors`), ``taud2`` (tau/d^2 per row, None without a polymer), ``sums`` (per-thread pair
-    sums over the sorted fluid, see `pair_sums`), ``sf`` (per-thread reactions on the sorted boundary
-    particles) and ``n`` (owned rows). `release` drops the shared inputs no later term uses, so the
-    pass's memory peak stays low (a periodic box frees its ghost fields before its only pair kernel runs).
+    (`rates.Factors`), ``taud2`` (tau/d^2 per row, None without a polymer), ``sums`` (per-thread pair sums
+    over the sorted fluid, see `pair_sums`), ``sf`` (per-thread reactions on the sorted boundary particles),
+    ``n`` (owned rows) and ``reverse`` (the halo without positions, to send the ghosts' shares home under
+    the owned-ghost rule of `core.pair_rule`; None otherwise). `release` drops the shared inputs no later
+    term uses, so the pass's memory peak stays low (a periodic box frees its ghost fields before its only
+    pair kernel runs).
     """
 
     def __init__(self, **entries):
