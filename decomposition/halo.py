@@ -172,6 +172,21 @@ class Halo:
         r.x = None
         return r
 
+    def put_with(self, take, add):
+        """`put` over storage the caller keeps: ``take(start, count)`` returns the (count, ...) shares of the
+        ghost rows [start, start + count) and clears them, ``add(rows, values)`` adds values onto those rows
+        (owned or ghost). Stage by stage in reverse, as `put`; no (n_total, ...) array is made."""
+        for st in reversed(self.stages):
+            ghosts = np.ascontiguousarray(take(st.start, st.count))
+            if st.local:
+                back = ghosts
+            else:
+                back = np.empty((st.send.shape[0],) + ghosts.shape[1:], dtype=ghosts.dtype)
+                with self.decomp.stats.halo(ghosts.nbytes, self.comm):
+                    self.comm.Sendrecv([byte_rows(ghosts), MPI.BYTE], st.source, st.tag + 1,
+                                       [byte_rows(back), MPI.BYTE], st.dest, st.tag + 1)
+            add(st.send, back)
+
     def put(self, arr_ext, copy=True):
         """Sum each ghost row back onto the row it copies, stage by stage in reverse; returns n_owned rows.
 

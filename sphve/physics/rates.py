@@ -208,31 +208,34 @@ def sorted_inputs(perm, v, fac, taud2, out, S):
 
 
 @njit(cache=True)
-def take_ghost_sums(sums, fperm, n_owned, ext):
-    """Move the pair sums of the ghost rows (summed over threads) to their rows of ``ext`` (n_total, na) and
-    zero them: under the owned-ghost rule (`core.pair_rule`) they are shares their owners lack."""
+def take_ghost_sums(sums, where, start, count):
+    """The pair sums (over threads) of the rows [start, start + count) at sorted fluid index where[row] (zero
+    for a row without one), as (count, na); those sums are zeroed: under the owned-ghost rule
+    (`core.pair_rule`) a ghost row's sums are shares its owner lacks, sent home by `Halo.put_with`."""
     nt, na = sums.shape[0], sums.shape[1]
-    for kf in range(fperm.shape[0]):
-        g = fperm[kf]
-        if g < n_owned:
+    out = np.zeros((count, na))
+    for r in range(count):
+        kf = where[start + r]
+        if kf < 0:
             continue
         for m in range(na):
             s = 0.0
             for t in range(nt):
                 s += sums[t, m, kf]
                 sums[t, m, kf] = 0.0
-            ext[g, m] = s
+            out[r, m] = s
+    return out
 
 
-@njit(cache=True, parallel=True)
-def add_home_sums(sums, fperm, n_owned, back):
-    """Add the shares sent home from other ranks' ghosts, ``back`` (n_owned, na), to the owned rows' sums."""
+@njit(cache=True)
+def add_sums(sums, where, rows, values):
+    """sums[0, :, where[row]] += values of each row (the shares sent home; rows may repeat across calls)."""
     na = sums.shape[1]
-    for kf in prange(fperm.shape[0]):
-        i = fperm[kf]
-        if i < n_owned:
+    for r in range(rows.shape[0]):
+        kf = where[rows[r]]
+        if kf >= 0:
             for m in range(na):
-                sums[0, m, kf] += back[i, m]
+                sums[0, m, kf] += values[r, m]
 
 
 @njit(cache=True, parallel=True)

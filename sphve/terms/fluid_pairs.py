@@ -2,14 +2,7 @@
 
 import numpy as np
 
-from ..physics.rates import (
-    FluidInputs,
-    add_home_sums,
-    check_buffer,
-    fluid_pairs,
-    sorted_inputs,
-    take_ghost_sums,
-)
+from ..physics.rates import FluidInputs, add_sums, check_buffer, fluid_pairs, sorted_inputs, take_ghost_sums
 
 
 class FluidPairs:
@@ -38,7 +31,9 @@ class FluidPairs:
 
 def send_ghost_sums_home(halo, sums, fperm, n_owned):
     """Under the owned-ghost rule: each ghost row's share of the pairs evaluated here, summed onto its owner's
-    row through the halo's reverse exchange; the ghost rows of ``sums`` are left zero."""
-    ext = np.zeros((halo.n_total, sums.shape[1]))
-    take_ghost_sums(sums, fperm, n_owned, ext)
-    add_home_sums(sums, fperm, n_owned, halo.put(ext, copy=False))
+    row through the halo's reverse exchange (`Halo.put_with`, in place in ``sums``: no (rows, 12) copy); the
+    ghost rows of ``sums`` are left zero."""
+    where = np.full(halo.n_total, -1, np.int64)  # row -> sorted fluid index (-1: a boundary particle)
+    where[fperm] = np.arange(fperm.shape[0])
+    halo.put_with(lambda start, count: take_ghost_sums(sums, where, start, count),
+                  lambda rows, values: add_sums(sums, where, rows, values))

@@ -161,6 +161,20 @@ def check_put(comm, case):
     summed = halo.put(halo.get(v[gid]))
     ok &= bool(np.allclose(summed, v[gid] * (1 + copies[gid])[:, None], rtol=1e-13, atol=0))
     ok &= dec.sum_int(halo.n_ghost) == int(copies.sum())
+    # put_with over caller-kept storage: the same sums as put, the ghost rows cleared by take
+    store = halo.get(v[gid])
+
+    def take(start, count):
+        rows = store[start:start + count].copy()
+        store[start:start + count] = 0.0
+        return rows
+
+    def add(rows, values):
+        np.add.at(store, rows, values)
+
+    halo.put_with(take, add)
+    ok &= bool(np.allclose(store[:halo.n_owned], summed, rtol=1e-13, atol=0))
+    ok &= not np.any(store[halo.n_owned:])
     assert all_ok(comm, ok)
 
 
