@@ -174,8 +174,8 @@ class Halo:
 
     def put_with(self, take, add):
         """`put` over storage the caller keeps: ``take(start, count)`` returns the (count, ...) shares of the
-        ghost rows [start, start + count) and clears them, ``add(rows, values)`` adds values onto those rows
-        (owned or ghost). Stage by stage in reverse, as `put`; no (n_total, ...) array is made."""
+        ghost rows [start, start + count) (and may clear them), ``add(rows, values)`` adds values onto those
+        rows (owned or ghost). Stage by stage in reverse, as `put`; no (n_total, ...) array is made."""
         for st in reversed(self.stages):
             ghosts = np.ascontiguousarray(take(st.start, st.count))
             if st.local:
@@ -195,14 +195,9 @@ class Halo:
         acc = np.array(arr_ext, order="C", copy=True) if copy else np.ascontiguousarray(arr_ext)
         if acc.ndim == 0 or acc.shape[0] != self.n_total:
             raise DecompositionError(f"array has shape {acc.shape}, expected {self.n_total} rows")
-        for st in reversed(self.stages):
-            ghosts = acc[st.start:st.start + st.count]
-            if st.local:
-                back = ghosts
-            else:
-                back = np.empty((st.send.shape[0],) + acc.shape[1:], dtype=acc.dtype)
-                with self.decomp.stats.halo(ghosts.nbytes, self.comm):
-                    self.comm.Sendrecv([byte_rows(ghosts), MPI.BYTE], st.source, st.tag + 1,
-                                       [byte_rows(back), MPI.BYTE], st.dest, st.tag + 1)
-            acc[st.send] += back  # send lists of one stage hold distinct rows, so += equals np.add.at
+
+        def add(rows, values):
+            acc[rows] += values  # send lists of one stage hold distinct rows, so += equals np.add.at
+
+        self.put_with(lambda start, count: acc[start:start + count], add)
         return acc[:self.n_owned].copy() if copy else acc[:self.n_owned]
