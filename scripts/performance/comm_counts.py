@@ -41,9 +41,9 @@ def measure(workload, n, steps, comm, probe=False):
         sim.step()
     wall = time.perf_counter() - t0
     per_step = {k: v / steps for k, v in dec.stats.as_dict().items()}
-    halo, _, keys = sim.ghosts([], [])
+    halo, _, place = sim.ghosts([], [])
     remote = sum(st.count for st in halo.stages if not st.local)
-    cols = sim.columns(halo, keys)
+    cols = sim.columns(halo, place)
     pairs = int(count_pairs(cols.table, cols.pos, sim.r_cut))
     return {"workload": workload, "n_side": n, "ranks": dec.size, "rank": dec.rank, "dims": list(dec.dims),
             "sub_length": (dec.sub_hi - dec.sub_lo).tolist(), "dx": sim.dx, "r_cut": sim.r_cut,

@@ -56,8 +56,8 @@ def main():
     if "--both" in sys.argv:
         sim.once = None  # the rule of both sides: every owned-ghost pair on each of its ranks
     sim.initialise()
-    halo, _, keys = sim.ghosts([], [])
-    cols = sim.columns(halo, keys)
+    halo, _, place = sim.ghosts([], [])
+    cols = sim.columns(halo, place)
     cand, visits, pairs, ghost, homes = visit_counts(cols.table, cols.pos, cols.perm, sim.n_owned, sim.r_cut)
     rows = comm.gather((comm.rank, sim.n_owned, halo.n_total, cand, visits, pairs, ghost, homes,
                         sim.grid.size.tolist()))

@@ -21,8 +21,10 @@ from .kernel import pos
 #: The cell table the pair kernels read: cell starts in sorted order, whether a cell holds an owned
 #: particle, the x/y bounding box of each cell's particles (4 rows: x0, x1, y0, y1), the home cells (those
 #: with owned particles), the grid shape, the stencil half-width k (cells of at least r_cut/k) and ``once``:
-#: whether the pass follows the owned-ghost rule of `pair_rule` (each pair with a ghost on one rank only).
-CellTable = namedtuple("CellTable", "start owned box home ncell k once")
+#: whether the pass follows the owned-ghost rule of `pair_rule` (each pair with a ghost on one rank only),
+#: and ``twice``: the cells (one flag each; none: an empty array) whose ghosts' pairs both of their ranks
+#: evaluate under that rule (the Lees-Edwards images, `pair_rule.OncePairs.place`).
+CellTable = namedtuple("CellTable", "start owned box home ncell k once twice")
 #: Sorted particle coordinates, one array per axis.
 Positions = namedtuple("Positions", "xs ys zs")
 
@@ -68,19 +70,21 @@ class CellGrid:
         c = np.clip(np.floor((x - self.lo) / self.size).astype(np.int64), 0, self.ncell - 1)
         return (c[:, 0] * self.ncell[1] + c[:, 1]) * self.ncell[2] + c[:, 2]
 
-    def columns(self, x, n_owned, keys=None):
+    def columns(self, x, n_owned, place=None):
         """Sort all rows of x (owned if row < n_owned) into cells and columns; see `Columns`.
 
-        ``keys`` (cell-centre positions, `pair_rule.OncePairs.centres`, ghost-extended) place the rows in
-        cells instead of x and switch the pair passes to the owned-ghost rule (``CellTable.once``).
+        ``place`` = (keys, both) from `pair_rule.OncePairs.place` switches the pair passes to the owned-ghost
+        rule (``CellTable.once``): the keys (ghost-extended positions, cell centres) place the rows in
+        cells instead of x, and ``both`` (a flag per row, or None) marks the ghosts that keep the rule of
+        both sides.
         """
         n = x.shape[0]
         perm = np.empty(n, np.int64)
-        start = sort_cells(x if keys is None else keys, x, self.lo, self.size, self.ncell,
-                           np.empty(n, np.int64), perm)
+        keys, both = (x, None) if place is None else place
+        start = sort_cells(keys, x, self.lo, self.size, self.ncell, np.empty(n, np.int64), perm)
         xs, ys, zs = np.empty(n), np.empty(n), np.empty(n)
         _gather_positions(x, perm, xs, ys, zs)
-        return Columns(start, perm, xs, ys, zs, self.ncell, self.k, n_owned, keys is not None)
+        return Columns(start, perm, xs, ys, zs, self.ncell, self.k, n_owned, place is not None, both)
 
 
 class Columns:
@@ -90,11 +94,13 @@ class Columns:
     (`home_segments`), so no per-segment table is stored. ``pos`` holds xs, ys, zs as `Positions`.
     """
 
-    def __init__(self, start, perm, xs, ys, zs, ncell, k, n_owned, once=False):
+    def __init__(self, start, perm, xs, ys, zs, ncell, k, n_owned, once=False, both=None):
         self.start, self.perm, self.xs, self.ys, self.zs = start, perm, xs, ys, zs
         self.n_owned = n_owned
+        self.both = both
         owned, box, home = cell_table(start, perm, n_owned, xs, ys)
-        self.table = CellTable(start, owned, box, home, ncell, k, bool(once))
+        twice = np.zeros(0, np.bool_) if both is None else _cells_holding(start, perm, both)
+        self.table = CellTable(start, owned, box, home, ncell, k, bool(once), twice)
         self.pos = Positions(xs, ys, zs)
 
     def select(self, keep):
@@ -105,13 +111,26 @@ class Columns:
         count = np.concatenate(([0], np.cumsum(keep)))
         t = self.table
         return Columns(count[t.start], self.perm[keep], self.xs[keep], self.ys[keep], self.zs[keep], t.ncell,
-                       t.k, self.n_owned, t.once)
+                       t.k, self.n_owned, t.once, self.both)
 
     def unsort(self, values):
         """Owned rows of a per-sorted-particle array, back in row order."""
         out = np.empty((self.n_owned,) + values.shape[1:], values.dtype)
         _unsort(values, self.perm, self.n_owned, out)
         return out
+
+
+@njit(cache=True, parallel=True)
+def _cells_holding(start, perm, flag):
+    """Per cell: whether it holds a row with flag[row] set."""
+    nc = start.shape[0] - 1
+    out = np.zeros(nc, np.bool_)
+    for c in prange(nc):
+        for q in range(start[c], start[c + 1]):
+            if flag[perm[q]]:
+                out[c] = True
+                break
+    return out
 
 
 @njit(cache=True, parallel=True)
@@ -226,6 +245,7 @@ def home_segments(c, table, seg):
     non-empty cells without owned particles. Each segment carries the x/y box of its particles.
     """
     start, owned, box, ncell, k = table.start, table.owned, table.box, table.ncell, table.k
+    once, twice = table.once, table.twice
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
     cz = c % nz
     cy = (c // nz) % ny
@@ -251,15 +271,17 @@ def home_segments(c, table, seg):
                 if forward:
                     continue
                 z1 = cz - 1
-            if table.once:
+            if once and twice.shape[0] == 0:
                 continue  # the owned-ghost rule: the rank across the face visits the lower half
             zz = z0
             while zz <= z1:
-                if owned[base + zz] or start[base + zz] == start[base + zz + 1]:
+                # ghost cells only; under the rule only those whose pairs both ranks evaluate
+                skip = owned[base + zz] or start[base + zz] == start[base + zz + 1]
+                if skip or (once and not twice[base + zz]):
                     zz += 1
                     continue
                 r0 = zz
-                while zz <= z1 and not owned[base + zz]:
+                while zz <= z1 and not owned[base + zz] and (not once or twice[base + zz]):
                     zz += 1
                 m = _add_segment(seg, m, base + r0, base + zz, False, start, box)
     return m

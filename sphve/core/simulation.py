@@ -186,20 +186,21 @@ class Simulation:
         self.once = OncePairs.for_grid(self.decomp, self.grid)
 
     def ghosts(self, arrays, kinds):
-        """The halo of the owned positions, the given owned fields extended by their ghost rows, and the
-        rows' cell keys (cell centres under the owned-ghost rule, else None): one exchange for all."""
+        """The halo of the owned positions, the given owned fields extended by their ghost rows, and where
+        the rows go in the cells under the owned-ghost rule (`pair_rule.OncePairs.place`; else None): one
+        exchange for all."""
         halo = Halo(self.decomp, self.p["x"])
         arrays, kinds = list(arrays), list(kinds)
         if self.once is not None:
             arrays.append(self.once.centres(self.p["x"]))
             kinds.append("position")  # the centres cross periodic faces with the positions' whole-box shift
         outs = halo.get_many(arrays, kinds)
-        keys = outs.pop() if self.once is not None else None
-        return halo, outs, keys
+        place = self.once.place(halo.x, outs.pop()) if self.once is not None else None
+        return halo, outs, place
 
-    def columns(self, halo, keys):
-        """The cell columns of the halo's rows (`neighbours.CellGrid.columns`) placed by ``keys``."""
-        return self.grid.columns(halo.x, self.n_owned, keys)
+    def columns(self, halo, place):
+        """The cell columns of the halo's rows (`neighbours.CellGrid.columns`) placed by ``place``."""
+        return self.grid.columns(halo.x, self.n_owned, place)
 
     def _relayout(self):
         """After the edges moved: the rows (rates included) to their owners, the cell grid, the groups."""
@@ -287,8 +288,8 @@ class Simulation:
         self.decomp.set_time(self.t)
         p, coef, n = self.p, self.coef, self.n_owned
         fluid = p["kind"] == state.FLUID
-        halo, (v_ext, d_ext), keys = self.ghosts([p["v"], p["d"]], ["velocity", "scalar"])
-        cols = self.columns(halo, keys)
+        halo, (v_ext, d_ext), place = self.ghosts([p["v"], p["d"]], ["velocity", "scalar"])
+        cols = self.columns(halo, place)
         fac = Factors(*pressure_factors(d_ext, coef.mass, coef.c_s2, coef.rho0))
         taud2 = None
         if coef.polymer:
@@ -304,7 +305,9 @@ class Simulation:
         sorted_inputs(fcols.perm, v_ext, fac, taud2, gathered, S)
         out = np.zeros((self.threads, 3, 9))
         mvisc = coef.pair.eta_s if coef.fluid_morris else None
-        pair_virial(fcols.table, fcols.pos, fcols.perm, n, FluidInputs(*gathered), S, coef.pair, mvisc, out)
+        both = fcols.both if fcols.both is not None else np.zeros(0, np.bool_)
+        pair_virial(fcols.table, fcols.pos, fcols.perm, n, both, FluidInputs(*gathered), S, coef.pair, mvisc,
+                    out)
         virial = out.sum(axis=0)
         rate = self.scene.shear.rate if self.scene.shear is not None else 0.0
         z_mid = 0.5 * self.scene.domain.size[2]
@@ -372,16 +375,18 @@ class Simulation:
         n = self.n_owned
         with self.timers("ghost exchange"):
             names, kinds = zip(*state.ghost_fields(coef.polymer), strict=True)
-            halo, ext, keys = self.ghosts([p[k] for k in names], kinds)
+            halo, ext, place = self.ghosts([p[k] for k in names], kinds)
             rows = dict(zip(names, ext, strict=True))
         with self.timers("neighbour search"):
-            cols = self.columns(halo, keys)
+            cols = self.columns(halo, place)
         with self.timers("density"):
             part = self.scratch.array("density", (self.threads, len(cols.xs)))  # per-thread sums
             number_density(cols.pos, cols.table, coef.kernel, part)
             if cols.table.once:  # the ghosts' shares of the pairs evaluated here, summed at their owners
                 d = np.empty(halo.n_total)
                 d[cols.perm] = part[0]
+                if cols.both is not None:
+                    d[cols.both] = 0.0  # pairs their owners evaluate themselves
                 with self.timers("ghost exchange"):
                     p["d"] = halo.put(d, copy=False).copy()
                 del d
@@ -406,7 +411,7 @@ class Simulation:
         return PairWork(halo=halo, rows=rows, fcols=fcols, bcols=bcols, fac=fac, taud2=taud2, sums=None,
                         sums_shape=shape, scratch=self.scratch, sf=np.zeros((self.threads, 0, 6)),
                         wf=np.zeros((self.threads, 0, 3)), n=n,
-                        reverse=halo.reverse() if fcols.table.once else None)
+                        reverse=(halo.reverse(), fcols.both) if fcols.table.once else None)
 
     def _finish(self, work):
         """Acceleration and dc/dt of the owned fluid from the pair sums; the SPH force on each owned

@@ -30,9 +30,11 @@ PARTS = ("pressure", "viscous", "polymer")
 
 
 @njit(cache=True)
-def pair_virial(table, pos, perm, n_owned, inp, S, coef, mvisc, out):
+def pair_virial(table, pos, perm, n_owned, both, inp, S, coef, mvisc, out):
     """Fill ``out`` (nt, 3, 9) with the sums of r_ij (x) F_ij over the fluid-fluid pairs, by term (`PARTS`),
-    in the same loops as `rates.fluid_pairs` (``inp`` its `FluidInputs`, S its stress rows). Serial (nt
+    in the same loops as `rates.fluid_pairs` (``inp`` its `FluidInputs`, S its stress rows). A pair with a
+    ghost counts half where the ghost's rank evaluates it too (both sides; ``both``: the rows that keep
+    that rule under the owned-ghost one, or an empty array). Serial (nt
     ranges of home cells in turn): it runs at writer steps only, and a parallel loop would double its
     compile time in `sphve warm`."""
     xs, ys, zs = pos.xs, pos.ys, pos.zs
@@ -62,8 +64,9 @@ def pair_virial(table, pos, perm, n_owned, inp, S, coef, mvisc, out):
                         r2 = rx * rx + ry * ry + rz * rz
                         if r2 >= rc2:
                             continue
-                        # a pair with a ghost is the other rank's too, unless only this one evaluates it
-                        w = 1.0 if perm[j] < n_owned or table.once else 0.5
+                        w = 1.0
+                        if perm[j] >= n_owned and (not table.once or (both.shape[0] > 0 and both[perm[j]])):
+                            w = 0.5  # the ghost's rank evaluates the pair too
                         r = np.sqrt(r2)
                         fw = dw_norm * dw_spline(r * hinv) / r  # W'/r
                         gx, gy, gz = fw * rx, fw * ry, fw * rz  # W' e_ij

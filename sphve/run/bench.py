@@ -66,8 +66,8 @@ def _count_pairs(sim):
     """Unordered pairs within r_cut (at least one owned) evaluated by one pass (collective sum)."""
     from ..core.neighbours import count_pairs
 
-    halo, _, keys = sim.ghosts([], [])
-    cols = sim.columns(halo, keys)
+    halo, _, place = sim.ghosts([], [])
+    cols = sim.columns(halo, place)
     pairs = count_pairs(cols.table, cols.pos, sim.r_cut)
     return sim.decomp.sum_int(pairs)
 

@@ -26,14 +26,17 @@ class FluidPairs:
         fluid_pairs(cols.table, cols.pos, inp, S, coef.pair, mvisc, sums)
         if work.reverse is not None:
             with sim.timers("ghost exchange"):
-                send_ghost_sums_home(work.reverse, sums, cols.perm, work.n)
+                send_ghost_sums_home(*work.reverse, sums, cols.perm)
 
 
-def send_ghost_sums_home(halo, sums, fperm, n_owned):
+def send_ghost_sums_home(halo, both, sums, fperm):
     """Under the owned-ghost rule: each ghost row's share of the pairs evaluated here, summed onto its owner's
     row through the halo's reverse exchange (`Halo.put_with`, in place in ``sums``: no (rows, 12) copy); the
-    ghost rows of ``sums`` are left zero."""
+    ghost rows of ``sums`` are left zero; the rows flagged in ``both`` (or None) keep theirs: their owners
+    evaluate those pairs themselves."""
     where = np.full(halo.n_total, -1, np.int64)  # row -> sorted fluid index (-1: a boundary particle)
     where[fperm] = np.arange(fperm.shape[0])
+    if both is not None:
+        where[both] = -1
     halo.put_with(lambda start, count: take_ghost_sums(sums, where, start, count),
                   lambda rows, values: add_sums(sums, where, rows, values))

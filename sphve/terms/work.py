@@ -11,10 +11,10 @@ class PairWork:
     ``bcols`` (fluid and boundary `neighbours.Columns`; bcols None without boundaries), ``fac``
     (`rates.Factors`), ``taud2`` (tau/d^2 per row, None without a polymer), ``sums`` (per-thread pair sums
     over the sorted fluid, see `pair_sums`), ``sf`` (per-thread reactions on the sorted boundary particles),
-    ``n`` (owned rows) and ``reverse`` (the halo without positions, to send the ghosts' shares home under
-    the owned-ghost rule of `core.pair_rule`; None otherwise). `release` drops the shared inputs no later
-    term uses, so the pass's memory peak stays low (a periodic box frees its ghost fields before its only
-    pair kernel runs).
+    ``n`` (owned rows) and ``reverse`` (the halo without positions and the rows flagged to keep both sides,
+    to send the ghosts' shares home under the owned-ghost rule of `core.pair_rule`; None otherwise).
+    `release` drops the shared inputs no later term uses, so the pass's memory peak stays low (a periodic
+    box frees its ghost fields before its only pair kernel runs).
     """
 
     def __init__(self, **entries):

@@ -18,12 +18,14 @@ BOX = {"domain": {"size": [1.0, 0.6, 0.6], "dx": 0.05, "jitter": 0.2},
 
 
 def _pairs(sim):
-    halo, _, keys = sim.ghosts([], [])
-    cols = sim.columns(halo, keys)
+    sim.decomp.set_time(sim.t)  # the Lees-Edwards offset of the clock
+    halo, _, place = sim.ghosts([], [])
+    cols = sim.columns(halo, place)
     return sim.decomp.sum_int(int(count_pairs(cols.table, cols.pos, sim.r_cut))), cols.table.once
 
 
 def _rates(sim):
+    sim.p["v"][:] += 0.3 * np.sin(2 * np.pi * sim.p["x"][:, [2, 0, 1]])  # a flow with every gradient
     sim.evaluate_rates()
     return {k: sim.p[k].copy() for k in ("d", "a", "cdot")}
 
@@ -51,8 +53,6 @@ def test_rates_equal_to_both_sides():
     one = Simulation(sc, MPI.COMM_WORLD)
     two = Simulation(sc, MPI.COMM_WORLD)
     two.once = None
-    for sim in (one, two):
-        sim.p["v"][:] = np.sin(2 * np.pi * sim.p["x"][:, [2, 0, 1]])  # a flow with every gradient
     a, b = _rates(one), _rates(two)
     for k in a:
         err = np.abs(a[k] - b[k]).max() / np.abs(b[k]).max()
@@ -60,14 +60,38 @@ def test_rates_equal_to_both_sides():
 
 
 @pytest.mark.mpi(min_size=2)
-def test_misaligned_grids_and_shear_keep_both_sides():
-    """Edges off the global cell grid, or a Lees-Edwards image, leave the rule off (it would miss pairs)."""
+def test_misaligned_grids_keep_both_sides():
+    """Edges off the global cell grid leave the rule off (it would miss or double pairs)."""
     sim = Simulation(load_scene(BOX), MPI.COMM_WORLD)
     edges = [e.copy() for e in sim.decomp.edges]
     split = int(np.argmax(sim.decomp.dims))
     edges[split][1] += 0.37 * float(sim.grid.size[split])
     sim.set_edges(edges)
     assert sim.once is None
-    shear = scene_data("bulk-shear-newtonian")
-    shear["domain"]["dx"] = 0.05
-    assert Simulation(load_scene(shear), MPI.COMM_WORLD).once is None
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.parametrize("dims", [[1, 0, 1], [1, 1, 0]], ids=["split-y", "split-z"])
+def test_lees_edwards_pairs_and_rates(dims):
+    """Under Lees-Edwards shear the images across the sheared face keep both sides, the rest is once: the
+    pair count equals the one-rank count (whose sheared pairs also count twice) and the rates, stress
+    tensor included, equal those of both sides everywhere."""
+    data = scene_data("bulk-shear-oldroyd-b")
+    data["domain"].update(dx=0.05, size=[0.5, 0.6, 0.6], dims=dims, jitter=0.2)
+    sc = load_scene(data)
+    par = Simulation(sc, MPI.COMM_WORLD)
+    par.t = 0.37  # an image offset that is no whole number of cells
+    once, rule = _pairs(par)
+    assert rule and par.once.sheared == 2
+    ser = Simulation(sc, MPI.COMM_SELF)
+    ser.t = 0.37
+    assert _pairs(ser)[0] == once
+    two = Simulation(sc, MPI.COMM_WORLD)
+    two.t = 0.37
+    two.once = None
+    a, b = _rates(par), _rates(two)
+    sa, sb = par.stress()["total"], two.stress()["total"]
+    for k in a:
+        err = np.abs(a[k] - b[k]).max() / np.abs(b[k]).max()
+        assert MPI.COMM_WORLD.allreduce(err, op=MPI.MAX) <= 1e-12, (k, err)
+    assert np.abs(sa - sb).max() <= 1e-12 * np.abs(sb).max(), (sa, sb)

@@ -12,7 +12,7 @@ from mpi4py import MPI
 from sphve.core.neighbours import count_pairs
 from sphve.core.pair_rule import OncePairs
 from sphve.core.simulation import Simulation
-from sphve.scene import load_scene
+from sphve.scene import load_scene, scene_data
 
 BOX = {"domain": {"size": [0.6, 0.6, 0.6], "dx": 0.05, "jitter": 0.2},
        "fluid": {"eta": 1.0, "beta": 0.5, "relaxation_time": 0.5, "c_s": 10.0}, "time": {"t_end": 1.0}}
@@ -33,29 +33,38 @@ def _ghost_pairs(table, pos, perm, n_owned, r_cut):
 def test_image_pairs_once_on_one_rank():
     sim = Simulation(load_scene(BOX), MPI.COMM_SELF)
     assert isinstance(sim.once, OncePairs)
-    halo, _, keys = sim.ghosts([], [])
-    cols = sim.columns(halo, keys)
+    halo, _, place = sim.ghosts([], [])
+    cols = sim.columns(halo, place)
     once = int(count_pairs(cols.table, cols.pos, sim.r_cut))
     sim.once = None
-    halo, _, keys = sim.ghosts([], [])
-    cols = sim.columns(halo, keys)
+    halo, _, place = sim.ghosts([], [])
+    cols = sim.columns(halo, place)
     both = int(count_pairs(cols.table, cols.pos, sim.r_cut))
     ghost = _ghost_pairs(cols.table, cols.pos, cols.perm, sim.n_owned, sim.r_cut)
     assert ghost > 0 and ghost % 2 == 0
     assert once == both - ghost // 2, (once, both, ghost)
 
 
-@pytest.mark.parametrize("data", [BOX, SPHERE], ids=["box", "sphere-walls"])
+def _sheared():
+    data = scene_data("suspension-rheology")
+    data["domain"].update(size=[0.5, 0.6, 0.6], dx=0.05)
+    data["suspension"].update(phi=0.05, radius=0.1)
+    return data
+
+
+@pytest.mark.parametrize("data", [BOX, SPHERE, _sheared()], ids=["box", "sphere-walls", "le-spheres"])
 def test_rates_equal_to_both_sides(data):
+    """The rates and the stress tensor (its pair virial counts a pair with a ghost once or half)."""
     one = Simulation(load_scene(data), MPI.COMM_SELF)
     two = Simulation(load_scene(data), MPI.COMM_SELF)
     assert one.once is not None
     two.once = None
     out = []
     for sim in (one, two):
-        sim.p["v"][:] = np.sin(2 * np.pi * sim.p["x"][:, [2, 0, 1]])
+        sim.t = 0.37  # a Lees-Edwards image offset of no whole number of cells
+        sim.p["v"][:] += 0.3 * np.sin(2 * np.pi * sim.p["x"][:, [2, 0, 1]])
         sim.evaluate_rates()
-        out.append({k: sim.p[k].copy() for k in ("d", "a", "cdot")})
+        out.append({k: sim.p[k].copy() for k in ("d", "a", "cdot")} | {"stress": sim.stress()["total"]})
     for k in out[0]:
         err = np.abs(out[0][k] - out[1][k]).max() / np.abs(out[1][k]).max()
         assert err <= 1e-12, (k, err)
