@@ -4,7 +4,7 @@
 # single-core ratio and both codes' parallel efficiencies (the C figures show what the machine allows
 # at that moment). Usage: scripts/performance/bench_compare.sh [N_SIDE] [REPS]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 n="${1:-50}"; reps="${2:-5}"
 ref_src="${REF_SRC:-../shared/bench/sph_ref.c}"
 ref_bin="${TMPDIR:-/tmp}/sph_ref"

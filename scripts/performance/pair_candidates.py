@@ -1,16 +1,16 @@
 """Candidates scanned, segment visits and pairs of one pair pass, per rank: what a domain split adds.
 
-    mpiexec -n P .venv/bin/python scripts/performance/pair_candidates.py [N_SIDE] [WORKLOAD] [--both]
+    mpiexec -n P .venv/bin/python scripts/performance/pair_candidates.py [N_SIDE] [WORKLOAD|SCENE] [--both]
 
-Counts, for the bench workload (sphve.run.bench) at N_SIDE^3 particles, what the pair kernels of this rank
-visit: candidates (the trimmed column ranges, `neighbours.segment_range`), segment visits, pairs within
-r_cut (and of those, the pairs with a ghost partner) and home cells, with the rank's cell grid. Compared
-with the 1-rank figures halved, they show the work a split adds: the owned-ghost pairs that both ranks
-evaluate (and a 1-rank periodic box evaluates twice, once from each side of its images) and the wider cells
-of a subdomain whose width is not a multiple of r_cut/2. "once" is what a pass that evaluated each
-owned-ghost pair on one side only would do (pairs - ghost pairs / 2) where the pass is the double one:
-the simulation's, or with --both the rule of both sides forced (`core.pair_rule` off) for comparison.
-"""
+Counts, for the bench workload (sphve.run.bench) at N_SIDE^3 particles (or a built-in scene as it is), what
+the pair kernels of this rank visit: candidates (the trimmed column ranges, `neighbours.segment_range`),
+segment visits, pairs within r_cut (and of those, the pairs with a ghost partner) and home cells, with the
+rank's cell grid. Compared with the 1-rank figures halved, they show the work a split adds: the owned-ghost
+pairs that both ranks evaluate (and a 1-rank periodic box evaluates twice, once from each side of its
+images) and the wider cells of a subdomain whose width is not a multiple of r_cut/2. "once" is what a pass
+that evaluated each owned-ghost pair on one side only would do (pairs - ghost pairs / 2) where the pass is
+the double one: the simulation's, or with --both the rule of both sides forced (`core.pair_rule` off) for
+comparison. """
 
 import sys
 
@@ -19,7 +19,8 @@ from numba import njit
 
 from sphve.core.neighbours import home_segments, new_segments, segment_range
 from sphve.core.simulation import Simulation
-from sphve.run.bench import _scene
+from sphve.run.bench import WORKLOADS, _scene
+from sphve.scene import load_scene
 
 
 @njit(cache=True)
@@ -52,7 +53,8 @@ def main():
     n = int(args[0]) if args else 50
     workload = args[1] if len(args) > 1 else "oldroyd-b-box"
     comm = MPI.COMM_WORLD
-    sim = Simulation(_scene(workload, n), comm)
+    scene = _scene(workload, n) if workload in WORKLOADS else load_scene(workload)
+    sim = Simulation(scene, comm)
     if "--both" in sys.argv:
         sim.once = None  # the rule of both sides: every owned-ghost pair on each of its ranks
     sim.initialise()
