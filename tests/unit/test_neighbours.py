@@ -59,10 +59,11 @@ def test_buffer_overflow_is_an_error():
     ncell = np.array([1, 1, 7])
     counts = np.array([0, 0, 200, BUF - 400, 200, 0, 0])
     start = np.concatenate([[0], np.cumsum(counts)])
-    table = CellTable(start, None, None, None, ncell, 2, False)
+    table = CellTable(start, None, None, None, ncell, 2, False, np.zeros(0, np.bool_))
     check_buffer(table)
     counts[5] = 1
-    table = CellTable(np.concatenate([[0], np.cumsum(counts)]), None, None, None, ncell, 2, False)
+    table = CellTable(np.concatenate([[0], np.cumsum(counts)]), None, None, None, ncell, 2, False,
+                      np.zeros(0, np.bool_))
     with pytest.raises(RuntimeError, match=f"holds {BUF + 1} particles, more than the pair buffer"):
         check_buffer(table)
 
