@@ -1,0 +1,166 @@
+"""A rheometer: a phi x Wi grid of Lees-Edwards suspensions, several seeds, each point beside a matrix-only
+run of the same fluid, box and lattice (`sphve rheology`, issue 33).
+
+Lengths are in sphere radii a, times in 1/rate: the box is ``box_a`` a on a side, dx = a / ``a_dx``, the
+particle Reynolds number Re_a = rho rate a^2 / eta sets eta, and c_s gives Ma = rate L / (2 c_s) = MACH. The
+fluid is Newtonian for Wi = 0, else Oldroyd-B with ``beta`` and lambda = Wi / rate. Each run averages the
+stress tensor (`Simulation.stress`, by parts) over a strain window after a start-up, with the standard error
+of 5 block averages. One row per run, appended to a JSON-lines file as soon as the run ends: a rerun of the
+same command skips the points whose rows are there (restartable at point granularity).
+
+Conventions: 1 = flow (x), 2 = gradient (z), 3 = vorticity (y): Sigma_11 = sigma_xx, Sigma_22 = sigma_zz,
+Sigma_33 = sigma_yy, N1 = Sigma_11 - Sigma_22, N2 = Sigma_22 - Sigma_33. A suspension row divides by its
+matrix row's sigma_zx (eta_r, N1/(eta_m rate), N2/(eta_m rate)) and keeps every part of `Simulation.stress`.
+Not yet separated: the particle pressure (the "pressure" part lumps the fluid-fluid pairs with the
+fluid-sphere ones, and the background pressure of the equation of state differs between a suspension and
+its matrix), g(r) in the shear plane.
+"""
+
+import json
+import os
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..analysis.statistics import block_average
+from ..core.simulation import Simulation
+from ..run.loop import advance_guarded
+from ..scene import load_scene
+
+#: The sphere radius of every point (the built-in suspension-rheology scene's), the Mach number, rho.
+RADIUS = 0.0625
+MACH = 0.025
+RHO = 1.0
+#: Strain between stress samples, and blocks of the standard error.
+SAMPLE = 0.02
+BLOCKS = 5
+#: The stress parts of `Simulation.stress` a row keeps (zx and the three normal components of each).
+PARTS = ("kinetic", "pressure", "viscous", "polymer", "lubrication", "repulsion", "total")
+
+
+@dataclass(frozen=True)
+class Point:
+    """One run of the grid: ``kind`` "matrix" (the fluid alone) or "suspension"; phi and seed are 0 for the
+    matrix. ``strain`` = (start-up, window) in units of strain."""
+
+    kind: str
+    wi: float
+    phi: float
+    seed: int
+    a_dx: float
+    box_a: float
+    re: float
+    beta: float
+    strain: tuple
+
+    def key(self):
+        """What identifies the point's row in the output file (the restart skips rows with this key)."""
+        return json.dumps(asdict(self), sort_keys=True)
+
+    def matrix(self):
+        """The matrix-only point of this point's fluid, box and lattice."""
+        return Point("matrix", self.wi, 0.0, 0, self.a_dx, self.box_a, self.re, self.beta, self.strain)
+
+
+def default_strain(wi):
+    """(start-up, window) in strain: 1 + 2 for a Newtonian matrix, after max(3, 3 Wi) for 3 more with a
+    polymer (its start-up decays over a few lambda)."""
+    return (1.0, 2.0) if wi == 0 else (max(3.0, 3.0 * wi), 3.0)
+
+
+def grid(phis, wis, seeds, a_dx, box_a, re, beta, strain=None):
+    """The points of the grid in run order: for each Wi its matrix run, then every (phi, seed)."""
+    out = []
+    for wi in wis:
+        st = tuple(strain) if strain is not None else default_strain(wi)
+        m = Point("matrix", float(wi), 0.0, 0, float(a_dx), float(box_a), float(re), float(beta), st)
+        out.append(m)
+        out += [Point("suspension", m.wi, float(phi), int(s), m.a_dx, m.box_a, m.re, m.beta, st)
+                for phi in phis for s in seeds]
+    return out
+
+
+def overrides(point, extra=()):
+    """(scene name, overrides) of a point: the suspension-rheology scene or the fluid alone, at its size."""
+    a = RADIUS
+    dx = a / point.a_dx
+    size = point.box_a * a
+    eta = RHO * a * a / point.re  # rate 1
+    fluid = ["fluid.beta=0.0", "fluid.relaxation_time=0.0"] if point.wi == 0 else \
+        [f"fluid.beta={point.beta!r}", f"fluid.relaxation_time={point.wi!r}"]
+    common = [f"domain.size=[{size!r}, {size!r}, {size!r}]", f"domain.dx={dx!r}", f"fluid.eta={eta!r}",
+              f"fluid.rho={RHO!r}", f"fluid.c_s={size / (2 * MACH)!r}", "shear.rate=1.0",
+              f"time.t_end={sum(point.strain)!r}", *fluid]
+    if point.kind == "matrix":  # the suspension's fluid model (Hu-Adams), lattice and box, no spheres
+        return "bulk-shear-newtonian", common + ["fluid.viscous_form='hu-adams'", "domain.jitter=0.1",
+                                                 *extra]
+    return "suspension-rheology", common + [f"suspension.phi={point.phi!r}", f"suspension.radius={a!r}",
+                                            f"suspension.seed={point.seed}"] + list(extra)
+
+
+#: The components a row keeps of each part: sigma_zx, the normal stresses, N1 and N2 (1 = x, 2 = z, 3 = y).
+COMPONENTS = ("zx", "xx", "yy", "zz", "N1", "N2")
+
+
+def sample_stress(sim, start, window, every=SAMPLE):
+    """Run to start + window, sampling `Simulation.stress` every ``every`` from ``start`` on; returns
+    {part: {component: (mean, error)}} over `COMPONENTS`, each error from `BLOCKS` block averages of its own
+    series (N1 and N2 blocked as differences, so the correlation of their terms is kept)."""
+    advance_guarded(sim, start)
+    sim.stress()  # restarts the lubrication average at the window's start
+    rows = []
+    while sim.t < start + window - 1e-9 * sim.dt:
+        advance_guarded(sim, sim.t + every)
+        s = sim.stress()
+        rows.append([[s[p][2, 0], s[p][0, 0], s[p][1, 1], s[p][2, 2], s[p][0, 0] - s[p][2, 2],
+                      s[p][2, 2] - s[p][1, 1]] for p in PARTS])
+    arr = np.asarray(rows)  # (samples, parts, components)
+    return {p: {c: block_average(arr[:, k, m], BLOCKS) for m, c in enumerate(COMPONENTS)}
+            for k, p in enumerate(PARTS)}
+
+
+def measure(point, comm, extra=()):
+    """Run one point; its row (without the matrix ratios, `with_matrix` adds them)."""
+    name, over = overrides(point, extra)
+    t0 = time.perf_counter()
+    sim = Simulation(load_scene(name, over), comm)
+    sim.initialise()
+    parts = sample_stress(sim, point.strain[0], point.strain[1])
+    wall = time.perf_counter() - t0
+    tot = parts["total"]
+    row = {"point": asdict(point), "key": point.key(), "set": list(extra),
+           "sigma_zx": tot["zx"][0], "sigma_zx_error": tot["zx"][1],
+           "Sigma_11": tot["xx"][0], "Sigma_11_error": tot["xx"][1], "Sigma_22": tot["zz"][0],
+           "Sigma_22_error": tot["zz"][1], "Sigma_33": tot["yy"][0], "Sigma_33_error": tot["yy"][1],
+           "N1": tot["N1"][0], "N1_error": tot["N1"][1], "N2": tot["N2"][0], "N2_error": tot["N2"][1],
+           "parts": {p: {c: list(v) for c, v in d.items()} for p, d in parts.items()},
+           "spheres": len(sim.scene.spheres), "particles": sim.n_total(), "steps": sim.step_count,
+           "dt": sim.dt, "ranks": comm.Get_size(), "wall_s": round(wall, 1),
+           "core_h": round(wall * comm.Get_size() / 3600.0, 4)}
+    if sim.scene.spheres:
+        volume = float(sim.decomp.length.prod())
+        row["phi_actual"] = len(sim.scene.spheres) * sim.scene.spheres[0].volume / volume
+    return row
+
+
+def with_matrix(row, ref):
+    """The suspension row's ratios to its matrix row: eta_r, N1 and N2 over the matrix's sigma_zx (eta_r's
+    error with both runs' errors), and the particle-induced polymer shear stress (the polymer part's sigma_zx
+    less the matrix's)."""
+    z, ze = ref["sigma_zx"], ref["sigma_zx_error"]
+    r = row["sigma_zx"] / z
+    out = dict(row, matrix_key=ref["key"], eta_r=r,
+               eta_r_error=abs(r) * float(np.hypot(row["sigma_zx_error"] / row["sigma_zx"], ze / z)),
+               N1_over_matrix=row["N1"] / z, N1_over_matrix_error=row["N1_error"] / abs(z),
+               N2_over_matrix=row["N2"] / z, N2_over_matrix_error=row["N2_error"] / abs(z))
+    out["polymer_induced_zx"] = row["parts"]["polymer"]["zx"][0] - ref["parts"]["polymer"]["zx"][0]
+    return out
+
+
+def done_rows(path):
+    """{key: row} of the rows already in the output file (none if it does not exist)."""
+    if not path or not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return {r["key"]: r for r in (json.loads(ln) for ln in f if ln.strip()) if "key" in r}

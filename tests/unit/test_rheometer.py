@@ -1,0 +1,79 @@
+"""`sphve rheology` (issue 33): the grid, the matrix ratios, bad input, and a tiny grid run twice (the second
+run skips the points already in the file)."""
+
+import json
+
+import pytest
+
+from sphve import cli
+from sphve.validation.rheometer import Point, default_strain, grid, overrides, with_matrix
+
+
+def test_grid_runs_each_matrix_before_its_points():
+    pts = grid([0.1, 0.2], [0.0, 1.0], [1, 2], 3, 8, 0.02, 0.5)
+    kinds = [(p.kind, p.wi) for p in pts]
+    assert kinds[0] == ("matrix", 0.0) and kinds[5] == ("matrix", 1.0) and len(pts) == 10
+    assert all(p.matrix() == pts[0] for p in pts[1:5]) and all(p.matrix() == pts[5] for p in pts[6:])
+    assert pts[1].strain == default_strain(0.0) == (1.0, 2.0) and pts[6].strain == (3.0, 3.0)
+    assert len({p.key() for p in pts}) == 10
+
+
+def test_overrides_set_the_dimensionless_groups():
+    """Re_a = rho rate a^2 / eta, Ma = rate L / (2 c_s), a / dx and L / a as asked."""
+    from sphve.scene import load_scene
+
+    p = Point("suspension", 1.0, 0.1, 3, 3.0, 8.0, 0.02, 0.385, (3.0, 3.0))
+    sc = load_scene(*overrides(p))
+    a = sc.spheres[0].radius
+    assert sc.fluid.rho * a * a / sc.fluid.eta == pytest.approx(0.02)
+    assert sc.domain.size[2] / (2 * sc.fluid.c_s) == pytest.approx(0.025)
+    assert a / sc.domain.dx == pytest.approx(3.0) and sc.domain.size[0] / a == pytest.approx(8.0)
+    assert sc.fluid.beta == 0.385 and sc.fluid.relaxation_time == 1.0 and sc.time.t_end == 6.0
+    m = load_scene(*overrides(p.matrix()))
+    assert not m.spheres and m.fluid.eta == sc.fluid.eta and m.domain.dx == sc.domain.dx
+
+
+def test_with_matrix_ratios():
+    parts = {"total": {}, "polymer": {"zx": [0.3, 0.01]}}
+    ref = {"key": "m", "sigma_zx": 0.2, "sigma_zx_error": 0.002, "parts": {"polymer": {"zx": [0.1, 0.0]}}}
+    row = {"sigma_zx": 0.5, "sigma_zx_error": 0.005, "N1": -0.02, "N1_error": 0.01, "N2": -0.04,
+           "N2_error": 0.01, "parts": parts}
+    out = with_matrix(row, ref)
+    assert out["eta_r"] == pytest.approx(2.5)
+    assert out["eta_r_error"] == pytest.approx(2.5 * (2 * 0.01 ** 2) ** 0.5)
+    assert out["N1_over_matrix"] == pytest.approx(-0.1) and out["N2_over_matrix_error"] == pytest.approx(0.05)
+    assert out["polymer_induced_zx"] == pytest.approx(0.2) and out["matrix_key"] == "m"
+
+
+@pytest.mark.parametrize("argv,needle", [(["--phi", "0.7"], "--phi 0.7"), (["--wi", "-1"], "--wi"),
+                                         (["--strain", "1"], "--strain 1")])
+def test_bad_input_names_the_option(argv, needle, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["rheology", *argv, "--dry-run"])
+    assert exc.value.code == 2
+    assert needle in capsys.readouterr().err
+
+
+def test_dry_run_plans_every_point(capsys):
+    assert cli.main(["rheology", "--phi", "0.1,0.2", "--wi", "0", "--seeds", "1,2", "--dry-run"]) == 0
+    rows = [json.loads(ln) for ln in capsys.readouterr().out.splitlines() if ln.startswith("{")]
+    assert [r["point"]["kind"] for r in rows] == ["matrix"] + ["suspension"] * 4
+    assert [r["point"]["seed"] for r in rows[1:]] == [1, 2, 1, 2]
+    assert all(r["plan"]["steps"] > 0 for r in rows)
+
+
+def test_tiny_grid_then_restart(tmp_path, capsys):
+    """Reference: the matrix's sigma_zx is eta rate within 3% (the Hu-Adams term reads eta 1.3% low on a
+    sheared lattice, docs/validation.md), and a suspension is more viscous than its matrix."""
+    out = tmp_path / "rows.jsonl"
+    argv = ["rheology", "--phi", "0.05", "--a-dx", "2", "--box", "5", "--strain", "0.04,0.04",
+            "--out", str(out)]
+    assert cli.main(argv) == 0
+    rows = [json.loads(ln) for ln in out.read_text().splitlines()]
+    assert [r["point"]["kind"] for r in rows] == ["matrix", "suspension"]
+    eta = 0.0625 ** 2 / 0.02
+    assert rows[0]["sigma_zx"] == pytest.approx(eta, rel=0.03)
+    assert rows[1]["eta_r"] > 1.0 and rows[1]["spheres"] >= 1
+    capsys.readouterr()
+    assert cli.main(argv) == 0  # everything is in the file: nothing runs
+    assert out.read_text().count("\n") == 2 and "{" not in capsys.readouterr().out
