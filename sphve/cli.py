@@ -1,6 +1,7 @@
 """Command line: `sphve run | scenes | warm | info | validate | bench | study | rheology | plan | stability |
 post | profile`; runs unchanged under `mpiexec -n N`. Each command is a module of `sphve.commands` (its
-options and its run function); this module builds the parser from them and ends every rank alike on an error."""
+options and its run function); this module builds the parser from them and ends every rank alike on an
+error."""
 
 import sys
 
