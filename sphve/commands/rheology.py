@@ -75,9 +75,8 @@ def run(args, comm):
         t0 = time.perf_counter()
         try:
             row = measure(p, comm, args.set)
-        except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): a row that says so, none kept
-            if comm.Get_rank() == 0:
-                print(json_line({"point": asdict(p), **smoke.result(exc, t0)}), flush=True)
+        except smoke.SmokeStop as exc:  # the shortened form (SPHVE_SMOKE): a row that says so (not resumed)
+            _write(comm, args.out, {"point": asdict(p), "key": p.key(), **smoke.result(exc, t0)})
             continue
         if p.kind == "suspension":
             ref = done.get(p.matrix().key())
@@ -85,10 +84,17 @@ def run(args, comm):
                 fail(comm, f"no matrix row for {p.key()} (the matrix run comes first in the grid)", code=1)
             row = with_matrix(row, ref)
         done[p.key()] = row
-        if comm.Get_rank() == 0:
-            line = json_line(row)
-            print(line, flush=True)
-            if args.out:
-                with open(args.out, "a") as f:
-                    f.write(line + "\n")
+        _write(comm, args.out, row)
     return 0
+
+
+def _write(comm, out, row):
+    """Print the row on rank 0 and append it to ``out`` (if given)."""
+    from ..run.logs import json_line
+
+    if comm.Get_rank() == 0:
+        line = json_line(row)
+        print(line, flush=True)
+        if out:
+            with open(out, "a") as f:
+                f.write(line + "\n")

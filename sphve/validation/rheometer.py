@@ -6,7 +6,8 @@ particle Reynolds number Re_a = rho rate a^2 / eta sets eta, and c_s gives Ma = 
 fluid is Newtonian for Wi = 0, else Oldroyd-B with ``beta`` and lambda = Wi / rate. Each run averages the
 stress tensor (`Simulation.stress`, by parts) over a strain window after a start-up, with the standard error
 of 5 block averages. One row per run, appended to a JSON-lines file as soon as the run ends: a rerun of the
-same command skips the points whose rows are there (restartable at point granularity).
+same command skips the points whose rows are there (restartable at point granularity; a smoke run's rows,
+``"result": "smoke"``, are run again).
 
 Conventions: 1 = flow (x), 2 = gradient (z), 3 = vorticity (y): Sigma_11 = sigma_xx, Sigma_22 = sigma_zz,
 Sigma_33 = sigma_yy, N1 = Sigma_11 - Sigma_22, N2 = Sigma_22 - Sigma_33. A suspension row divides by its
@@ -159,8 +160,10 @@ def with_matrix(row, ref):
 
 
 def done_rows(path):
-    """{key: row} of the rows already in the output file (none if it does not exist)."""
+    """{key: row} of the finished rows already in the output file (none if it does not exist; the rows of a
+    shortened smoke run, ``"result": "smoke"``, do not count)."""
     if not path or not os.path.exists(path):
         return {}
     with open(path) as f:
-        return {r["key"]: r for r in (json.loads(ln) for ln in f if ln.strip()) if "key" in r}
+        rows = (json.loads(ln) for ln in f if ln.strip())
+        return {r["key"]: r for r in rows if "key" in r and r.get("result") != "smoke"}

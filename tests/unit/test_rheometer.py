@@ -77,3 +77,14 @@ def test_tiny_grid_then_restart(tmp_path, capsys):
     capsys.readouterr()
     assert cli.main(argv) == 0  # everything is in the file: nothing runs
     assert out.read_text().count("\n") == 2 and "{" not in capsys.readouterr().out
+
+
+def test_smoke_rows_are_kept_and_run_again(tmp_path, monkeypatch):
+    """A shortened run (SPHVE_SMOKE) writes its rows, marked, and a later run does not take them as done."""
+    from sphve.validation.rheometer import done_rows
+
+    monkeypatch.setenv("SPHVE_SMOKE", "3")
+    out = tmp_path / "rows.jsonl"
+    assert cli.main(["rheology", "--phi", "0.05", "--a-dx", "2", "--box", "5", "--out", str(out)]) == 0
+    rows = [json.loads(ln) for ln in out.read_text().splitlines()]
+    assert [r["result"] for r in rows] == ["smoke", "smoke"] and done_rows(str(out)) == {}
