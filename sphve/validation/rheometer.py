@@ -11,7 +11,8 @@ same command skips the points whose rows are there (restartable at point granula
 
 Conventions: 1 = flow (x), 2 = gradient (z), 3 = vorticity (y): Sigma_11 = sigma_xx, Sigma_22 = sigma_zz,
 Sigma_33 = sigma_yy, N1 = Sigma_11 - Sigma_22, N2 = Sigma_22 - Sigma_33. A suspension row divides by its
-matrix row's sigma_zx (eta_r, N1/(eta_m rate), N2/(eta_m rate)) and keeps every part of `Simulation.stress`.
+matrix row's sigma_zx (eta_r, N1/(eta_m rate), N2/(eta_m rate)) and keeps every part of
+`Simulation.stress` (`suspension_cases.sample_stress`).
 Not yet separated: the particle pressure (the "pressure" part lumps the fluid-fluid pairs with the
 fluid-sphere ones, and the background pressure of the equation of state differs between a suspension and
 its matrix), g(r) in the shear plane.
@@ -24,20 +25,16 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..analysis.statistics import block_average
 from ..core.simulation import Simulation
-from ..run.loop import advance_guarded
 from ..scene import load_scene
+from .suspension_cases import sample_stress
 
 #: The sphere radius of every point (the built-in suspension-rheology scene's), the Mach number, rho.
 RADIUS = 0.0625
 MACH = 0.025
 RHO = 1.0
-#: Strain between stress samples, and blocks of the standard error.
+#: Strain between stress samples.
 SAMPLE = 0.02
-BLOCKS = 5
-#: The stress parts of `Simulation.stress` a row keeps (zx and the three normal components of each).
-PARTS = ("kinetic", "pressure", "viscous", "polymer", "lubrication", "repulsion", "total")
 
 
 @dataclass(frozen=True)
@@ -100,34 +97,13 @@ def overrides(point, extra=()):
                                             f"suspension.seed={point.seed}"] + list(extra)
 
 
-#: The components a row keeps of each part: sigma_zx, the normal stresses, N1 and N2 (1 = x, 2 = z, 3 = y).
-COMPONENTS = ("zx", "xx", "yy", "zz", "N1", "N2")
-
-
-def sample_stress(sim, start, window, every=SAMPLE):
-    """Run to start + window, sampling `Simulation.stress` every ``every`` from ``start`` on; returns
-    {part: {component: (mean, error)}} over `COMPONENTS`, each error from `BLOCKS` block averages of its own
-    series (N1 and N2 blocked as differences, so the correlation of their terms is kept)."""
-    advance_guarded(sim, start)
-    sim.stress()  # restarts the lubrication average at the window's start
-    rows = []
-    while sim.t < start + window - 1e-9 * sim.dt:
-        advance_guarded(sim, sim.t + every)
-        s = sim.stress()
-        rows.append([[s[p][2, 0], s[p][0, 0], s[p][1, 1], s[p][2, 2], s[p][0, 0] - s[p][2, 2],
-                      s[p][2, 2] - s[p][1, 1]] for p in PARTS])
-    arr = np.asarray(rows)  # (samples, parts, components)
-    return {p: {c: block_average(arr[:, k, m], BLOCKS) for m, c in enumerate(COMPONENTS)}
-            for k, p in enumerate(PARTS)}
-
-
 def measure(point, comm, extra=()):
     """Run one point; its row (without the matrix ratios, `with_matrix` adds them)."""
     name, over = overrides(point, extra)
     t0 = time.perf_counter()
     sim = Simulation(load_scene(name, over), comm)
     sim.initialise()
-    parts = sample_stress(sim, point.strain[0], point.strain[1])
+    parts = sample_stress(sim, point.strain[0], point.strain[1], SAMPLE)
     wall = time.perf_counter() - t0
     tot = parts["total"]
     row = {"point": asdict(point), "key": point.key(), "set": list(extra),

@@ -50,22 +50,38 @@ def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None):
     return sim.stress()["total"]
 
 
+#: The stress parts of `Simulation.stress` that `sample_stress` averages, and the components of each:
+#: sigma_zx, the normal stresses, N1 = xx - zz and N2 = zz - yy (flow x, gradient z, vorticity y).
+PARTS = ("kinetic", "pressure", "viscous", "polymer", "lubrication", "repulsion", "total")
+COMPONENTS = ("zx", "xx", "yy", "zz", "N1", "N2")
+BLOCKS = 5
+
+
+def sample_stress(sim, start, window, every):
+    """Run to start + window, sampling `Simulation.stress` every ``every`` from ``start`` on; returns
+    {part: {component: (mean, error)}} over `COMPONENTS`, each error from `BLOCKS` block averages of its own
+    series (N1 and N2 blocked as differences, so the correlation of their terms is kept)."""
+    advance_guarded(sim, start)
+    sim.stress()  # restarts the lubrication average at the window's start
+    rows = []
+    while sim.t < start + window - 1e-9 * sim.dt:
+        advance_guarded(sim, sim.t + every)
+        s = sim.stress()
+        rows.append([[s[p][2, 0], s[p][0, 0], s[p][1, 1], s[p][2, 2], s[p][0, 0] - s[p][2, 2],
+                      s[p][2, 2] - s[p][1, 1]] for p in PARTS])
+    arr = np.asarray(rows)  # (samples, parts, components)
+    return {p: {c: block_average(arr[:, k, m], BLOCKS) for m, c in enumerate(COMPONENTS)}
+            for k, p in enumerate(PARTS)}
+
+
 def mean_stress(sim, start, window, every):
     """Run to start + window (in time), sampling the total stress every ``every`` from ``start`` on; returns
     a dict of the means of sigma_zx, N1 = sigma_xx - sigma_zz and N2 = sigma_zz - sigma_yy over the samples
     and their standard errors from 5 block averages (``sigma_zx_error``, ``N1_error``, ``N2_error``)."""
-    advance_guarded(sim, start)
-    sim.stress()  # restarts the lubrication average at the window's start
-    zx, n1, n2 = [], [], []
-    while sim.t < start + window - 1e-9 * sim.dt:
-        advance_guarded(sim, sim.t + every)
-        T = sim.stress()["total"]
-        zx.append(T[2, 0])
-        n1.append(T[0, 0] - T[2, 2])
-        n2.append(T[2, 2] - T[1, 1])
+    tot = sample_stress(sim, start, window, every)["total"]
     out = {}
-    for name, samples in (("sigma_zx", zx), ("N1", n1), ("N2", n2)):
-        out[name], out[name + "_error"] = block_average(samples, 5)
+    for name, c in (("sigma_zx", "zx"), ("N1", "N1"), ("N2", "N2")):
+        out[name], out[name + "_error"] = tot[c]
     return out
 
 
