@@ -36,7 +36,8 @@ def add_arguments(p):
     p.add_argument("--strain", type=float_list("1,2"),
                    help="start-up,window in strain (default: 1,2 Newtonian; max(3, 3 Wi),3 with a polymer)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a scene key in every run, the matrix runs too (repeatable)")
+                   help="override a scene key in every run, the matrix runs too but for suspension.* keys "
+                   "(repeatable; e.g. suspension.placement='relaxed' at phi 0.4)")
     p.add_argument("--out", help="JSON-lines file the rows are appended to; points already in it are skipped")
     p.add_argument("--dry-run", action="store_true", help="list the points and their planned cost only")
 

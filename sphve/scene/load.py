@@ -17,7 +17,7 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .placement import random_centres, sphere_count
+from .placement import random_centres, relaxed_centres, sphere_count
 from .schema import (
     DEFAULT_MODEL,
     DT_FACTOR_KEYS,
@@ -300,8 +300,8 @@ def _build(data: Mapping[str, Any], default_name: str) -> Scene:
 
 
 def _suspension(values, fluid, domain, walls, spheres, preset):
-    """The [suspension] table and its spheres, placed at random (`placement.random_centres`) around the
-    scene's own spheres."""
+    """The [suspension] table and its spheres, placed at random (`placement.random_centres` or
+    `placement.relaxed_centres`) around the scene's own spheres."""
     values.setdefault("density", fluid.rho)
     sus = Suspension(**values)
     periodic = [True, True, True]
@@ -309,10 +309,12 @@ def _suspension(values, fluid, domain, walls, spheres, preset):
         periodic["xyz".index(w.normal)] = False
     n = sphere_count(sus.phi, sus.radius, domain.size)
     try:
-        centres = random_centres(n, sus.radius, domain.size, periodic, sus.seed, sus.min_gap,
+        place = relaxed_centres if sus.placement == "relaxed" else random_centres
+        centres = place(n, sus.radius, domain.size, periodic, sus.seed, sus.min_gap,
                                  [(s.centre, s.radius) for s in spheres])
     except RuntimeError as err:
-        raise SceneError(f"suspension.phi = {sus.phi!r}: {err} (lower phi or min_gap)",
+        raise SceneError(f"suspension.phi = {sus.phi!r}: {err} (lower phi or min_gap, or placement = "
+                         "'relaxed')",
                          "suspension.phi") from None
     made = [Sphere(centre=tuple(float(v) for v in c), radius=sus.radius, density=sus.density,
                    ratio_cap=preset["ratio_cap"], d_floor=preset["d_floor"], shells=preset["shells"],

@@ -15,6 +15,8 @@ AXES = ("x", "y", "z")
 LAYOUTS = ("auto", "slab", "box")
 BALANCE_BY = ("count", "time")
 SHEAR_STARTS = ("linear", "rest")
+#: how `Suspension` draws its centres (scene/placement.py)
+SUSPENSION_PLACEMENTS = ("sequential", "relaxed")
 MOTIONS = ("free", "fixed", "prescribed")
 NOSLIP_FORMS = ("rigid-frame", "surface-point")
 #: Where the reaction of a fluid-sphere pair acts for the sphere's torque (`Sphere.torque_arm`).
@@ -725,7 +727,7 @@ class Shear:
 
 @dataclass(frozen=True, kw_only=True)
 class Suspension:
-    """Spheres placed at random without overlap (random sequential addition, `scene.placement`): as many
+    """Spheres placed at random without overlap (``placement``, `scene.placement`): as many
     equal spheres of ``radius`` as make the volume fraction nearest ``phi``, from the generator seeded with
     ``seed`` (the same centres on every rank and machine), each surface gap at least ``min_gap`` radii,
     also to the periodic images. They are added after the scene's own [[spheres]], free, of ``density``
@@ -733,8 +735,8 @@ class Suspension:
 
     phi: float = field(metadata=doc(
         "volume fraction of the random spheres, in (0, 0.5): as many spheres as make it nearest phi, added "
-        "after the `[[spheres]]` entries; random sequential addition jams near 0.38 (a scene it cannot "
-        "place is refused naming suspension.phi)",
+        "after the `[[spheres]]` entries; random sequential addition jams near 0.38, use placement = "
+        "\"relaxed\" above (a scene it cannot place is refused naming suspension.phi)",
         "(no [suspension] table: none)"))
     radius: float = field(metadata=doc(
         "their radius",
@@ -745,6 +747,10 @@ class Suspension:
     min_gap: float = field(default=0.05, metadata=doc(
         "smallest surface gap at placement, in radii, also to the periodic images and the `[[spheres]]`",
         "0.05"))
+    placement: str = field(default="sequential", metadata=doc(
+        "how the centres are drawn: \"sequential\" (random sequential addition, jams near phi 0.38) or "
+        "\"relaxed\" (all drawn at once, then overlaps pushed apart: reaches phi 0.4-0.5)",
+        "\"sequential\""))
     # the loader defaults it to fluid.rho
     density: float = field(metadata=doc(
         "their density (neutrally buoyant by default); they are free, with the model's no-slip keys",
@@ -752,12 +758,14 @@ class Suspension:
 
     def __post_init__(self) -> None:
         if not 0 < self.phi < 0.5:
-            raise out_of_range("suspension.phi", self.phi,
-                               "in (0, 0.5): random sequential addition jams near 0.38")
+            raise out_of_range("suspension.phi", self.phi, "in (0, 0.5)")
         if not self.radius > 0:
             raise out_of_range("suspension.radius", self.radius, "> 0")
         if not self.min_gap >= 0:
             raise out_of_range("suspension.min_gap", self.min_gap, ">= 0 (in radii)")
+        if self.placement not in SUSPENSION_PLACEMENTS:
+            raise out_of_range("suspension.placement", self.placement,
+                               " or ".join(map(repr, SUSPENSION_PLACEMENTS)))
         if not self.density > 0:
             raise out_of_range("suspension.density", self.density, "> 0")
         if self.seed < 0:

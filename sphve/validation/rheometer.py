@@ -80,7 +80,8 @@ def grid(phis, wis, seeds, a_dx, box_a, re, beta, strain=None):
 
 
 def overrides(point, extra=()):
-    """(scene name, overrides) of a point: the suspension-rheology scene or the fluid alone, at its size."""
+    """(scene name, overrides) of a point: the suspension-rheology scene or the fluid alone, at its size;
+    ``extra`` (--set) goes to both, but for the suspension.* keys, which the matrix has no table for."""
     a = RADIUS
     dx = a / point.a_dx
     size = point.box_a * a
@@ -92,7 +93,7 @@ def overrides(point, extra=()):
               f"time.t_end={sum(point.strain)!r}", *fluid]
     if point.kind == "matrix":  # the suspension's fluid model (Hu-Adams), lattice and box, no spheres
         return "bulk-shear-newtonian", common + ["fluid.viscous_form='hu-adams'", "domain.jitter=0.1",
-                                                 *extra]
+                                                 *(e for e in extra if not e.startswith("suspension."))]
     return "suspension-rheology", common + [f"suspension.phi={point.phi!r}", f"suspension.radius={a!r}",
                                             f"suspension.seed={point.seed}"] + list(extra)
 

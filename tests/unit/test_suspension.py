@@ -26,7 +26,7 @@ from sphve.physics.shortrange import (
     repulsion_virial,
 )
 from sphve.scene import SceneError, load_scene
-from sphve.scene.placement import random_centres, sphere_count
+from sphve.scene.placement import random_centres, relaxed_centres, sphere_count
 
 L = np.array([3.0, 2.0, 2.5])
 PER = np.array([True, True, True])
@@ -133,6 +133,35 @@ def test_random_placement_is_seeded_and_clear():
     assert walled[:, 2].min() >= 0.088 and walled[:, 2].max() <= 1 - 0.088
 
 
+def _min_gap(c, radius, size, per, fixed=()):
+    """The smallest surface gap (in radii) among the centres c and to the fixed (centre, radius) spheres."""
+    d = minimum_image((c[:, None, :] - c[None, :, :]).reshape(-1, 3), size, per).reshape(len(c), len(c), 3)
+    r = np.sqrt((d**2).sum(-1)) + 10 * np.eye(len(c))
+    gaps = [(r.min() - 2 * radius) / radius]
+    for centre, rad in fixed:
+        f = minimum_image(c - np.asarray(centre), size, per)
+        gaps.append((np.sqrt((f**2).sum(-1)).min() - radius - rad) / radius)
+    return min(gaps)
+
+
+def test_relaxed_placement_reaches_the_dense_end():
+    # Reference: the definition of the placement (every surface gap >= min_gap radii, minimum image, centres
+    # inside the walls), at phi = 0.45, beyond the random-sequential-addition jamming (~0.38) where
+    # random_centres gives up; deterministic for a seed.
+    size, radius, per = (1.0, 1.0, 1.0), 0.1, (True, True, True)
+    n = sphere_count(0.45, radius, size)
+    with pytest.raises(RuntimeError, match="no room"):
+        random_centres(n, radius, size, per, 3, 0.05)
+    a = relaxed_centres(n, radius, size, per, 3, 0.05)
+    np.testing.assert_array_equal(a, relaxed_centres(n, radius, size, per, 3, 0.05))
+    assert a.shape == (n, 3) and _min_gap(a, radius, size, np.array(per)) >= 0.05 - 1e-12
+    assert a.min() >= 0 and a.max() < 1
+    fixed = [((0.5, 0.5, 0.5), 0.15)]
+    walled = relaxed_centres(40, radius, size, (True, True, False), 1, 0.1, fixed)
+    assert _min_gap(walled, radius, size, np.array([True, True, False]), fixed) >= 0.1 - 1e-12
+    assert walled[:, 2].min() >= 0.11 - 1e-12 and walled[:, 2].max() <= 0.89 + 1e-12
+
+
 def test_suspension_scene_places_its_spheres():
     sc = load_scene("suspension-rheology")
     assert sc.suspension.phi == 0.1 and len(sc.spheres) == 12
@@ -140,6 +169,10 @@ def test_suspension_scene_places_its_spheres():
     assert abs(phi - 0.1) < 0.5 * sc.spheres[0].volume / 0.5**3  # the nearest count
     with pytest.raises(SceneError, match="suspension.phi = 0.45: no room"):
         load_scene("suspension-rheology", ["suspension.phi=0.45", "suspension.min_gap=0.5"])
+    dense = load_scene("suspension-rheology", ["suspension.phi=0.45", "suspension.placement='relaxed'"])
+    assert len(dense.spheres) == sphere_count(0.45, dense.spheres[0].radius, (0.5, 0.5, 0.5))
+    with pytest.raises(SceneError, match="suspension.placement"):
+        load_scene("suspension-rheology", ["suspension.placement='lattice'"])
 
 
 def test_free_spheres_start_on_the_affine_motion():
