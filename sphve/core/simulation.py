@@ -280,7 +280,11 @@ class Simulation:
         divided by the box volume (`physics.stress`): the fluid-fluid pairs, the fluid-sphere pairs with
         their lever from the sphere's centre (in the pressure, viscous and polymer parts), the sphere pairs'
         lubrication (averaged over the steps since the last call) and repulsion, and the kinetic parts of
-        fluid and spheres. Wall pairs are not counted. Uses the densities of the last rate evaluation."""
+        fluid and spheres. Wall pairs are not counted. Uses the densities of the last rate evaluation. Two
+        more entries split the total a second way: "stresslet", the fluid-sphere pairs' share of the
+        pressure, viscous and polymer parts (the fluid's traction on the spheres with its lever from their
+        centres, less the mean fluid pressure's exact share), and "particle", the stresslet plus lubrication
+        and repulsion: the particle phase's stress, -trace/3 of it the particle pressure."""
         from ..physics.boundary import BoundaryCells, Rows
         from ..physics.rates import FluidInputs, sorted_inputs
         from ..physics.stress import PARTS, boundary_virial, kinetic, pair_virial, sphere_kinetic
@@ -309,6 +313,7 @@ class Simulation:
         pair_virial(fcols.table, fcols.pos, fcols.perm, n, both, FluidInputs(*gathered), S, coef.pair, mvisc,
                     out)
         virial = out.sum(axis=0)
+        fb = np.zeros((3, 9))
         rate = self.scene.shear.rate if self.scene.shear is not None else 0.0
         z_mid = 0.5 * self.scene.domain.size[2]
         if self.spheres is not None:  # the fluid-sphere pairs, lever from the centre image
@@ -321,16 +326,17 @@ class Simulation:
             pres = fac.pd2[:n][own] / (fac.inv_d[:n][own] ** 2)
             p_ref = self.decomp.sum(np.array([pres.sum(), float(own.sum())]))
             p_ref = float(p_ref[0] / max(p_ref[1], 1.0))
-            fb = np.zeros((3, 9))
             boundary_virial(cells, rows, fac, taud2, coef.pair, self.spheres.table(), p_ref, fb)
             virial += fb
         kin = kinetic(p["x"][:n], p["v"][:n], fluid[:n], coef.mass, rate, z_mid)
-        local = np.concatenate([kin.ravel(), virial.ravel()])
+        local = np.concatenate([kin.ravel(), virial.ravel(), fb.sum(axis=0)])
         volume = float(np.prod(self.decomp.length))
         total = self.decomp.sum(local) / volume
         parts = {"kinetic": -total[:9].reshape(3, 3)}
         for k, name in enumerate(PARTS):
             parts[name] = -total[9 * (k + 1):9 * (k + 2)].reshape(3, 3)
+        end = 9 * (len(PARTS) + 1)
+        stresslet = -total[end:end + 9].reshape(3, 3)
         # the sphere state is replicated on every rank: its shares are added after the sum, once
         lub = rep = np.zeros((3, 3))
         if self.spheres is not None:
@@ -343,6 +349,8 @@ class Simulation:
         parts["lubrication"] = -lub / volume
         parts["repulsion"] = -rep / volume
         parts["total"] = sum(parts[k] for k in ("kinetic",) + PARTS + ("lubrication", "repulsion"))
+        parts["stresslet"] = stresslet  # views of the parts above, not added to the total again
+        parts["particle"] = stresslet + parts["lubrication"] + parts["repulsion"]
         return parts
 
     def acceleration_limit(self):

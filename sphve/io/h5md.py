@@ -51,7 +51,8 @@ SPHERE_OBSERVABLES = {"position": (3,), "velocity": (3,), "angular_velocity": (3
                       "force": (3,), "torque": (3,)}
 #: The stress tensor's parts in the per-body rows of a Lees-Edwards scene (`Simulation.stress`), each 3x3:
 #: sigma_ab with a the plane's normal and b the force's direction (sigma_zx is the shear stress).
-STRESS_PARTS = ("kinetic", "pressure", "viscous", "polymer", "lubrication", "repulsion", "total")
+STRESS_PARTS = ("kinetic", "pressure", "viscous", "polymer", "lubrication", "repulsion", "total", "stresslet",
+                "particle")
 
 
 def parallel_hdf5_available():

@@ -707,7 +707,8 @@ class Shear:
         "Lees-Edwards shear rate of a box without walls: flow along x, gradient along z, vorticity along "
         "y; the images across the z boundary slide by rate L_z t along x with the velocity jump rate L_z "
         "(`decomposition.LeesEdwards`); the run writes `stress/*` rows (the stress tensor by parts: "
-        "kinetic, pressure, viscous, polymer, lubrication, repulsion, total); spheres cross the shear "
+        "kinetic, pressure, viscous, polymer, lubrication, repulsion, total; and split another way, the "
+        "fluid-sphere pairs' stresslet and the particle phase's stress); spheres cross the shear "
         "boundary; not with walls or `domain.dims` that split x. With spheres keep the default Hu-Adams "
         "fluid-fluid term: Morris's form is not central, so it carries an antisymmetric stress that spins "
         "a free sphere too fast (0.64 instead of rate/2, measured)",

@@ -13,9 +13,11 @@ Conventions: 1 = flow (x), 2 = gradient (z), 3 = vorticity (y): Sigma_11 = sigma
 Sigma_33 = sigma_yy, N1 = Sigma_11 - Sigma_22, N2 = Sigma_22 - Sigma_33. A suspension row divides by its
 matrix row's sigma_zx (eta_r, N1/(eta_m rate), N2/(eta_m rate)) and keeps every part of
 `Simulation.stress` (`suspension_cases.sample_stress`).
-Not yet separated: the particle pressure (the "pressure" part lumps the fluid-fluid pairs with the
-fluid-sphere ones, and the background pressure of the equation of state differs between a suspension and
-its matrix), g(r) in the shear plane.
+The particle pressure is -trace/3 of the "particle" part (the fluid-sphere pairs' stresslet plus
+lubrication and repulsion) less its value at t = 0: the fluid next to the shells sits off the mean pressure
+by a rest offset of order 0.3 p_0 phi (tests/unit/test_lees_edwards.py), which the flow's own particle
+pressure, O(eta rate) at phi 0.3, would drown otherwise. The pair statistics of the spheres over the window
+(`PairStatistics`): g(r) and, in the shear plane, the angular distribution of the near pairs.
 """
 
 import json
@@ -25,9 +27,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..analysis.statistics import block_average
 from ..core.simulation import Simulation
 from ..scene import load_scene
-from .suspension_cases import sample_stress
+from .suspension_cases import BLOCKS, sample_stress
 
 #: The sphere radius of every point (the built-in suspension-rheology scene's), the Mach number, rho.
 RADIUS = 0.0625
@@ -35,6 +38,56 @@ MACH = 0.025
 RHO = 1.0
 #: Strain between stress samples.
 SAMPLE = 0.02
+#: g(r): centre distances r/a in [2, GR_MAX) in GR_BINS bins; near pairs (r/a < NEAR) in the shear plane
+#: (|dy| < a) by their angle in the x-z plane, atan2(dz, dx) folded into [0, pi), in ANGLE_BINS bins.
+GR_MAX, GR_BINS, NEAR, ANGLE_BINS = 4.0, 40, 2.5, 18
+
+
+class PairStatistics:
+    """Sphere pair counts over the samples of a window (centres replicated on every rank: no communication),
+    minimum image with the Lees-Edwards offset: g(r) and the shear-plane angles of the near pairs; and the
+    spheres' mean spin about the vorticity axis y (a free sphere in dilute shear turns at rate / 2)."""
+
+    def __init__(self, sim):
+        self.sim, self.samples = sim, 0
+        self.radial = np.zeros(GR_BINS)
+        self.angle = np.zeros(ANGLE_BINS)
+        self.spin = []
+
+    def __call__(self):
+        """Count the pairs of the current state."""
+        from ..core.geometry import minimum_image
+
+        s = self.sim.spheres
+        if s is None:
+            return
+        self.spin.append(float(np.mean(s.omega[:, 1])))
+        if len(s.centre) < 2:
+            return
+        a = self.sim.scene.spheres[0].radius
+        i, j = np.triu_indices(len(s.centre), 1)
+        d = minimum_image(s.centre[j] - s.centre[i], s.box_length, s.periodic, s.offset) / a
+        r = np.sqrt(np.einsum("ij,ij->i", d, d))
+        self.radial += np.histogram(r, GR_BINS, (2.0, GR_MAX))[0]
+        near = (r < NEAR) & (np.abs(d[:, 1]) < 1.0)
+        theta = np.mod(np.arctan2(d[near, 2], d[near, 0]), np.pi)
+        self.angle += np.histogram(theta, ANGLE_BINS, (0.0, np.pi))[0]
+        self.samples += 1
+
+    def row(self):
+        """g(r) at the bin centres (pairs over the ideal gas's in the same shells) and the angle counts."""
+        n = len(self.sim.scene.spheres)
+        a = self.sim.scene.spheres[0].radius
+        edges = np.linspace(2.0, GR_MAX, GR_BINS + 1)
+        shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3) * a**3
+        ideal = max(self.samples, 1) * 0.5 * n * (n - 1) * shell / float(np.prod(self.sim.decomp.length))
+        spin = np.asarray(self.spin) / (0.5 * self.sim.scene.shear.rate)
+        return {"spin_over_half_rate": float(spin.mean()) if len(spin) else None,
+                "spin_over_half_rate_error": block_average(spin, BLOCKS)[1] if len(spin) >= BLOCKS else None,
+                "r_over_a": list(0.5 * (edges[1:] + edges[:-1])), "g": list(self.radial / ideal),
+                "samples": self.samples, "near_r_over_a": NEAR,
+                "angle": list(np.linspace(0.0, np.pi, ANGLE_BINS + 1)[:-1] + 0.5 * np.pi / ANGLE_BINS),
+                "angle_counts": [int(c) for c in self.angle]}
 
 
 @dataclass(frozen=True)
@@ -104,7 +157,9 @@ def measure(point, comm, extra=()):
     t0 = time.perf_counter()
     sim = Simulation(load_scene(name, over), comm)
     sim.initialise()
-    parts = sample_stress(sim, point.strain[0], point.strain[1], SAMPLE)
+    rest = -float(np.trace(sim.stress()["particle"])) / 3.0  # the shells' rest offset (module doc)
+    pairs = PairStatistics(sim)
+    parts = sample_stress(sim, point.strain[0], point.strain[1], SAMPLE, observe=pairs)
     wall = time.perf_counter() - t0
     tot = parts["total"]
     row = {"point": asdict(point), "key": point.key(), "set": list(extra),
@@ -119,6 +174,9 @@ def measure(point, comm, extra=()):
     if sim.scene.spheres:
         volume = float(sim.decomp.length.prod())
         row["phi_actual"] = len(sim.scene.spheres) * sim.scene.spheres[0].volume / volume
+        p, pe = parts["particle"]["p"]
+        row.update(particle_pressure=p - rest, particle_pressure_error=pe, particle_pressure_rest=rest,
+                   pairs=pairs.row())
     return row
 
 
@@ -132,6 +190,9 @@ def with_matrix(row, ref):
                eta_r_error=abs(r) * float(np.hypot(row["sigma_zx_error"] / row["sigma_zx"], ze / z)),
                N1_over_matrix=row["N1"] / z, N1_over_matrix_error=row["N1_error"] / abs(z),
                N2_over_matrix=row["N2"] / z, N2_over_matrix_error=row["N2_error"] / abs(z))
+    if "particle_pressure" in row:
+        out.update(particle_pressure_over_matrix=row["particle_pressure"] / z,
+                   particle_pressure_over_matrix_error=row["particle_pressure_error"] / abs(z))
     out["polymer_induced_zx"] = row["parts"]["polymer"]["zx"][0] - ref["parts"]["polymer"]["zx"][0]
     return out
 

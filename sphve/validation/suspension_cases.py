@@ -33,10 +33,11 @@ START, WINDOW = 1.0, 1.0  # strain before averaging, strain averaged (one period
 SAMPLE = 0.02  # strain between stress samples
 
 
-def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None):
+def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None, part="total"):
     """The total stress of one sphere (a = 0.1 = 4 dx) in a 0.5 box of fluid at rest (rate 1e-9) on an
     unjittered lattice, its body turned about y by ``tilt``, after one evaluation of the rates. A uniform
-    pressure should leave no anisotropic part: what is left is the discretisation's (docs/validation.md)."""
+    pressure should leave no anisotropic part: what is left is the discretisation's (docs/validation.md).
+    ``part``: which entry of `Simulation.stress`."""
     from mpi4py import MPI
 
     sphere = f"centre=[{centre}, {centre}, {centre}], radius=0.1" + (f", shells='{shells}'" if shells else "")
@@ -47,28 +48,32 @@ def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None):
     s.refresh(sim.p)
     s.place(sim.p["x"], sim.p["v"], sim.p["body"], sim.p["gid"], s.rows)
     sim.evaluate_rates()
-    return sim.stress()["total"]
+    return sim.stress()[part]
 
 
 #: The stress parts of `Simulation.stress` that `sample_stress` averages, and the components of each:
 #: sigma_zx, the normal stresses, N1 = xx - zz and N2 = zz - yy (flow x, gradient z, vorticity y).
-PARTS = ("kinetic", "pressure", "viscous", "polymer", "lubrication", "repulsion", "total")
-COMPONENTS = ("zx", "xx", "yy", "zz", "N1", "N2")
+PARTS = ("kinetic", "pressure", "viscous", "polymer", "lubrication", "repulsion", "total", "stresslet",
+         "particle")
+COMPONENTS = ("zx", "xx", "yy", "zz", "N1", "N2", "p")  # p: the mean pressure -trace/3
 BLOCKS = 5
 
 
-def sample_stress(sim, start, window, every):
+def sample_stress(sim, start, window, every, observe=None):
     """Run to start + window, sampling `Simulation.stress` every ``every`` from ``start`` on; returns
     {part: {component: (mean, error)}} over `COMPONENTS`, each error from `BLOCKS` block averages of its own
-    series (N1 and N2 blocked as differences, so the correlation of their terms is kept)."""
+    series (N1 and N2 blocked as differences, so the correlation of their terms is kept). ``observe``: a
+    callable run at each sample too."""
     advance_guarded(sim, start)
     sim.stress()  # restarts the lubrication average at the window's start
     rows = []
     while sim.t < start + window - 1e-9 * sim.dt:
         advance_guarded(sim, sim.t + every)
         s = sim.stress()
+        if observe is not None:
+            observe()
         rows.append([[s[p][2, 0], s[p][0, 0], s[p][1, 1], s[p][2, 2], s[p][0, 0] - s[p][2, 2],
-                      s[p][2, 2] - s[p][1, 1]] for p in PARTS])
+                      s[p][2, 2] - s[p][1, 1], -np.trace(s[p]) / 3.0] for p in PARTS])
     arr = np.asarray(rows)  # (samples, parts, components)
     return {p: {c: block_average(arr[:, k, m], BLOCKS) for m, c in enumerate(COMPONENTS)}
             for k, p in enumerate(PARTS)}

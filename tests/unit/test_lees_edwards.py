@@ -54,6 +54,7 @@ def test_stress_rows_and_rheology_post(tmp_path):
     parts = [obs[f"stress/{k}"] for k in ("kinetic", "pressure", "viscous", "polymer")]
     np.testing.assert_allclose(sum(parts), obs["stress/total"], atol=1e-15)
     assert np.all(obs["stress/polymer"] == 0)
+    assert np.all(obs["stress/stresslet"] == 0) and np.all(obs["stress/particle"] == 0)  # no spheres
     eta = scene.fluid.eta
     np.testing.assert_allclose(obs["stress/total"][:, 2, 0], eta * scene.shear.rate, rtol=0.02)
     r = post.rheology(main)
@@ -127,6 +128,23 @@ def test_background_pressure_leaves_no_anisotropic_stress_on_a_sphere(tilt):
     scale = 1e-3 * p0 * phi
     assert abs(T[2, 0]) < scale and abs(T[0, 2]) < scale, T
     assert abs(T[0, 0] - T[2, 2]) < scale and abs(T[2, 2] - T[1, 1]) < scale, T
+
+
+def test_a_sphere_at_rest_has_an_isotropic_stresslet():
+    """Reference: a fluid at rest at a uniform pressure exerts an isotropic stress on the sphere, so the
+    stresslet part (the fluid-sphere pairs' share, the mean fluid pressure's exact p phi I taken out) has
+    no anisotropic part beyond the discretisation's 1e-3 p_0 phi of the test above (same set-up, tilt 0.7).
+    Its isotropic part is not zero: the fluid next to the shells sits off the mean pressure (measured
+    0.26 p_0 phi here), the offset the rheometer's particle pressure takes out as its rest value. No sphere
+    pairs: the particle stress is the stresslet."""
+    T = static_sphere_stress(0.7)
+    S = static_sphere_stress(0.7, part="stresslet")
+    P = static_sphere_stress(0.7, part="particle")
+    phi = 4 / 3 * np.pi * 0.1**3 / 0.5**3
+    scale = 1e-3 * (-np.trace(T) / 3) * phi
+    dev = S - np.trace(S) / 3 * np.eye(3)
+    assert scale > 0 and np.abs(dev).max() < scale, S
+    np.testing.assert_array_equal(P, S)
 
 
 def test_ring_shells_leave_an_anisotropic_static_stress():

@@ -3,6 +3,7 @@ run skips the points already in the file)."""
 
 import json
 
+import numpy as np
 import pytest
 
 from sphve import cli
@@ -88,3 +89,36 @@ def test_smoke_rows_are_kept_and_run_again(tmp_path, monkeypatch):
     assert cli.main(["rheology", "--phi", "0.05", "--a-dx", "2", "--box", "5", "--out", str(out)]) == 0
     rows = [json.loads(ln) for ln in out.read_text().splitlines()]
     assert [r["result"] for r in rows] == ["smoke", "smoke"] and done_rows(str(out)) == {}
+
+
+def test_pair_statistics_of_an_ideal_gas_and_of_one_pair():
+    """Reference: uncorrelated centres (an ideal gas, overlaps allowed) have g(r) = 1 at every r, here within
+    5 standard errors of each bin's Poisson count; one pair at 45 degrees in the x-z plane across the
+    Lees-Edwards boundary (the image one box up z slides by the offset) falls in the 45-degree bin; spheres
+    all turning at rate / 2 about y give a spin ratio of 1."""
+    from types import SimpleNamespace
+
+    from sphve.validation.rheometer import ANGLE_BINS, PairStatistics
+
+    rng = np.random.default_rng(0)
+    box = np.array([10.0, 10.0, 10.0])
+    spheres = SimpleNamespace(centre=rng.random((400, 3)) * box, box_length=box,
+                              periodic=np.array([True, True, True]), offset=3.0, omega=np.zeros((400, 3)))
+    spheres.omega[:, 1] = 0.25
+    sim = SimpleNamespace(spheres=spheres, decomp=SimpleNamespace(length=box), scene=SimpleNamespace(
+        spheres=[SimpleNamespace(radius=1.0)] * 400, shear=SimpleNamespace(rate=0.5)))
+    stats = PairStatistics(sim)
+    for _ in range(5):
+        spheres.centre = rng.random((400, 3)) * box
+        stats()
+    row = stats.row()
+    g, counts = np.array(row["g"]), stats.radial
+    assert row["samples"] == 5 and np.all(np.abs(g - 1.0) < 5.0 * g / np.sqrt(counts))
+    assert row["spin_over_half_rate"] == pytest.approx(1.0) and row["spin_over_half_rate_error"] < 1e-12
+    one = PairStatistics(SimpleNamespace(**{**sim.__dict__, "scene": SimpleNamespace(
+        spheres=[SimpleNamespace(radius=1.0)] * 2, shear=sim.scene.shear)}))
+    s = 2.2 / np.sqrt(2.0)  # r = 2.2 a at 45 degrees to the partner's image one box up z (x + offset)
+    spheres.centre = np.array([[5.0, 5.0, 9.5], [5.0 + s - 3.0, 5.0, 9.5 + s - 10.0]])
+    spheres.omega = np.zeros((2, 3))
+    one()
+    assert one.angle.sum() == 1 and one.angle[ANGLE_BINS // 4] == 1
