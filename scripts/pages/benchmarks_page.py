@@ -1,8 +1,12 @@
 """Write the generated part of docs/benchmarks.md: the cost table of every benchmark at both sizes and the
 measured quantity of each `small` run, with the figures drawn by `sphve post --benchmark`.
 
-    .venv/bin/python scripts/pages/benchmarks_page.py [--runs runs] [--out docs/benchmarks] \
-        > docs/benchmarks/results.md
+    .venv/bin/python scripts/pages/benchmarks_page.py [--runs runs] [--digests docs/data/benchmarks] \
+        [--out docs/benchmarks] > docs/benchmarks/results.md
+
+Each small run found under --runs is first digested (`sphve.analysis.digest`: its scene, thinned sphere rows
+and measured cost) into --digests/BENCH-small/NAME.json, and the page is written from the digests, so that
+it can be written again from the committed digests once the runs are gone.
 
 A case enters the figures once it is done or a quarter of the way to its end time.
 
@@ -18,7 +22,8 @@ import sys
 
 import h5py
 
-from sphve.analysis.paper_figures import BENCHMARKS, benchmark_figure
+from sphve.analysis import digest
+from sphve.analysis.paper_figures import BENCHMARKS, benchmark_figure, run_bodies, why_not_run
 from sphve.analysis.paper_figures import case_table as cases
 from sphve.run.resources import plan
 from sphve.scene import load_scene
@@ -46,6 +51,21 @@ def measured(case_dir):
             "stopped": stopped}
 
 
+def refresh_digest(case_dir, path):
+    """Write the digest of the run in ``case_dir`` to ``path`` when there is a run with sphere rows."""
+    if not os.path.isdir(case_dir) or why_not_run(case_dir) is not None:
+        return
+    if not os.path.exists(os.path.join(case_dir, "bodies.h5")):
+        return
+    scene, obs = run_bodies(case_dir)
+    digest.write(path, digest.make(scene, obs, measured(case_dir)))
+
+
+def digested(path):
+    """The measured cost of a digest (as `measured` gives it), or None without a digest."""
+    return digest.read(path)[2] if os.path.exists(path) else None
+
+
 def fmt_h(hours):
     return f"{hours:.3g}"
 
@@ -60,6 +80,7 @@ def cost_row(bench, size, name, r, wall, core, reached):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", default="runs")
+    ap.add_argument("--digests", default=os.path.join("docs", "data", "benchmarks"))
     ap.add_argument("--out", default=os.path.join("docs", "benchmarks"))
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
@@ -77,7 +98,11 @@ def main(argv=None):
             groups = {}  # paper-size cases of equal cost share a row
             for name, ov in cases(f"{bench}-{size}"):
                 r = plan(load_scene(f"{bench}-{size}", ov), RANKS[size], 1)
-                m = measured(os.path.join(args.runs, f"{bench}-{size}", name)) if size == "small" else None
+                m = None
+                if size == "small":
+                    dg = os.path.join(args.digests, f"{bench}-{size}", f"{name}.json")
+                    refresh_digest(os.path.join(args.runs, f"{bench}-{size}", name), dg)
+                    m = digested(dg)
                 tot = totals.setdefault((bench, size), [0, 0.0, 0.0, 0])
                 tot[0] += 1
                 tot[1] += r["predicted_core_hours"]
@@ -104,19 +129,20 @@ def main(argv=None):
         print(f"| {bench} | {size} | {n} | {fmt_h(pred)} | {m} |")
     print("\n## Measured quantities of the small runs\n")
     for bench in BENCHMARKS:
-        root = os.path.join(args.runs, f"{bench}-small")
+        root = os.path.join(args.digests, f"{bench}-small")
         dirs, short = [], []
         for name, ov in cases(f"{bench}-small"):
-            m = measured(os.path.join(root, name))
-            if not m or m["t"] is None or not os.path.exists(os.path.join(root, name, "bodies.h5")):
+            m = digested(os.path.join(root, f"{name}.json"))
+            if not m or m["t"] is None:
                 continue
             t_end = load_scene(f"{bench}-small", ov).time.t_end
             # a case that has not reached a quarter of its end yet is left out of the figure
-            (dirs if m["done"] or m["t"] >= 0.25 * t_end else short).append(os.path.join(root, name))
+            path = os.path.join(root, f"{name}.json")
+            (dirs if m["done"] or m["t"] >= 0.25 * t_end else short).append(path)
         print(f"### {bench}\n")
         if short:
             print("Left out (under a quarter of the way, see the cost table): "
-                  + ", ".join(os.path.basename(d) for d in short) + ".\n")
+                  + ", ".join(os.path.basename(d)[:-len(".json")] for d in short) + ".\n")
         if not dirs:
             print("(no run yet)\n")
             continue

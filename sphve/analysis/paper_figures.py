@@ -22,6 +22,7 @@ import numpy as np
 from ..core.geometry import minimum_image
 from ..io.h5md import read_observables
 from ..run import logs
+from . import digest
 from .post import _pyplot, scene_of
 
 BENCHMARKS = ("rotation", "migration", "pair", "sedimentation")
@@ -36,7 +37,10 @@ def run_dir(path):
 
 
 def run_name(path):
-    """The name of the run in ``path`` in the rows: its folder's name (``runs/x/`` and ``runs/x`` alike)."""
+    """The name of the run in ``path`` in the rows: its folder's name (``runs/x/`` and ``runs/x`` alike), or
+    a digest's file name without .json."""
+    if digest.is_digest(path):
+        return os.path.basename(path)[:-len(".json")]
     return os.path.basename(os.path.abspath(run_dir(path)))
 
 
@@ -44,6 +48,8 @@ def why_not_run(path):
     """Why ``path`` holds no sphve run (a string), or None when it does (an .h5 file with the scene)."""
     if not os.path.exists(path):
         return "no such file or folder"
+    if digest.is_digest(path):
+        return None
     try:
         scene_of_run(path)
     except OSError as exc:  # an .h5 file that HDF5 cannot open
@@ -55,7 +61,9 @@ def why_not_run(path):
 
 def scene_of_run(path):
     """The resolved scene (dict) of the run in ``path``: from its particle file (post.scene_of), else from
-    its checkpoint."""
+    its checkpoint; or a digest's (`digest`)."""
+    if digest.is_digest(path):
+        return digest.read(path)[0]
     d = run_dir(path)
     for name in sorted(glob.glob(os.path.join(d, "*.h5"))):
         with h5py.File(name, "r") as f:
@@ -90,7 +98,10 @@ def case_table(table, root="."):
 
 
 def run_bodies(path):
-    """The per-body rows of the run in ``path`` (read_observables of its bodies file)."""
+    """The per-body rows of the run in ``path`` (read_observables of its bodies file, or a digest's)."""
+    if digest.is_digest(path):
+        scene, obs, _ = digest.read(path)
+        return scene, obs
     scene = scene_of_run(path)
     name = os.path.join(run_dir(path), scene.get("output", {}).get("bodies_file", "bodies.h5"))
     obs = read_observables(name)
