@@ -13,7 +13,7 @@ def add_arguments(p):
     """The options of `sphve post`."""
     p.add_argument("files", nargs="+", metavar="file",
                     help="a particle file (e.g. OUT/sphve.h5) or the per-body file (OUT/bodies.h5); with "
-                    "--benchmark, the runs (folders or any file in them, or their digests, docs/benchmarks.md)")
+                    "--benchmark, the runs (folders or any file in them, or digests: docs/benchmarks.md)")
     p.add_argument("--benchmark", choices=["rotation", "migration", "pair", "sedimentation"],
                     help="the paper figure of a benchmark from several runs (Fig. 2, 3-4, 5/8, 9)")
     p.add_argument("--png", help="image of --benchmark (default: BENCH.png)")
