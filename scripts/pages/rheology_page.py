@@ -1,0 +1,309 @@
+"""Write docs/rheology.md and its figures from the rows of `sphve rheology` (docs/data/rheology/*.jsonl) and
+the reference numbers of docs/data/rheology-literature (issue 33).
+
+    .venv/bin/python scripts/pages/rheology_page.py [--rows docs/data/rheology] [--out docs]
+
+Points with several seeds are averaged over the seeds (error: the seed-to-seed standard error, or the block
+error of one run where that is larger or there is one seed). Every number of the page comes from the rows or
+from the formulas below, each with its source.
+"""
+
+import argparse
+import glob
+import json
+import math
+import os
+
+import numpy as np
+
+# Boyer, Guazzelli & Pouliquen 2011 (PRL 107, 188301; full text read, docs/data/rheology-literature): Eq. (8)
+# eta_s(phi) and Eq. (9) eta_n(phi), phi_m = 0.585 +- 0.002, mu_1 = 0.32 +- 0.03, mu_2 = 0.7, I_0 = 0.005.
+BOYER = {"phi_m": (0.585, 0.583, 0.587), "mu_1": (0.32, 0.29, 0.35), "mu_2": 0.7, "I_0": 0.005}
+#: the maximum packing fractions quoted beside the correlations: Boyer's measured 0.585, random close 0.64
+PHI_M = (0.585, 0.64)
+#: the page's prose, with the tables' places ({newtonian}, {normal}, {oldroyd})
+TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "rheology_template.md")
+
+
+def boyer_eta_s(phi, phi_m, mu_1):
+    """Boyer et al. (2011) Eq. (8): hydrodynamic 1 + 5/2 phi / (1 - phi/phi_m) plus contact mu_c (phi /
+    (phi_m - phi))^2, mu_c = mu_1 + (mu_2 - mu_1) / (1 + I_0 phi^2 / (phi_m - phi)^2)."""
+    mu_c = mu_1 + (BOYER["mu_2"] - mu_1) / (1.0 + BOYER["I_0"] * phi**2 / (phi_m - phi) ** 2)
+    return 1.0 + 2.5 * phi / (1.0 - phi / phi_m) + mu_c * (phi / (phi_m - phi)) ** 2
+
+
+def boyer_eta_n(phi, phi_m):
+    """Boyer et al. (2011) Eq. (9): the particle pressure over eta_f rate, (phi / (phi_m - phi))^2."""
+    return (phi / (phi_m - phi)) ** 2
+
+
+def references(phi):
+    """{name: (value, low, high)} of eta_r at phi: Boyer's Eq. (8) over its stated phi_m and mu_1 ranges;
+    Krieger-Dougherty ([eta] = 2.5) and Eilers at phi_m from 0.585 to 0.64; Batchelor-Green 1 + 2.5 phi + c
+    phi^2 (c 5.2-7.6) for phi <= 0.15 only."""
+    pm, pm_lo, pm_hi = BOYER["phi_m"]
+    m1, m1_lo, m1_hi = BOYER["mu_1"]
+    b = [boyer_eta_s(phi, p, m) for p in (pm_lo, pm_hi) for m in (m1_lo, m1_hi)]
+    out = {"Boyer et al. 2011, Eq. (8)": (boyer_eta_s(phi, pm, m1), min(b), max(b))}
+    kd = [(1 - phi / p) ** (-2.5 * p) for p in PHI_M]
+    out["Krieger-Dougherty, phi_m 0.585-0.64"] = (kd[0], min(kd), max(kd))
+    ei = [(1 + 1.25 * phi / (1 - phi / p)) ** 2 for p in PHI_M]
+    out["Eilers, phi_m 0.585-0.64"] = (ei[0], min(ei), max(ei))
+    if phi <= 0.15:
+        bg = [1 + 2.5 * phi + c * phi * phi for c in (5.2, 7.6)]
+        out["Batchelor-Green, c 5.2-7.6"] = (bg[0], bg[0], bg[1])
+    return out
+
+
+def load(rows_dir):
+    """Finished rows of every JSON-lines file (smoke rows dropped), as a list."""
+    out = []
+    for path in sorted(glob.glob(os.path.join(rows_dir, "*.jsonl"))):
+        with open(path) as f:
+            out += [r for r in (json.loads(ln) for ln in f if ln.strip()) if r.get("result") != "smoke"]
+    return out
+
+
+def combine(rows, field):
+    """(mean, error, n) of a field over the seeds of one point: the error is the seed scatter's standard
+    error or the largest block error of a run over sqrt(n), whichever is larger."""
+    v = np.array([r[field] for r in rows if field in r], dtype=float)
+    if not len(v):
+        return None
+    e = np.array([r.get(field + "_error", 0.0) for r in rows if field in r], dtype=float)
+    err = e.max() / math.sqrt(len(v))
+    if len(v) > 1:
+        err = max(err, float(v.std(ddof=1)) / math.sqrt(len(v)))
+    return float(v.mean()), err, len(v)
+
+
+def points(rows):
+    """{(wi, phi, a_dx, box_a, re, beta): [suspension rows]} and {(wi, a_dx, box_a, re, beta): matrix row}."""
+    sus, mat = {}, {}
+    for r in rows:
+        p = r["point"]
+        base = (p["wi"], p["a_dx"], p["box_a"], p["re"], p["beta"])
+        if p["kind"] == "matrix":
+            mat[base] = r
+        else:
+            sus.setdefault((p["wi"], p["phi"]) + base[1:], []).append(r)
+    return dict(sorted(sus.items())), mat
+
+
+def fmt(c, digits=3):
+    return "-" if c is None else f"{c[0]:.{digits}f} ± {c[1]:.{digits}f}"
+
+
+def newtonian_table(sus):
+    """The Newtonian grid against the references, one line per point."""
+    lines = ["| phi (spheres) | a/dx | L/a | seeds | eta_r (ours) | references: value [low, high] | band | "
+             "ours ± 2 sigma meets band | spin / (rate/2) | core-h |", "|---" * 10 + "|"]
+    for key, rows in sus.items():
+        wi, a_dx, box = key[0], key[2], key[3]
+        if wi != 0:
+            continue
+        e = combine(rows, "eta_r")
+        pa = float(np.mean([r["phi_actual"] for r in rows]))
+        ref = references(pa)
+        lo = min(v[1] for v in ref.values())
+        hi = max(v[2] for v in ref.values())
+        meets = e[0] + 2 * e[1] >= lo and e[0] - 2 * e[1] <= hi
+        refs = "; ".join(f"{n} {v[0]:.2f} [{v[1]:.2f}, {v[2]:.2f}]" for n, v in ref.items())
+        cost = sum(r["core_h"] for r in rows)
+        for r in rows:
+            if "pairs" in r:
+                r["spin"] = r["pairs"]["spin_over_half_rate"]
+                r["spin_error"] = r["pairs"]["spin_over_half_rate_error"]
+        lines.append(f"| {pa:.3f} ({rows[0]['spheres']}) | {a_dx:g} | {box:g} | {e[2]} | {fmt(e)} | {refs} | "
+                     f"[{lo:.2f}, {hi:.2f}] | {'yes' if meets else 'no'} | {fmt(combine(rows, 'spin'))} | "
+                     f"{cost:.2f} |")
+    return lines
+
+
+def normal_table(sus):
+    """N1, N2 over the suspension's own shear stress beside Dai et al.'s fits, and the particle pressure."""
+    lines = ["| phi | a/dx | N1/tau (ours) | Dai: -0.8 phi^3 | N2/tau (ours) | Dai: -4.4 phi^3 | "
+             "N2 < 0 and abs(N2) > abs(N1) + 2 sigma | Pi/(eta_m rate) (ours) | Boyer Eq. (9) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for key, rows in sus.items():
+        wi, a_dx = key[0], key[2]
+        if wi != 0:
+            continue
+        pa = float(np.mean([r["phi_actual"] for r in rows]))
+        # N/tau: N over the suspension's sigma_zx = (N / eta_m rate) / eta_r, row by row
+        for r in rows:
+            r["N1_tau"], r["N2_tau"] = r["N1"] / r["sigma_zx"], r["N2"] / r["sigma_zx"]
+            r["N1_tau_error"] = r["N1_error"] / r["sigma_zx"]
+            r["N2_tau_error"] = r["N2_error"] / r["sigma_zx"]
+        n1, n2 = combine(rows, "N1_tau"), combine(rows, "N2_tau")
+        cond = n2[0] < 0 and abs(n2[0]) > abs(n1[0]) + 2 * n1[1]
+        pp = combine(rows, "particle_pressure_over_matrix")
+        boy = boyer_eta_n(pa, BOYER["phi_m"][0])
+        lines.append(f"| {pa:.3f} | {a_dx:g} | {fmt(n1)} | {-0.8 * pa**3:.3f} | {fmt(n2)} | "
+                     f"{-4.4 * pa**3:.3f} | {'yes' if cond else 'no'} | {fmt(pp)} | {boy:.3f} |")
+    return lines
+
+
+def oldroyd_table(sus, mat):
+    """The Oldroyd-B grid: eta_r(Wi), its particle-induced polymer part, and the matrix against Oldroyd-B."""
+    lines = ["| phi | Wi | beta | matrix sigma_zx / (eta rate) | matrix N1 / (2 eta_p lambda rate^2) | "
+             "eta_r | particle-induced polymer sigma_zx / (eta_m rate) | N1/(eta_m rate) | "
+             "core-h (with matrix) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for key, rows in sus.items():
+        wi, phi, a_dx, box, re, beta = key
+        m = mat.get((wi, a_dx, box, re, beta))
+        if wi == 0 or m is None:
+            continue
+        eta = 0.0625**2 / re  # rate 1, rho 1, a = 0.0625 (sphve/validation/rheometer.py)
+        for r in rows:
+            r["pi_zx"] = r["polymer_induced_zx"] / m["sigma_zx"]
+            r["pi_zx_error"] = math.hypot(r["parts"]["polymer"]["zx"][1], m["parts"]["polymer"]["zx"][1]) / \
+                m["sigma_zx"]
+        e, pi, n1 = combine(rows, "eta_r"), combine(rows, "pi_zx"), combine(rows, "N1_over_matrix")
+        n1_m = m["N1"] / (2 * (1 - beta) * eta * wi)
+        pa = float(np.mean([r["phi_actual"] for r in rows]))
+        cost = sum(r["core_h"] for r in rows) + m["core_h"]
+        lines.append(f"| {pa:.3f} | {wi:g} | {beta:g} | {m['sigma_zx'] / eta:.4f} | {n1_m:.4f} | {fmt(e)} | "
+                     f"{fmt(pi)} | {fmt(n1)} | {cost:.2f} |")
+    return lines
+
+
+def wi_trend(sus):
+    """Per phi, eta_r at each Wi (Newtonian included) and whether it rises from each Wi to the next by more
+    than 2 sigma of the difference."""
+    by_phi = {}
+    for key, rows in sus.items():
+        by_phi.setdefault((key[1], key[2], key[3]), []).append((key[0], combine(rows, "eta_r")))
+    lines = []
+    for (phi, a_dx, box), pts in sorted(by_phi.items()):
+        if len(pts) < 2:
+            continue
+        pts.sort()
+        steps = []
+        for (w0, e0), (w1, e1) in zip(pts[:-1], pts[1:], strict=True):
+            d, de = e1[0] - e0[0], math.hypot(e0[1], e1[1])
+            steps.append(f"Wi {w0:g} -> {w1:g}: {d:+.3f} ({d / de:+.1f} sigma)")
+        lines.append(f"* phi {phi:g}, a/dx {a_dx:g}, L/a {box:g}: eta_r " +
+                     ", ".join(f"{e[0]:.3f} (Wi {w:g})" for w, e in pts) + "; " + "; ".join(steps) + ".")
+    return lines
+
+
+def dilute_plan():
+    """`sphve plan`'s cost of the dilute series (one sphere in an 8a box, phi 0.0082, Newtonian) at a/dx 3-6,
+    matrix and suspension, on 2 ranks: the runs the dilute [eta] target needs."""
+    from sphve.run.resources import plan
+    from sphve.scene import load_scene
+    from sphve.validation.rheometer import grid, overrides
+
+    lines = ["| a/dx | particles | steps | predicted core-h (matrix + suspension, 2 ranks) |",
+             "|---" * 4 + "|"]
+    total = 0.0
+    for a_dx in (3, 4, 5, 6):
+        m, p = grid([0.00818], [0.0], [1], a_dx, 8.0, 0.02, 0.5)
+        pm, ps = (plan(load_scene(*overrides(q)), 2, 1) for q in (m, p))
+        core = pm["predicted_core_hours"] + ps["predicted_core_hours"]
+        total += core
+        lines.append(f"| {a_dx} | {ps['n_particles']:,} | {ps['steps']:,} | {core:.2f} |")
+    lines.append(f"| all | | | {total:.2f} |")
+    return lines
+
+
+def plan_ratio(rows):
+    """Measured over planned core-hours (`sphve plan` at the row's ranks) over the rows: (min, max, n)."""
+    from sphve.run.resources import plan
+    from sphve.scene import load_scene
+    from sphve.validation.rheometer import Point, overrides
+
+    ratios = []
+    for r in rows:
+        p = dict(r["point"], strain=tuple(r["point"]["strain"]))
+        pl = plan(load_scene(*overrides(Point(**p), r.get("set", []))), r["ranks"], 1)
+        ratios.append(r["core_h"] / pl["predicted_core_hours"])
+    return min(ratios), max(ratios), len(ratios)
+
+
+def figures(sus, mat, out):
+    """eta_r against phi with the references' bands; eta_r and the particle-induced polymer stress against
+    Wi."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = []
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ph = np.linspace(0.0, 0.45, 91)
+    for name in references(0.3):
+        v = np.array([references(p)[name] for p in ph])
+        ax.plot(ph, v[:, 0], lw=1, label=name)
+        ax.fill_between(ph, v[:, 1], v[:, 2], alpha=0.15)
+    for key, rows in sus.items():
+        if key[0] != 0:
+            continue
+        e = combine(rows, "eta_r")
+        pa = float(np.mean([r["phi_actual"] for r in rows]))
+        ax.errorbar(pa, e[0], 2 * e[1], fmt="o" if key[2] == 3 else "s", color="k", capsize=3,
+                    label=f"sphve a/dx {key[2]:g}" if f"a{key[2]}" not in names else None)
+        names.append(f"a{key[2]}")
+    ax.set_xlabel("phi")
+    ax.set_ylabel("eta_r")
+    ax.set_ylim(1, 8)
+    ax.set_title("Newtonian matrix: eta_r (error bars 2 sigma)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "rheology-eta-phi.png"), dpi=120)
+    plt.close(fig)
+
+    ob = {}
+    for key, rows in sus.items():
+        wi, phi, a_dx, box, re, beta = key
+        m = mat.get((wi, a_dx, box, re, beta))
+        if m is None:
+            continue
+        for r in rows:
+            r["pi_zx"] = r["polymer_induced_zx"] / m["sigma_zx"]
+        ob.setdefault(phi, []).append((wi, combine(rows, "eta_r"), combine(rows, "pi_zx")))
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    for phi, pts in sorted(ob.items()):
+        pts.sort()
+        w = [p[0] for p in pts]
+        axes[0].errorbar(w, [p[1][0] for p in pts], [2 * p[1][1] for p in pts], marker="o", capsize=3,
+                         label=f"phi {phi:g}")
+        wet = [p for p in pts if p[0] > 0]
+        if wet:
+            axes[1].errorbar([p[0] for p in wet], [p[2][0] for p in wet], [2 * p[2][1] for p in wet],
+                             marker="o", capsize=3, label=f"phi {phi:g}")
+    axes[0].set_xlabel("Wi = lambda rate")
+    axes[0].set_ylabel("eta_r")
+    axes[1].set_xlabel("Wi = lambda rate")
+    axes[1].set_ylabel("particle-induced polymer sigma_zx / (eta_m rate)")
+    for a in axes:
+        a.legend(fontsize=8)
+    fig.suptitle("Oldroyd-B matrix (beta 0.5; error bars 2 sigma)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "rheology-wi.png"), dpi=120)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rows", default="docs/data/rheology")
+    ap.add_argument("--out", default="docs")
+    args = ap.parse_args(argv)
+    rows = load(args.rows)
+    sus, mat = points(rows)
+    lo, hi, n = plan_ratio(rows)
+    figures(sus, mat, args.out)
+    with open(TEMPLATE) as f:
+        template = f.read()
+    page = template.format(newtonian="\n".join(newtonian_table(sus)), normal="\n".join(normal_table(sus)),
+                           oldroyd="\n".join(oldroyd_table(sus, mat)), trend="\n".join(wi_trend(sus)),
+                           dilute="\n".join(dilute_plan()),
+                           plan_ratio=f"{lo:.2f}-{hi:.2f} over the {n} rows on this page")
+    with open(os.path.join(args.out, "rheology.md"), "w") as f:
+        f.write(page)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,48 @@
+"""scripts/pages/rheology_page.py: its reference formulas against the numbers docs/data/rheology-literature
+computed separately (make_csv.py, from Boyer et al. 2011's full text), and the seed averaging of its tables.
+"""
+
+import csv
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts" / "pages"))
+import rheology_page as page  # noqa: E402
+
+sys.path.pop(0)
+
+
+def _csv(quantity, phi):
+    with open(ROOT / "docs" / "data" / "rheology-literature" / "rheology-newtonian.csv") as f:
+        for row in csv.DictReader(f):
+            if row["quantity"] == quantity and row["phi"] == str(phi):
+                return float(row["value"])
+    raise KeyError(quantity)
+
+
+@pytest.mark.parametrize("phi", [0.1, 0.2, 0.3, 0.4])
+def test_references_match_the_literature_table(phi):
+    ref = page.references(phi)
+    # the table rounds to 4 decimals
+    boyer = _csv("eta_s = eta_r (Boyer eq. 8, total)", phi)
+    assert ref["Boyer et al. 2011, Eq. (8)"][0] == pytest.approx(boyer, abs=1e-4)
+    kd = "eta_r (Krieger-Dougherty, [eta]=2.5, phi_m=0.585)"
+    assert ref["Krieger-Dougherty, phi_m 0.585-0.64"][0] == pytest.approx(_csv(kd, phi), abs=1e-4)
+    eilers = _csv("eta_r (Eilers, phi_m=0.585)", phi)
+    assert ref["Eilers, phi_m 0.585-0.64"][0] == pytest.approx(eilers, abs=1e-4)
+    n = "eta_n = P_p/(eta_f gamma_dot) (Boyer eq. 9, particle normal viscosity)"
+    assert page.boyer_eta_n(phi, 0.585) == pytest.approx(_csv(n, phi), abs=1e-4)
+    for v, lo, hi in ref.values():
+        assert lo <= v <= hi
+
+
+def test_seed_average_takes_the_larger_of_scatter_and_block_error():
+    rows = [{"eta_r": 1.0, "eta_r_error": 0.01}, {"eta_r": 1.2, "eta_r_error": 0.01}]
+    mean, err, n = page.combine(rows, "eta_r")
+    assert (mean, n) == (pytest.approx(1.1), 2) and err == pytest.approx(0.1)  # std 0.1414 / sqrt 2
+    mean, err, n = page.combine(rows[:1], "eta_r")
+    assert (mean, err, n) == (1.0, 0.01, 1)
+    assert page.combine(rows, "missing") is None
