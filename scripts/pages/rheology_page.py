@@ -144,12 +144,25 @@ def normal_table(sus):
     return lines
 
 
+def startup_window(wi, beta, strain):
+    """Oldroyd-B start-up of simple shear from rest of the polymer (c = I at t = 0, the velocity at once),
+    averaged over the window: sigma_zx / (eta rate) and N1 / (2 eta_p lambda rate^2). With s = t / lambda,
+    sigma_p,zx = eta_p rate (1 - e^-s) and N1 = 2 eta_p lambda rate^2 (1 - (1 + s) e^-s) (Bird, Armstrong &
+    Hassager, Vol. 1)."""
+    s0, s1 = strain[0] / wi, (strain[0] + strain[1]) / wi
+    w = s1 - s0
+    zx = beta + (1 - beta) * (1 - (math.exp(-s0) - math.exp(-s1)) / w)
+    n1 = 1 - ((2 + s0) * math.exp(-s0) - (2 + s1) * math.exp(-s1)) / w
+    return zx, n1
+
+
 def oldroyd_table(sus, mat):
     """The Oldroyd-B grid: eta_r(Wi), its particle-induced polymer part, and the matrix against Oldroyd-B."""
-    lines = ["| phi | Wi | beta | matrix sigma_zx / (eta rate) | matrix N1 / (2 eta_p lambda rate^2) | "
+    lines = ["| phi | Wi | beta | strain (start-up, window) | matrix sigma_zx / (eta rate) [start-up] | "
+             "matrix N1 / (2 eta_p lambda rate^2) [start-up] | "
              "eta_r | particle-induced polymer sigma_zx / (eta_m rate) | N1/(eta_m rate) | "
              "core-h (with matrix) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "|---" * 10 + "|"]
     for key, rows in sus.items():
         wi, phi, a_dx, box, re, beta = key
         m = mat.get((wi, a_dx, box, re, beta))
@@ -164,8 +177,11 @@ def oldroyd_table(sus, mat):
         n1_m = m["N1"] / (2 * (1 - beta) * eta * wi)
         pa = float(np.mean([r["phi_actual"] for r in rows]))
         cost = sum(r["core_h"] for r in rows) + m["core_h"]
-        lines.append(f"| {pa:.3f} | {wi:g} | {beta:g} | {m['sigma_zx'] / eta:.4f} | {n1_m:.4f} | {fmt(e)} | "
-                     f"{fmt(pi)} | {fmt(n1)} | {cost:.2f} |")
+        st = m["point"]["strain"]
+        zx0, n10 = startup_window(wi, beta, st)
+        lines.append(f"| {pa:.3f} | {wi:g} | {beta:g} | {st[0]:g}, {st[1]:g} | {m['sigma_zx'] / eta:.4f} "
+                     f"[{zx0:.4f}] | {n1_m:.4f} [{n10:.4f}] | {fmt(e)} | {fmt(pi)} | {fmt(n1)} | "
+                     f"{cost:.2f} |")
     return lines
 
 

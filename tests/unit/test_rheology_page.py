@@ -3,6 +3,7 @@ computed separately (make_csv.py, from Boyer et al. 2011's full text), and the s
 """
 
 import csv
+import math
 import sys
 from pathlib import Path
 
@@ -46,3 +47,13 @@ def test_seed_average_takes_the_larger_of_scatter_and_block_error():
     mean, err, n = page.combine(rows[:1], "eta_r")
     assert (mean, err, n) == (1.0, 0.01, 1)
     assert page.combine(rows, "missing") is None
+
+
+def test_startup_window_limits():
+    """Reference: a window long after the start-up gives the steady Oldroyd-B values (ratios 1); at s0 = 3,
+    s1 = 4 the N1 mean is 1 - (5 e^-3 - 6 e^-4) = 0.861 (the integral of (1 + s) e^-s)."""
+    zx, n1 = page.startup_window(0.01, 0.5, (3.0, 3.0))
+    assert zx == pytest.approx(1.0) and n1 == pytest.approx(1.0)
+    zx, n1 = page.startup_window(3.0, 0.5, (9.0, 3.0))
+    assert n1 == pytest.approx(1 - (5 * math.exp(-3) - 6 * math.exp(-4)))
+    assert zx == pytest.approx(0.5 + 0.5 * (1 - (math.exp(-3) - math.exp(-4))))
