@@ -302,6 +302,37 @@ def figures(sus, mat, out):
     plt.close(fig)
 
 
+def pair_figure(sus, out):
+    """g(r) and the shear-plane angle distribution of the near pairs of the rows that carry them (rows made
+    since the stresslet split); False when none does."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    got = [(key, r) for key, rows in sus.items() for r in rows if "pairs" in r]
+    if not got:
+        return False
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for key, r in got:
+        pr = r["pairs"]
+        label = f"phi {key[1]:g}, Wi {key[0]:g}, seed {r['point']['seed']}"
+        axes[0].plot(pr["r_over_a"], pr["g"], label=label)
+        counts = np.asarray(pr["angle_counts"], dtype=float)
+        axes[1].plot(np.degrees(pr["angle"]), counts / max(counts.sum(), 1.0), marker=".", label=label)
+    axes[0].axhline(1.0, color="k", lw=0.5, ls=":")
+    axes[0].set_xlabel("r / a")
+    axes[0].set_ylabel("g(r)")
+    axes[1].set_xlabel("angle of the pair in the x-z plane (degrees; 0: flow, 90: gradient)")
+    axes[1].set_ylabel(f"fraction of pairs with r < {got[0][1]['pairs']['near_r_over_a']:g} a, |dy| < a")
+    for a in axes:
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "rheology-pairs.png"), dpi=120)
+    plt.close(fig)
+    return True
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rows", default="docs/data/rheology")
@@ -311,12 +342,15 @@ def main(argv=None):
     sus, mat = points(rows)
     lo, hi, n = plan_ratio(rows)
     figures(sus, mat, args.out)
+    pairs = pair_figure(sus, args.out)
     with open(TEMPLATE) as f:
         template = f.read()
     page = template.format(newtonian="\n".join(newtonian_table(sus)), normal="\n".join(normal_table(sus)),
                            oldroyd="\n".join(oldroyd_table(sus, mat)), trend="\n".join(wi_trend(sus)),
                            dilute="\n".join(dilute_plan()),
-                           plan_ratio=f"{lo:.2f}-{hi:.2f} over the {n} rows on this page")
+                           plan_ratio=f"{lo:.2f}-{hi:.2f} over the {n} rows on this page",
+                           pairs="![g(r) and the near pairs' angles](rheology-pairs.png)" if pairs else
+                           "(no row with pair statistics yet)")
     with open(os.path.join(args.out, "rheology.md"), "w") as f:
         f.write(page)
 
