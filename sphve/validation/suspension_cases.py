@@ -37,7 +37,7 @@ def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None, part="total"
     """The total stress of one sphere (a = 0.1 = 4 dx) in a 0.5 box of fluid at rest (rate 1e-9) on an
     unjittered lattice, its body turned about y by ``tilt``, after one evaluation of the rates. A uniform
     pressure should leave no anisotropic part: what is left is the discretisation's (docs/validation.md).
-    ``part``: which entry of `Simulation.stress`."""
+    ``part``: which entry of `Simulation.stress` (None: all of them, the dict)."""
     from mpi4py import MPI
 
     sphere = f"centre=[{centre}, {centre}, {centre}], radius=0.1" + (f", shells='{shells}'" if shells else "")
@@ -48,7 +48,8 @@ def static_sphere_stress(tilt, centre=0.25, shells=None, comm=None, part="total"
     s.refresh(sim.p)
     s.place(sim.p["x"], sim.p["v"], sim.p["body"], sim.p["gid"], s.rows)
     sim.evaluate_rates()
-    return sim.stress()[part]
+    parts = sim.stress()
+    return parts if part is None else parts[part]
 
 
 #: The stress parts of `Simulation.stress` that `sample_stress` averages, and the components of each:

@@ -137,9 +137,8 @@ def test_a_sphere_at_rest_has_an_isotropic_stresslet():
     Its isotropic part is not zero: the fluid next to the shells sits off the mean pressure (measured
     0.26 p_0 phi here), the offset the rheometer's particle pressure takes out as its rest value. No sphere
     pairs: the particle stress is the stresslet."""
-    T = static_sphere_stress(0.7)
-    S = static_sphere_stress(0.7, part="stresslet")
-    P = static_sphere_stress(0.7, part="particle")
+    parts = static_sphere_stress(0.7, part=None)
+    T, S, P = parts["total"], parts["stresslet"], parts["particle"]
     phi = 4 / 3 * np.pi * 0.1**3 / 0.5**3
     scale = 1e-3 * (-np.trace(T) / 3) * phi
     dev = S - np.trace(S) / 3 * np.eye(3)
