@@ -14,9 +14,10 @@ Sigma_33 = sigma_yy, N1 = Sigma_11 - Sigma_22, N2 = Sigma_22 - Sigma_33. A suspe
 matrix row's sigma_zx (eta_r, N1/(eta_m rate), N2/(eta_m rate)) and keeps every part of
 `Simulation.stress` (`suspension_cases.sample_stress`).
 The particle pressure is -trace/3 of the "particle" part (the fluid-sphere pairs' stresslet plus
-lubrication and repulsion) less its value at t = 0: the fluid next to the shells sits off the mean pressure
-by a rest offset of order 0.3 p_0 phi (tests/unit/test_lees_edwards.py), which the flow's own particle
-pressure, O(eta rate) at phi 0.3, would drown otherwise. The pair statistics of the spheres over the window
+lubrication and repulsion) less its value at t = 0 (``particle_pressure_rest``): the fluid next to the
+shells can sit off the mean pressure (0.26 p_0 phi for a sphere on an unjittered lattice after one
+evaluation, tests/unit/test_lees_edwards.py), an offset that the flow's own particle pressure, O(eta rate)
+at phi 0.3, would not stand out of. The pair statistics of the spheres over the window
 (`PairStatistics`): g(r) and, in the shear plane, the angular distribution of the near pairs.
 """
 
