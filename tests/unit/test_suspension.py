@@ -25,7 +25,7 @@ from sphve.physics.shortrange import (
     repulsion_forces,
     repulsion_virial,
 )
-from sphve.scene import SceneError, load_scene
+from sphve.scene import SceneError, load_scene, placement
 from sphve.scene.placement import random_centres, relaxed_centres, sphere_count
 
 L = np.array([3.0, 2.0, 2.5])
@@ -144,12 +144,13 @@ def _min_gap(c, radius, size, per, fixed=()):
     return min(gaps)
 
 
-def test_relaxed_placement_reaches_the_dense_end():
+def test_relaxed_placement_reaches_the_dense_end(monkeypatch):
     # Reference: the definition of the placement (every surface gap >= min_gap radii, minimum image, centres
     # inside the walls), at phi = 0.45, beyond the random-sequential-addition jamming (~0.38) where
     # random_centres gives up; deterministic for a seed.
     size, radius, per = (1.0, 1.0, 1.0), 0.1, (True, True, True)
     n = sphere_count(0.45, radius, size)
+    monkeypatch.setattr(placement, "ATTEMPTS_PER_SPHERE", 2000)  # it jams either way; 1e5 draws take 25 s
     with pytest.raises(RuntimeError, match="no room"):
         random_centres(n, radius, size, per, 3, 0.05)
     a = relaxed_centres(n, radius, size, per, 3, 0.05)
