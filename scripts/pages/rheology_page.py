@@ -205,6 +205,25 @@ def wi_trend(sus):
     return lines
 
 
+def dilute_rows(sus):
+    """[eta] = (eta_r - 1) / phi and the spin of the one-sphere rows (phi < 0.02), one line each."""
+    lines = []
+    for key, rows in sus.items():
+        if key[0] != 0 or key[1] >= 0.02:
+            continue
+        e = combine(rows, "eta_r")
+        pa = float(np.mean([r["phi_actual"] for r in rows]))
+        for r in rows:
+            r["spin"] = r["pairs"]["spin_over_half_rate"]
+            r["spin_error"] = r["pairs"]["spin_over_half_rate_error"]
+        sp = combine(rows, "spin")
+        lines.append(f"* a/dx {key[2]:g}, L/a {key[3]:g}, phi {pa:.5f}: [eta] = (eta_r - 1)/phi = "
+                     f"{(e[0] - 1) / pa:.2f} ± {e[1] / pa:.2f} (Einstein 2.5, before any extrapolation in "
+                     f"phi or dx), spin / (rate/2) {fmt(sp, 4)}, "
+                     f"{sum(r['core_h'] for r in rows):.2f} core-h.")
+    return lines or ["(no one-sphere row yet)"]
+
+
 def dilute_plan():
     """`sphve plan`'s cost of the dilute series (one sphere in an 8a box, phi 0.0082, Newtonian) at a/dx 3-6,
     matrix and suspension, on 2 ranks: the runs the dilute [eta] target needs."""
@@ -347,7 +366,7 @@ def main(argv=None):
         template = f.read()
     page = template.format(newtonian="\n".join(newtonian_table(sus)), normal="\n".join(normal_table(sus)),
                            oldroyd="\n".join(oldroyd_table(sus, mat)), trend="\n".join(wi_trend(sus)),
-                           dilute="\n".join(dilute_plan()),
+                           dilute="\n".join(dilute_plan()), dilute_rows="\n".join(dilute_rows(sus)),
                            plan_ratio=f"{lo:.2f}-{hi:.2f} over the {n} rows on this page",
                            pairs="![g(r) and the near pairs' angles](rheology-pairs.png)" if pairs else
                            "(no row with pair statistics yet)")
