@@ -90,6 +90,24 @@ def points(rows):
     return dict(sorted(sus.items())), mat
 
 
+def derive(sus, mat):
+    """Add the fields the tables and figures read to each suspension row, once: N1, N2 over its own sigma_zx
+    (tau), the spin ratio (rows with pair statistics), the particle-induced polymer sigma_zx over the
+    matrix's sigma_zx (rows with a matrix)."""
+    for key, rows in sus.items():
+        m = mat.get((key[0],) + key[2:])
+        for r in rows:
+            for n in ("N1", "N2"):
+                r[f"{n}_tau"], r[f"{n}_tau_error"] = r[n] / r["sigma_zx"], r[f"{n}_error"] / r["sigma_zx"]
+            if "pairs" in r:
+                r["spin"] = r["pairs"]["spin_over_half_rate"]
+                r["spin_error"] = r["pairs"]["spin_over_half_rate_error"]
+            if m is not None:
+                r["pi_zx"] = r["polymer_induced_zx"] / m["sigma_zx"]
+                r["pi_zx_error"] = math.hypot(r["parts"]["polymer"]["zx"][1],
+                                              m["parts"]["polymer"]["zx"][1]) / m["sigma_zx"]
+
+
 def fmt(c, digits=3):
     return "-" if c is None else f"{c[0]:.{digits}f} ± {c[1]:.{digits}f}"
 
@@ -110,10 +128,6 @@ def newtonian_table(sus):
         meets = e[0] + 2 * e[1] >= lo and e[0] - 2 * e[1] <= hi
         refs = "; ".join(f"{n} {v[0]:.2f} [{v[1]:.2f}, {v[2]:.2f}]" for n, v in ref.items())
         cost = sum(r["core_h"] for r in rows)
-        for r in rows:
-            if "pairs" in r:
-                r["spin"] = r["pairs"]["spin_over_half_rate"]
-                r["spin_error"] = r["pairs"]["spin_over_half_rate_error"]
         lines.append(f"| {pa:.3f} ({rows[0]['spheres']}) | {a_dx:g} | {box:g} | {e[2]} | {fmt(e)} | {refs} | "
                      f"[{lo:.2f}, {hi:.2f}] | {'yes' if meets else 'no'} | {fmt(combine(rows, 'spin'))} | "
                      f"{cost:.2f} |")
@@ -130,11 +144,6 @@ def normal_table(sus):
         if wi != 0:
             continue
         pa = float(np.mean([r["phi_actual"] for r in rows]))
-        # N/tau: N over the suspension's sigma_zx = (N / eta_m rate) / eta_r, row by row
-        for r in rows:
-            r["N1_tau"], r["N2_tau"] = r["N1"] / r["sigma_zx"], r["N2"] / r["sigma_zx"]
-            r["N1_tau_error"] = r["N1_error"] / r["sigma_zx"]
-            r["N2_tau_error"] = r["N2_error"] / r["sigma_zx"]
         n1, n2 = combine(rows, "N1_tau"), combine(rows, "N2_tau")
         cond = n2[0] < 0 and abs(n2[0]) > abs(n1[0]) + 2 * n1[1]
         pp = combine(rows, "particle_pressure_over_matrix")
@@ -169,10 +178,6 @@ def oldroyd_table(sus, mat):
         if wi == 0 or m is None:
             continue
         eta = 0.0625**2 / re  # rate 1, rho 1, a = 0.0625 (sphve/validation/rheometer.py)
-        for r in rows:
-            r["pi_zx"] = r["polymer_induced_zx"] / m["sigma_zx"]
-            r["pi_zx_error"] = math.hypot(r["parts"]["polymer"]["zx"][1], m["parts"]["polymer"]["zx"][1]) / \
-                m["sigma_zx"]
         e, pi, n1 = combine(rows, "eta_r"), combine(rows, "pi_zx"), combine(rows, "N1_over_matrix")
         n1_m = m["N1"] / (2 * (1 - beta) * eta * wi)
         pa = float(np.mean([r["phi_actual"] for r in rows]))
@@ -213,9 +218,6 @@ def dilute_rows(sus):
             continue
         e = combine(rows, "eta_r")
         pa = float(np.mean([r["phi_actual"] for r in rows]))
-        for r in rows:
-            r["spin"] = r["pairs"]["spin_over_half_rate"]
-            r["spin_error"] = r["pairs"]["spin_over_half_rate_error"]
         sp = combine(rows, "spin")
         lines.append(f"* a/dx {key[2]:g}, L/a {key[3]:g}, phi {pa:.5f}: [eta] = (eta_r - 1)/phi = "
                      f"{(e[0] - 1) / pa:.2f} ± {e[1] / pa:.2f} (Einstein 2.5, before any extrapolation in "
@@ -296,8 +298,6 @@ def figures(sus, mat, out):
         m = mat.get((wi, a_dx, box, re, beta))
         if m is None:
             continue
-        for r in rows:
-            r["pi_zx"] = r["polymer_induced_zx"] / m["sigma_zx"]
         ob.setdefault(phi, []).append((wi, combine(rows, "eta_r"), combine(rows, "pi_zx")))
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     for phi, pts in sorted(ob.items()):
@@ -359,6 +359,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     rows = load(args.rows)
     sus, mat = points(rows)
+    derive(sus, mat)
     lo, hi, n = plan_ratio(rows)
     figures(sus, mat, args.out)
     pairs = pair_figure(sus, args.out)
