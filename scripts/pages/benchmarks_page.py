@@ -17,13 +17,14 @@ time reached (from the case's checkpoint), and core-hours = 2 ranks x wall time.
 """
 
 import argparse
+import math
 import os
 import sys
 
 import h5py
 
 from sphve.analysis import digest
-from sphve.analysis.paper_figures import BENCHMARKS, benchmark_figure, run_bodies, why_not_run
+from sphve.analysis.paper_figures import BENCHMARKS, benchmark_figure, haberman_sayre, run_bodies, why_not_run
 from sphve.analysis.paper_figures import case_table as cases
 from sphve.run.resources import plan
 from sphve.scene import load_scene
@@ -164,6 +165,20 @@ def main(argv=None):
             for run, x in snaps:
                 print(f"| {run} | {x['t']:.3g} | {x['mean_height']:.3g} | {x['height_std']:.3g} | "
                       f"{x['highway']:.3g} | {x['settled']} |")
+            print()
+        ones = [r for r in rows if r.get("n_spheres") == 1]
+        if ones:  # benchmark D's deciding runs: one sphere in the small box, with and without side walls
+            print("One sphere: the settling speed over the second half of the run over V_s, against the "
+                  "Haberman & Sayre (1958) cylinder wall factor at the duct's inscribed and area-equivalent "
+                  "radii (side walls only: the floor and ceiling are not in it).\n")
+            print("| run | walls | v / V_s | Haberman-Sayre, inscribed - area-equivalent radius |")
+            print("|---|---|---|---|")
+            for r in ones:
+                side = min(r["box"][:2])
+                band = (f"{haberman_sayre(2 * r['a'] / side):.3f} - "
+                        f"{haberman_sayre(r['a'] * math.sqrt(math.pi) / side):.3f}"
+                        if "x" in r["walls"] and "y" in r["walls"] else "(periodic in x, y)")
+                print(f"| {r['run']} | {r['walls']} | {r['v_settle_over_V_s']:.3f} | {band} |")
             print()
     return 0
 

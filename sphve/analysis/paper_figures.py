@@ -13,7 +13,6 @@ import glob
 import json
 import math
 import os
-import shlex
 from importlib import resources
 
 import h5py
@@ -79,12 +78,14 @@ def scene_of_run(path):
 
 def case_table(table, root="."):
     """(NAME, scene overrides) of each case line of ROOT/jobs/sweeps/TABLE.txt (ROOT: the checkout):
-    the line's `--set KEY=VALUE` and `--t-end T` arguments as overrides; anything else is refused."""
+    the line's `--set KEY=VALUE` and `--t-end T` arguments as overrides; anything else is refused.
+    The line is split on whitespace with no quote removal, as the launchers' unquoted ``$args`` are, so
+    a TOML string is written with its quotes (``--set walls=[{normal='z'}]``) and a value holds no space."""
     out = []
     for line in open(os.path.join(root, "jobs", "sweeps", f"{table}.txt")):
         if not line.strip() or line.lstrip().startswith("#"):
             continue
-        words = shlex.split(line)
+        words = line.split()
         ov, it = [], iter(words[1:])
         for w in it:
             if w == "--set":
@@ -257,10 +258,24 @@ def sedimentation_summary(path):
         snaps.append({"t": float(t[k]), "mean_height": float(z[k].mean()),
                       "height_std": float(z[k].std() / a),
                       "highway": highway_index(z[0] - z[k], inner), "settled": int(settled[k])})
-    return {"run": run_name(path), "n_spheres": len(sph), "V_s": vs,
+    half = t >= 0.5 * t[-1]  # the settling speed over the second half of the run, over V_s
+    v_settle = float(-obs["spheres/velocity"][half, :, 2].mean() / vs) if half.any() else float("nan")
+    walls = "".join(w["normal"] for w in scene.get("walls", []))
+    return {"run": run_name(path), "n_spheres": len(sph), "a": a, "box": list(scene["domain"]["size"]),
+            "walls": walls, "V_s": vs,
+            "v_settle_over_V_s": v_settle,
             "F_rep": rep.get("force", 0.0), "tau": rep.get("tau", 0.0), "t_end": float(t[-1]),
             "mean_height_start": float(z[0].mean()), "mean_height_end": float(z[-1].mean()),
             "settled_end": int(settled[-1]), "snapshot_times": times, "snapshots": snaps}, t, z, settled
+
+
+def haberman_sayre(lam):
+    """U/U_s of a sphere settling on the axis of a long cylinder, a/R = lam (Haberman & Sayre 1958, the
+    creeping-flow wall factor K; U/U_s = 1/K: 0.595 at lam = 0.2). Brackets a square duct of side L between
+    the inscribed (R = L/2) and the area-equivalent (R = L/sqrt(pi)) radii."""
+    num = 1 - 0.75857 * lam**5
+    den = 1 - 2.1050 * lam + 2.0865 * lam**3 - 1.7068 * lam**5 + 0.72603 * lam**6
+    return den / num
 
 
 def inner_column(xy, centre, a):

@@ -120,6 +120,37 @@ def test_launchers_parse_and_restart_args():
     assert out.stdout.split() == ["--t-end", "5", "--max-steps", "9"]
 
 
+def test_case_tables_split_as_the_launchers_do():
+    """Every case line gives case_table the words the launchers' unquoted ``$args`` give sphve (bash word
+    splitting, no quote removal), so a TOML string's quotes (one-zwalls: walls=[{normal='z'}]) reach the
+    scene on both routes."""
+    for table in sorted((ROOT / "jobs" / "sweeps").glob("*.txt")):
+        out = subprocess.run(["bash", "-c", 'source jobs/lib/benchmark.sh; sweep_cases "$1" | '
+                              'while read -r name args; do echo "$name" $args; done', "-", str(table)],
+                             cwd=ROOT, check=True, capture_output=True, text=True)
+        bash = [line.split(" ", 1)[0] for line in out.stdout.splitlines()]
+        ours = case_table(table.stem, ROOT)
+        assert bash == [n for n, _ in ours], table.name
+        for line, (name, ov) in zip(out.stdout.splitlines(), ours, strict=True):
+            words = line.split(" ")[1:]
+            sets = [words[i + 1] for i, w in enumerate(words) if w == "--set"]
+            assert sets == [o for o in ov if not o.startswith("time.t_end=")], (table.name, name)
+    closed, zwalls = (load_scene("sedimentation-small", dict(case_table("sedimentation-small", ROOT))[n])
+                      for n in ("one-closed", "one-zwalls"))
+    assert len(closed.spheres) == len(zwalls.spheres) == 1
+    assert [w.normal for w in closed.walls] == ["x", "y", "z"] and [w.normal for w in zwalls.walls] == ["z"]
+
+
+def test_haberman_sayre_wall_factor():
+    """Haberman & Sayre (1958): K = 1.680 at a/R = 0.2 (U/U_s = 0.595), K -> 1 + 2.105 a/R for small a/R
+    (Ladenburg's leading term), 1 in the unbounded limit."""
+    from sphve.analysis.paper_figures import haberman_sayre
+
+    assert 1 / haberman_sayre(0.2) == pytest.approx(1.680, abs=0.001)
+    assert 1 / haberman_sayre(1e-4) == pytest.approx(1 + 2.105e-4, rel=1e-7)
+    assert haberman_sayre(0.0) == 1.0
+
+
 def test_classify_pair_outcomes():
     x = np.linspace(-2, 2, 50)
     assert classify_pair(x, np.full(50, 0.8)) == "passing"
