@@ -111,10 +111,15 @@ def run_bodies(path):
     return scene, obs
 
 
+def wall_list(scene):
+    """A scene's wall pairs as a list: the scene format takes one table (``walls.normal = 'z'``) or a list."""
+    walls = scene.get("walls") or []
+    return [walls] if isinstance(walls, dict) else list(walls)
+
+
 def shear_rate(scene):
     """gamma = (V_high - V_low)/H of a scene's single wall pair normal to z (x velocities)."""
-    walls = scene.get("walls")
-    walls = walls[0] if isinstance(walls, list) else walls
+    walls = (wall_list(scene) or [None])[0]
     if not walls or walls.get("normal", "z") != "z":
         raise ValueError(f"scene {scene.get('name')!r}: needs one wall pair normal to z for a shear rate")
     return (walls["velocity_high"][0] - walls["velocity_low"][0]) / scene["domain"]["size"][2]
@@ -260,7 +265,7 @@ def sedimentation_summary(path):
                       "highway": highway_index(z[0] - z[k], inner), "settled": int(settled[k])})
     half = t >= 0.5 * t[-1]  # the settling speed over the second half of the run, over V_s
     v_settle = float(-obs["spheres/velocity"][half, :, 2].mean() / vs) if half.any() else float("nan")
-    walls = "".join(w["normal"] for w in scene.get("walls", []))
+    walls = "".join(w["normal"] for w in wall_list(scene))
     return {"run": run_name(path), "n_spheres": len(sph), "a": a, "box": list(scene["domain"]["size"]),
             "walls": walls, "V_s": vs,
             "v_settle_over_V_s": v_settle,

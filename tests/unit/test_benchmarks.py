@@ -151,6 +151,20 @@ def test_haberman_sayre_wall_factor():
     assert haberman_sayre(0.0) == 1.0
 
 
+def test_wall_list_takes_a_table_or_a_list():
+    """The scene format takes one wall pair as a table (`--set walls=[{normal='z'}]` is stored as one) or a
+    list; the figures read both (one-zwalls, a single z pair, failed on it)."""
+    from sphve.analysis.paper_figures import shear_rate, wall_list
+
+    one = {"normal": "z", "velocity_low": [-1.0, 0, 0], "velocity_high": [1.0, 0, 0]}
+    assert wall_list({"walls": one}) == [one]
+    assert wall_list({"walls": [one, {"normal": "x"}]})[1]["normal"] == "x"
+    assert wall_list({}) == []
+    assert shear_rate({"walls": one, "domain": {"size": [4, 4, 8]}}) == pytest.approx(0.25)
+    with pytest.raises(ValueError, match="wall pair normal to z"):
+        shear_rate({"name": "box", "domain": {"size": [4, 4, 8]}})
+
+
 def test_classify_pair_outcomes():
     x = np.linspace(-2, 2, 50)
     assert classify_pair(x, np.full(50, 0.8)) == "passing"
