@@ -157,8 +157,9 @@ def main(argv=None):
             cells = (f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k]) for k in keys)
             print("| " + " | ".join(cells) + " |")
         print()
-        snaps = [(r["run"], x) for r in rows for x in r.get("snapshots", [])]
-        if snaps:  # benchmark D at the paper's (scaled) snapshot times
+        # benchmark D's clouds (a one-sphere run has no spread nor middle column)
+        snaps = [(r["run"], x) for r in rows if r.get("n_spheres", 2) > 1 for x in r.get("snapshots", [])]
+        if snaps:  # at the paper's (scaled) snapshot times
             print("| run | t | mean height | height spread (std/a) | highway index (inner fall / mean fall) "
                   "| settled |")
             print("|---|---|---|---|---|---|")

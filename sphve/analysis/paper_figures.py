@@ -358,15 +358,19 @@ def pair_figure(paths, png):
     """Relative trajectories (x1 - x2, z1 - z2)/2a: no repulsion (left), with repulsion (right)."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    curves = [pair_curve(p) for p in sorted(paths)]
+    labels = []
+    for row, _, _ in curves:
+        if row["F_rep"] > 0:
+            labels.append(f"F_rep = {row['F_rep']:g}, tau = {row['tau']:g}")
+        else:
+            labels.append(f"z~ = {row['zt_start']:.3g}" + (" Newtonian" if row["De"] == 0 else ""))
     rows = []
-    for k, p in enumerate(sorted(paths)):
-        row, X, Z = pair_curve(p)
+    for k, ((row, X, Z), label) in enumerate(zip(curves, labels, strict=True)):
         rows.append(row)
         ax = axes[1] if row["F_rep"] > 0 else axes[0]
-        if row["F_rep"] > 0:
-            label = f"F_rep = {row['F_rep']:g}, tau = {row['tau']:g}"
-        else:
-            label = f"z~ = {row['zt_start']:.3g}" + (" Newtonian" if row["De"] == 0 else "")
+        if labels.count(label) > 1:  # the same start in another box or resolution: name the run
+            label = f"{label} ({row['run']})"
         ax.plot(X, Z, "--" if row["De"] == 0 else "-", color=f"C{k % 10}", lw=1.2,
                 label=f"{label}: {row['outcome']}")
     th = [r for r in literature("pair") if r["quantity"] == "tumbling_threshold_zt"]
