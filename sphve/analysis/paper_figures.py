@@ -22,7 +22,7 @@ from ..core.geometry import minimum_image
 from ..io.h5md import read_observables
 from ..run import logs
 from . import digest
-from .post import _pyplot, scene_of
+from .post import _pyplot, scene_of, wall_list
 
 BENCHMARKS = ("rotation", "migration", "pair", "sedimentation")
 #: the paper's Fig. 9 snapshot times and the fall height of its top spheres (64a box, 3.2a grid: 64 - 1.6 - 1)
@@ -109,12 +109,6 @@ def run_bodies(path):
     if "spheres/position" not in obs:
         raise ValueError(f"{name}: no sphere rows (output.bodies_every = 0, or a scene without spheres)")
     return scene, obs
-
-
-def wall_list(scene):
-    """A scene's wall pairs as a list: the scene format takes one table (``walls.normal = 'z'``) or a list."""
-    walls = scene.get("walls") or []
-    return [walls] if isinstance(walls, dict) else list(walls)
 
 
 def shear_rate(scene):
@@ -365,9 +359,8 @@ def pair_figure(paths, png):
             labels.append(f"F_rep = {row['F_rep']:g}, tau = {row['tau']:g}")
         else:
             labels.append(f"z~ = {row['zt_start']:.3g}" + (" Newtonian" if row["De"] == 0 else ""))
-    rows = []
+    rows = [row for row, _, _ in curves]
     for k, ((row, X, Z), label) in enumerate(zip(curves, labels, strict=True)):
-        rows.append(row)
         ax = axes[1] if row["F_rep"] > 0 else axes[0]
         if labels.count(label) > 1:  # the same start in another box or resolution: name the run
             label = f"{label} ({row['run']})"

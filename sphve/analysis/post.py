@@ -15,15 +15,20 @@ from ..validation import analytic
 from .statistics import block_average
 
 
+def wall_list(scene):
+    """A stored scene's wall pairs as a list: the scene format takes one table (``[walls]``) or an array."""
+    walls = scene.get("walls") or []
+    return [walls] if isinstance(walls, dict) else list(walls)
+
+
 def channel_exact(scene, z, t):
     """Analytic u_x(z, t) of a wall-bounded channel scene (walls normal to z) by linear superposition.
 
     Start-up Couette from each moving wall (physics.md 8.2) plus body-force Poiseuille (8.1); exact for
     Oldroyd-B because unidirectional channel flow is linear in u.
     """
-    fl, dom, walls = scene["fluid"], scene["domain"], scene.get("walls")
-    if isinstance(walls, list):  # [[walls]] entries: a channel has exactly one wall pair
-        walls = walls[0] if len(walls) == 1 else None
+    fl, dom, pairs = scene["fluid"], scene["domain"], wall_list(scene)
+    walls = pairs[0] if len(pairs) == 1 else None  # a channel has exactly one wall pair
     if not walls or walls.get("normal", "z") != "z":
         raise ValueError("channel_exact needs a scene with one wall pair, normal to z")
     L = dom["size"][2]
