@@ -179,6 +179,16 @@ class ShortRange:
         self.min_gap = min(self.min_gap, gap)
 
     # --- the contact share of the stress (`Simulation.stress`) --------------------------------------------
+    def virial_state(self):
+        """The lubrication average under way (`take_virial`'s sums), JSON-ready: a point run in pieces saves
+        it, so that its next sample averages over the same steps as a run in one go."""
+        return {"virial": [float(v) for v in np.ravel(self._lub_virial)], "time": float(self._lub_time)}
+
+    def restore_virial(self, state):
+        """Take back a `virial_state`."""
+        self._lub_virial = np.asarray(state["virial"], dtype=np.float64).reshape(3, 3)
+        self._lub_time = float(state["time"])
+
     def take_virial(self, sim):
         """(lubrication, repulsion) sums of r_ij (x) F_ij over the sphere pairs, each 3x3: the lubrication
         impulses of the splits since the last call divided by their time (a time average: its forces are

@@ -6,8 +6,10 @@ particle Reynolds number Re_a = rho rate a^2 / eta sets eta, and c_s gives Ma = 
 fluid is Newtonian for Wi = 0, else Oldroyd-B with ``beta`` and lambda = Wi / rate. Each run averages the
 stress tensor (`Simulation.stress`, by parts) over a strain window after a start-up, with the standard error
 of 5 block averages. One row per run, appended to a JSON-lines file as soon as the run ends: a rerun of the
-same command skips the points whose rows are there (restartable at point granularity; a smoke run's rows,
-``"result": "smoke"``, are run again).
+same command skips the points whose rows are there (a smoke run's rows, ``"result": "smoke"``, are run
+again). With a state folder (`Pieces`, ``--state``) a point is also restartable within itself: on a signal,
+after a wall-time piece or every few minutes of wall time its simulation and its samples so far are saved,
+and the next run of the same point continues from them, to the same row as a run in one go.
 
 Conventions: 1 = flow (x), 2 = gradient (z), 3 = vorticity (y): Sigma_11 = sigma_xx, Sigma_22 = sigma_zz,
 Sigma_33 = sigma_yy, N1 = Sigma_11 - Sigma_22, N2 = Sigma_22 - Sigma_33. A suspension row divides by its
@@ -21,6 +23,7 @@ at phi 0.3, would not stand out of. The pair statistics of the spheres over the 
 (`PairStatistics`): g(r) and, in the shear plane, the angular distribution of the near pairs.
 """
 
+import hashlib
 import json
 import os
 import time
@@ -31,7 +34,7 @@ import numpy as np
 from ..analysis.statistics import block_average
 from ..core.simulation import Simulation
 from ..scene import load_scene
-from .suspension_cases import BLOCKS, sample_stress
+from .suspension_cases import BLOCKS, SampleProgress, sample_stress
 
 #: The sphere radius of every point (the built-in suspension-rheology scene's), the Mach number, rho.
 RADIUS = 0.0625
@@ -75,6 +78,17 @@ class PairStatistics:
         self.angle += np.histogram(theta, ANGLE_BINS, (0.0, np.pi))[0]
         self.samples += 1
 
+    def state(self):
+        """The counts so far, JSON-ready (a point run in pieces saves them)."""
+        return {"samples": self.samples, "radial": list(self.radial), "angle": list(self.angle),
+                "spin": list(self.spin)}
+
+    def restore(self, state):
+        """Take back the counts of `state`."""
+        self.samples = int(state["samples"])
+        self.radial, self.angle = np.asarray(state["radial"]), np.asarray(state["angle"])
+        self.spin = list(state["spin"])
+
     def row(self):
         """g(r) at the bin centres (pairs over the ideal gas's in the same shells) and the angle counts."""
         n = len(self.sim.scene.spheres)
@@ -83,9 +97,11 @@ class PairStatistics:
         shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3) * a**3
         ideal = max(self.samples, 1) * 0.5 * n * (n - 1) * shell / float(np.prod(self.sim.decomp.length))
         spin = np.asarray(self.spin) / (0.5 * self.sim.scene.shear.rate)
+        with np.errstate(invalid="ignore"):  # one sphere has no pairs: g undefined (NaN, null in the row)
+            g = self.radial / ideal
         return {"spin_over_half_rate": float(spin.mean()) if len(spin) else None,
                 "spin_over_half_rate_error": block_average(spin, BLOCKS)[1] if len(spin) >= BLOCKS else None,
-                "r_over_a": list(0.5 * (edges[1:] + edges[:-1])), "g": list(self.radial / ideal),
+                "r_over_a": list(0.5 * (edges[1:] + edges[:-1])), "g": list(g),
                 "samples": self.samples, "near_r_over_a": NEAR,
                 "angle": list(np.linspace(0.0, np.pi, ANGLE_BINS + 1)[:-1] + 0.5 * np.pi / ANGLE_BINS),
                 "angle_counts": [int(c) for c in self.angle]}
@@ -152,15 +168,157 @@ def overrides(point, extra=()):
                                             f"suspension.seed={point.seed}"] + list(extra)
 
 
-def measure(point, comm, extra=()):
-    """Run one point; its row (without the matrix ratios, `with_matrix` adds them)."""
+class PieceStop(Exception):
+    """A point's run stopped with its state saved (`Pieces`): ``reason`` ("SIGTERM", "SIGUSR1", "piece"),
+    ``code`` the exit status that says so (128 + the signal, as `sphve run`; `PIECE_EXIT` for a piece)."""
+
+    def __init__(self, message, reason, code):
+        super().__init__(message)
+        self.reason, self.code = reason, code
+
+
+class StateError(ValueError):
+    """A point's saved state that this run cannot take up (``str()`` names the file and what to do)."""
+
+
+#: The exit status of `sphve rheology` whose wall-time piece ended with a point's state saved (EX_TEMPFAIL:
+#: run the same command again to continue).
+PIECE_EXIT = 75
+
+
+class Pieces:
+    """Runs a point in pieces: its state in ``folder`` (the simulation's checkpoint, `io.checkpoint`, and
+    beside it a JSON file with the samples and pair counts so far, the rest offset and the wall time spent)
+    is saved when a SIGTERM or SIGUSR1 arrives (``signals``, a `run.signals.StopSignals`), when ``piece``
+    seconds of wall time have passed since this object was made, when ``until(sim)`` is true (the same on
+    every rank), and every ``wall_every`` seconds without stopping; `measure` takes it up at the next run of
+    the same point and removes it when the point's row is done. Decided on every rank alike: the flags and
+    rank 0's clock are summed over the ranks after every step (one small reduction)."""
+
+    def __init__(self, folder, signals=None, piece=None, wall_every=None, until=None):
+        self.folder, self.signals, self.until = folder, signals, until
+        self.t0 = time.perf_counter()
+        self.piece = piece
+        self.wall_every = wall_every
+        self.next_save = self.t0 + wall_every if wall_every else None
+        os.makedirs(folder, exist_ok=True)
+
+    def stem(self, point):
+        """The file name stem of a point's state (a hash of its key)."""
+        return os.path.join(self.folder, "point-" + hashlib.sha1(point.key().encode()).hexdigest()[:12])
+
+    def load(self, point, extra, scene, comm):
+        """(sim, saved dict) of the point's saved state, or None when there is none; a state saved with
+        other --set values is refused (`StateError`, naming the file)."""
+        path = self.stem(point) + ".json"
+        if not os.path.exists(path):
+            return None
+        with open(path) as f:
+            saved = json.load(f)
+        if saved["key"] != point.key() or saved["set"] != list(extra):
+            raise StateError(f"{path}: a saved state of this point with --set {saved['set']}, not "
+                             f"{list(extra)}: run with the same --set, or delete it to start the point again")
+        sim = Simulation.from_checkpoint(os.path.join(self.folder, saved["checkpoint"]), scene, comm)
+        return sim, saved
+
+    def watch(self, point, extra, keep):
+        """The per-step callable of `sample_stress`: save (``keep()`` gives the JSON part) and maybe stop."""
+        from ..run.signals import CAUGHT, name_of
+
+        def each(sim):
+            now = time.perf_counter()
+            rank0 = sim.decomp.rank == 0
+            piece = self.piece is not None and rank0 and now - self.t0 >= self.piece
+            wall = self.next_save is not None and rank0 and now >= self.next_save
+            until = self.until is not None and bool(self.until(sim))
+            sig = self.signals.flags() if self.signals is not None else [0, 0]
+            term, usr1, piece, wall = (int(f) > 0 for f in sim.decomp.sum(
+                np.array(sig + [int(piece), int(wall)], dtype=np.int64)))
+            if not (term or usr1 or piece or wall or until):
+                return
+            self.save(sim, point, extra, keep())
+            if wall:
+                self.next_save = time.perf_counter() + self.wall_every
+            if term or usr1:
+                signum = CAUGHT[0] if term else CAUGHT[1]
+                raise PieceStop(f"{name_of(signum)} at t = {sim.t:.6g}: state saved", name_of(signum),
+                                128 + int(signum))
+            if piece or until:
+                raise PieceStop(f"piece ended at t = {sim.t:.6g}: state saved", "piece", PIECE_EXIT)
+
+        return each
+
+    def save(self, sim, point, extra, state):
+        """Write the checkpoint under a name with its step, then the JSON that names it (so a crash between
+        the two leaves the last pair whole), then remove the older checkpoints of the point. Collective."""
+        from ..io.checkpoint import write_checkpoint
+        from ..scene import scene_to_dict
+
+        stem = self.stem(point)
+        h5 = f"{os.path.basename(stem)}-step{sim.step_count}.h5"
+        write_checkpoint(sim, os.path.join(self.folder, h5), "rheology", scene_to_dict(sim.scene))
+        if sim.decomp.rank == 0:
+            body = dict(state, key=point.key(), set=list(extra), checkpoint=h5, t=sim.t, step=sim.step_count)
+            with open(stem + ".json.tmp", "w") as f:
+                json.dump(body, f)
+            os.replace(stem + ".json.tmp", stem + ".json")
+            self._remove(stem, keep=h5)
+        sim.decomp.barrier()
+
+    def done(self, point):
+        """Remove the point's state (its row is written)."""
+        stem = self.stem(point)
+        if os.path.exists(stem + ".json"):
+            os.remove(stem + ".json")
+        self._remove(stem)
+
+    def _remove(self, stem, keep=None):
+        base = os.path.basename(stem) + "-step"
+        for name in os.listdir(self.folder):
+            if name.startswith(base) and name != keep:
+                os.remove(os.path.join(self.folder, name))
+
+
+def measure(point, comm, extra=(), pieces=None):
+    """Run one point; its row (without the matrix ratios, `with_matrix` adds them). ``pieces``: a `Pieces`
+    that saves the point's state and takes it up again (None: in one go)."""
+    from ..run import smoke
+
     name, over = overrides(point, extra)
     t0 = time.perf_counter()
-    sim = Simulation(load_scene(name, over), comm)
-    sim.initialise()
-    rest = -float(np.trace(sim.stress()["particle"])) / 3.0  # the shells' rest offset (module doc)
-    pairs = PairStatistics(sim)
-    parts = sample_stress(sim, point.strain[0], point.strain[1], SAMPLE, observe=pairs)
+    scene = load_scene(name, over)
+    if smoke.active():
+        pieces = None  # a smoke run's coarsened scene is not the point's: neither saved nor taken up
+    saved = pieces.load(point, extra, scene, comm) if pieces is not None else None
+    if saved is None:
+        sim = Simulation(scene, comm)
+        sim.initialise()
+        rest = -float(np.trace(sim.stress()["particle"])) / 3.0  # the shells' rest offset (module doc)
+        before = {"wall_s": 0.0, "core_h": 0.0, "pieces": 0}
+        progress, pairs = SampleProgress(), PairStatistics(sim)
+    else:
+        sim, state = saved
+        rest = state["rest"]
+        before = {k: state[k] for k in ("wall_s", "core_h", "pieces")}
+        progress = SampleProgress(state["rows"], state["window_started"], state["target"])
+        pairs = PairStatistics(sim)
+        pairs.restore(state["pairs"])
+        short = [t for t in sim.terms if hasattr(t, "restore_virial")]
+        if short:
+            short[0].restore_virial(state["lubrication_average"])
+    each = None
+    if pieces is not None:
+        def keep():
+            wall = time.perf_counter() - t0
+            short = [t for t in sim.terms if hasattr(t, "virial_state")]
+            return {**progress.state(), "pairs": pairs.state(), "rest": rest,
+                    "lubrication_average": short[0].virial_state() if short else None,
+                    "wall_s": before["wall_s"] + wall, "pieces": before["pieces"] + 1,
+                    "core_h": before["core_h"] + wall * comm.Get_size() / 3600.0}
+
+        each = pieces.watch(point, extra, keep)
+    parts = sample_stress(sim, point.strain[0], point.strain[1], SAMPLE, observe=pairs, each=each,
+                          progress=progress)
     wall = time.perf_counter() - t0
     tot = parts["total"]
     row = {"point": asdict(point), "key": point.key(), "set": list(extra),
@@ -170,8 +328,10 @@ def measure(point, comm, extra=()):
            "N1": tot["N1"][0], "N1_error": tot["N1"][1], "N2": tot["N2"][0], "N2_error": tot["N2"][1],
            "parts": {p: {c: list(v) for c, v in d.items()} for p, d in parts.items()},
            "spheres": len(sim.scene.spheres), "particles": sim.n_total(), "steps": sim.step_count,
-           "dt": sim.dt, "ranks": comm.Get_size(), "wall_s": round(wall, 1),
-           "core_h": round(wall * comm.Get_size() / 3600.0, 4)}
+           "dt": sim.dt, "ranks": comm.Get_size(), "wall_s": round(before["wall_s"] + wall, 1),
+           "core_h": round(before["core_h"] + wall * comm.Get_size() / 3600.0, 4)}
+    if before["pieces"]:
+        row["pieces"] = before["pieces"] + 1
     if sim.scene.spheres:
         volume = float(sim.decomp.length.prod())
         row["phi_actual"] = len(sim.scene.spheres) * sim.scene.spheres[0].volume / volume

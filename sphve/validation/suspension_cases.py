@@ -60,22 +60,43 @@ COMPONENTS = ("zx", "xx", "yy", "zz", "N1", "N2", "p")  # p: the mean pressure -
 BLOCKS = 5
 
 
-def sample_stress(sim, start, window, every, observe=None):
+class SampleProgress:
+    """Where `sample_stress` is in its run: the samples so far (samples x parts x components), whether the
+    window has started, and the end time of the advance under way (None between advances). A point run in
+    pieces (`rheometer.Pieces`) saves it with the simulation and hands it back to continue."""
+
+    def __init__(self, rows=None, window_started=False, target=None):
+        self.rows = [] if rows is None else rows
+        self.window_started, self.target = window_started, target
+
+    def state(self):
+        """A JSON-ready dict of the progress (floats keep their repr: the continuation is exact)."""
+        return {"rows": self.rows, "window_started": self.window_started, "target": self.target}
+
+
+def sample_stress(sim, start, window, every, observe=None, each=None, progress=None):
     """Run to start + window, sampling `Simulation.stress` every ``every`` from ``start`` on; returns
     {part: {component: (mean, error)}} over `COMPONENTS`, each error from `BLOCKS` block averages of its own
     series (N1 and N2 blocked as differences, so the correlation of their terms is kept). ``observe``: a
-    callable run at each sample too."""
-    advance_guarded(sim, start)
-    sim.stress()  # restarts the lubrication average at the window's start
-    rows = []
-    while sim.t < start + window - 1e-9 * sim.dt:
-        advance_guarded(sim, sim.t + every)
+    callable run at each sample too; ``each(sim)``: called after every step (a piece's save and stop);
+    ``progress``: a `SampleProgress` to continue (a new one if None), updated as the run goes."""
+    pr = SampleProgress() if progress is None else progress
+    if not pr.window_started:
+        pr.target = start
+        advance_guarded(sim, start, each=each)
+        sim.stress()  # restarts the lubrication average at the window's start
+        pr.window_started, pr.target = True, None
+    while pr.target is not None or sim.t < start + window - 1e-9 * sim.dt:
+        if pr.target is None:
+            pr.target = sim.t + every
+        advance_guarded(sim, pr.target, each=each)
+        pr.target = None
         s = sim.stress()
         if observe is not None:
             observe()
-        rows.append([[s[p][2, 0], s[p][0, 0], s[p][1, 1], s[p][2, 2], s[p][0, 0] - s[p][2, 2],
-                      s[p][2, 2] - s[p][1, 1], -np.trace(s[p]) / 3.0] for p in PARTS])
-    arr = np.asarray(rows)  # (samples, parts, components)
+        pr.rows.append([[s[p][2, 0], s[p][0, 0], s[p][1, 1], s[p][2, 2], s[p][0, 0] - s[p][2, 2],
+                         s[p][2, 2] - s[p][1, 1], -np.trace(s[p]) / 3.0] for p in PARTS])
+    arr = np.asarray(pr.rows)  # (samples, parts, components)
     return {p: {c: block_average(arr[:, k, m], BLOCKS) for m, c in enumerate(COMPONENTS)}
             for k, p in enumerate(PARTS)}
 

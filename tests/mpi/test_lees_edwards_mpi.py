@@ -81,3 +81,27 @@ def test_one_vs_n_ranks_with_spheres_across_the_shear_boundary(gather):
     # the straddling sphere crossed the shear boundary downwards: wrapped to the top, where its x velocity
     # rose by the jump rate L_z = 0.8 from the bottom's affine -0.4 to about the top's +0.4
     assert ps.centre[0, 2] > 0.3 and ps.velocity[0, 0] > 0.2, (ps.centre[0], ps.velocity[0])
+
+
+@pytest.mark.mpi(min_size=2)
+def test_a_rheometer_point_in_pieces_on_all_ranks(tmp_path_factory):
+    """`sphve rheology --state` on all ranks: the piece's stop is decided together (rank 0's clock, summed
+    over the ranks), every rank returns 75, and the same command continues to the same row as a run in one
+    go on the same ranks (reference: that run; the continuation is bit-identical on the same layout)."""
+    import json
+
+    from sphve import cli
+
+    comm = MPI.COMM_WORLD
+    root = comm.bcast(str(tmp_path_factory.mktemp("pieces")) if comm.rank == 0 else None)
+    argv = ["rheology", "--phi", "0.1", "--wi", "0", "--a-dx", "2", "--box", "5", "--strain", "0.02,0.02"]
+    whole, parts = f"{root}/whole.jsonl", f"{root}/parts.jsonl"
+    assert cli.main(argv + ["--out", whole]) == 0
+    state = ["--out", parts, "--state", f"{root}/state"]
+    assert cli.main(argv + state + ["--piece", "0"]) == 75
+    assert cli.main(argv + state) == 0
+    if comm.rank == 0:
+        rows = [[json.loads(ln) for ln in open(p)] for p in (whole, parts)]
+        for a, b in zip(*rows, strict=True):
+            assert b.get("pieces", 1) >= 1 and a["parts"] == b["parts"] and a["steps"] == b["steps"]
+        assert rows[1][0]["pieces"] == 2

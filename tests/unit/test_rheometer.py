@@ -1,5 +1,5 @@
-"""`sphve rheology` (issue 33): the grid, the matrix ratios, bad input, and a tiny grid run twice (the second
-run skips the points already in the file)."""
+"""`sphve rheology` (issue 33): the grid, the matrix ratios, bad input, a tiny grid run twice (the second
+run skips the points already in the file), and a point run in pieces (`--state`)."""
 
 import json
 
@@ -78,6 +78,64 @@ def test_tiny_grid_then_restart(tmp_path, capsys):
     capsys.readouterr()
     assert cli.main(argv) == 0  # everything is in the file: nothing runs
     assert out.read_text().count("\n") == 2 and "{" not in capsys.readouterr().out
+
+
+def _physics(row):
+    """What a row measured (not how long it took), as strict JSON (NaN as null: g(r) of one sphere)."""
+    from sphve.run.logs import json_line
+
+    keep = ("sigma_zx", "N1", "N2", "Sigma_11", "Sigma_22", "Sigma_33", "parts", "pairs", "particle_pressure",
+            "particle_pressure_rest", "steps", "dt", "particles", "spheres")
+    return json_line({k: row[k] for k in keep if k in row})
+
+
+def test_a_point_in_pieces_gives_the_row_of_one_go(tmp_path):
+    """Reference: the same point run in one go. Stopped in its start-up (step 3) and again one sample
+    before its end, each time saved and taken up by a new run, it gives the same row to the last bit
+    (the checkpoint continues bit-identically on the same ranks, `Simulation.from_checkpoint`, and the
+    samples, pair counts and lubrication average travel in the state's JSON); the state is removed after."""
+    from mpi4py import MPI
+
+    from sphve.validation.rheometer import Pieces, PieceStop, measure
+
+    p = Point("suspension", 0.0, 0.1, 1, 2.0, 5.0, 0.02, 0.5, (0.04, 0.04))
+    whole = measure(p, MPI.COMM_WORLD)
+    assert whole["spheres"] >= 2  # the pair counts are exercised
+    stops = []
+    for k in (3, whole["steps"] - 3, None):
+        until = None if k is None else (lambda sim, k=k: sim.step_count == k)
+        pieces = Pieces(str(tmp_path), until=until)
+        try:
+            row = measure(p, MPI.COMM_WORLD, (), pieces)
+        except PieceStop as exc:
+            stops.append((exc.code, sorted(f.name for f in tmp_path.iterdir())))
+    assert [c for c, _ in stops] == [75, 75] and all(len(files) == 2 for _, files in stops)
+    assert stops[0][1] != stops[1][1]  # the older checkpoint is replaced
+    assert row["pieces"] == 3 and _physics(row) == _physics(whole)
+    pieces.done(p)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_piece_from_the_command_line(tmp_path, capsys):
+    """`--piece 0` saves the first point after its first step and exits 75; the same command without it
+    continues to both rows and leaves the state folder empty; --piece without --state, and a saved state
+    taken up with another --set, are refused naming what is wrong."""
+    out, state = tmp_path / "rows.jsonl", tmp_path / "state"
+    argv = ["rheology", "--phi", "0.05", "--a-dx", "2", "--box", "5", "--strain", "0.02,0.02",
+            "--out", str(out), "--state", str(state)]
+    assert cli.main(argv + ["--piece", "0"]) == 75
+    assert "run the same command again to continue" in capsys.readouterr().err
+    assert not out.exists() and len(list(state.iterdir())) == 2
+    with pytest.raises(SystemExit) as exc:
+        cli.main(argv + ["--set", "repulsion.tau=20"])
+    assert exc.value.code == 1 and "saved state of this point with --set []" in capsys.readouterr().err
+    assert cli.main(argv) == 0
+    rows = [json.loads(ln) for ln in out.read_text().splitlines()]
+    assert [r["point"]["kind"] for r in rows] == ["matrix", "suspension"] and rows[0]["pieces"] == 2
+    assert list(state.iterdir()) == []
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["rheology", "--piece", "10", "--dry-run"])
+    assert exc.value.code == 2 and "--piece: needs --state" in capsys.readouterr().err
 
 
 def test_smoke_rows_are_kept_and_run_again(tmp_path, monkeypatch):
