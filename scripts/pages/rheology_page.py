@@ -21,6 +21,8 @@ import numpy as np
 BOYER = {"phi_m": (0.585, 0.583, 0.587), "mu_1": (0.32, 0.29, 0.35), "mu_2": 0.7, "I_0": 0.005}
 #: the maximum packing fractions quoted beside the correlations: Boyer's measured 0.585, random close 0.64
 PHI_M = (0.585, 0.64)
+#: the dilute series' cubes, in sphere radii: one sphere each (phi = 4 pi / (3 L^3) = 0.065, 0.034, 0.019)
+DILUTE_BOXES = (4.0, 5.0, 6.0)
 #: the page's prose, with the tables' places ({newtonian}, {normal}, {oldroyd})
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "rheology_template.md")
 
@@ -118,7 +120,7 @@ def newtonian_table(sus):
              "ours ± 2 sigma meets band | spin / (rate/2) | core-h |", "|---" * 10 + "|"]
     for key, rows in sus.items():
         wi, a_dx, box = key[0], key[2], key[3]
-        if wi != 0:
+        if wi != 0 or one_sphere(rows):  # one sphere per box: the dilute section
             continue
         e = combine(rows, "eta_r")
         pa = float(np.mean([r["phi_actual"] for r in rows]))
@@ -141,7 +143,7 @@ def normal_table(sus):
              "|---|---|---|---|---|---|---|---|---|"]
     for key, rows in sus.items():
         wi, a_dx = key[0], key[2]
-        if wi != 0:
+        if wi != 0 or one_sphere(rows):
             continue
         pa = float(np.mean([r["phi_actual"] for r in rows]))
         n1, n2 = combine(rows, "N1_tau"), combine(rows, "N2_tau")
@@ -210,38 +212,96 @@ def wi_trend(sus):
     return lines
 
 
+def one_sphere(rows):
+    """Whether a point's rows are one sphere per box (the dilute series), not a random suspension."""
+    return all(r.get("spheres") == 1 for r in rows)
+
+
+def line_fit(x, y, err):
+    """Weighted least-squares line y = b0 + b1 x through points with standard errors ``err``: (b0, its
+    standard error, b1, chi^2 per degree of freedom or None with two points)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    w = 1.0 / np.asarray(err, float) ** 2
+    s, sx, sxx, sy, sxy = w.sum(), (w * x).sum(), (w * x * x).sum(), (w * y).sum(), (w * x * y).sum()
+    d = s * sxx - sx * sx
+    b0, b1 = (sxx * sy - sx * sxy) / d, (s * sxy - sx * sy) / d
+    chi2 = float((w * (y - b0 - b1 * x) ** 2).sum()) / (len(x) - 2) if len(x) > 2 else None
+    return float(b0), math.sqrt(sxx / d), float(b1), chi2
+
+
 def dilute_rows(sus):
-    """[eta] = (eta_r - 1) / phi and the spin of the one-sphere rows (phi < 0.02), one line each."""
-    lines = []
+    """The one-sphere rows (Newtonian), one table line per point: eta_r, (eta_r - 1)/phi at its phi, the
+    spin."""
+    lines = ["| a/dx | L/a | phi | Re_a | eta_r | (eta_r - 1)/phi | spin / (rate/2) | core-h |",
+             "|---" * 8 + "|"]
     for key, rows in sus.items():
-        if key[0] != 0 or key[1] >= 0.02:
+        if key[0] != 0 or not one_sphere(rows):
             continue
         e = combine(rows, "eta_r")
         pa = float(np.mean([r["phi_actual"] for r in rows]))
-        sp = combine(rows, "spin")
-        lines.append(f"* a/dx {key[2]:g}, L/a {key[3]:g}, phi {pa:.5f}: [eta] = (eta_r - 1)/phi = "
-                     f"{(e[0] - 1) / pa:.2f} ± {e[1] / pa:.2f} (Einstein 2.5, before any extrapolation in "
-                     f"phi or dx), spin / (rate/2) {fmt(sp, 4)}, "
-                     f"{sum(r['core_h'] for r in rows):.2f} core-h.")
-    return lines or ["(no one-sphere row yet)"]
+        lines.append(f"| {key[2]:g} | {key[3]:g} | {pa:.5f} | {key[4]:g} | {fmt(e, 4)} | "
+                     f"{(e[0] - 1) / pa:.3f} ± {e[1] / pa:.3f} | {fmt(combine(rows, 'spin'), 4)} | "
+                     f"{sum(r['core_h'] for r in rows):.2f} |")
+    return lines if len(lines) > 2 else ["(no one-sphere row yet)"]
+
+
+def dilute_limit(sus):
+    """[eta] extrapolated to phi -> 0 (a line in phi through the boxes of one a/dx and Re_a), then to dx -> 0
+    (a line in dx/a through the resolutions), against Einstein's 2.5 and the 3% target; the spin's mean."""
+    series = {}
+    for key, rows in sus.items():
+        if key[0] == 0 and one_sphere(rows):
+            e = combine(rows, "eta_r")
+            pa = float(np.mean([r["phi_actual"] for r in rows]))
+            series.setdefault((key[4], key[2]), []).append((pa, (e[0] - 1) / pa, e[1] / pa,
+                                                            combine(rows, "spin")))
+    lines, by_re = [], {}
+    for (re, a_dx), pts in sorted(series.items()):
+        if len({round(p[0], 6) for p in pts}) < 2:
+            continue
+        b0, b0e, b1, chi2 = line_fit(*zip(*[p[:3] for p in pts], strict=True))
+        spins = [p[3] for p in pts if p[3] is not None]
+        sp = (float(np.mean([c[0] for c in spins])), max(c[1] for c in spins)) if spins else None
+        by_re.setdefault(re, []).append((1.0 / a_dx, b0, b0e))
+        spin = (f"; spin / (rate/2) {fmt(sp, 4)} (mean over the boxes; {100 * (sp[0] - 1):+.1f}%, target "
+                f"within 1%)" if sp else "")
+        fit = f"slope {b1:.2f}" + (f", chi^2/dof {chi2:.2f}" if chi2 is not None else "")
+        lines.append(f"* a/dx {a_dx:g}, Re_a {re:g}, {len(pts)} boxes (phi {min(p[0] for p in pts):.4f}-"
+                     f"{max(p[0] for p in pts):.4f}): [eta] at phi -> 0 = **{b0:.3f} ± {b0e:.3f}** ({fit}; "
+                     f"Einstein 2.5: {100 * (b0 / 2.5 - 1):+.1f}%){spin}.")
+    for re, pts in sorted(by_re.items()):
+        if len(pts) < 2:
+            continue
+        c0, c0e, c1, chi2 = line_fit(*zip(*pts, strict=True))
+        meets = abs(c0 - 2.5) <= 0.03 * 2.5
+        res = ", ".join(f"{1 / p[0]:g}" for p in pts)
+        lines.append(f"* Re_a {re:g}, a/dx {res}, extrapolated linearly in dx/a to dx -> 0: [eta] = "
+                     f"**{c0:.3f} ± {c0e:.3f}** ({100 * (c0 / 2.5 - 1):+.1f}% on 2.5: "
+                     f"{'within' if meets else 'outside'} the 3% target; its 2 sigma span "
+                     f"{c0 - 2 * c0e:.2f}-{c0 + 2 * c0e:.2f}).")
+    return lines or ["(no a/dx with two boxes yet: no extrapolation in phi)"]
 
 
 def dilute_plan():
-    """`sphve plan`'s cost of the dilute series (one sphere in an 8a box, phi 0.0082, Newtonian) at a/dx 3-6,
-    matrix and suspension, on 2 ranks: the runs the dilute [eta] target needs."""
+    """`sphve plan`'s cost of the dilute series (one sphere in cubes of 4a, 5a, 6a: phi 0.065, 0.034, 0.019;
+    Newtonian, Re_a 0.02) at a/dx 4-6, matrix and suspension of each box, on 2 ranks."""
     from sphve.run.resources import plan
     from sphve.scene import load_scene
     from sphve.validation.rheometer import grid, overrides
 
-    lines = ["| a/dx | particles | steps | predicted core-h (matrix + suspension, 2 ranks) |",
+    lines = ["| a/dx | particles (4a, 5a, 6a) | steps | predicted core-h (6 runs, 2 ranks) |",
              "|---" * 4 + "|"]
     total = 0.0
-    for a_dx in (3, 4, 5, 6):
-        m, p = grid([0.00818], [0.0], [1], a_dx, 8.0, 0.02, 0.5)
-        pm, ps = (plan(load_scene(*overrides(q)), 2, 1) for q in (m, p))
-        core = pm["predicted_core_hours"] + ps["predicted_core_hours"]
+    for a_dx in (4, 5, 6):
+        core, counts = 0.0, []
+        for box in DILUTE_BOXES:
+            phi = 4.0 / 3.0 * math.pi / box**3
+            m, p = grid([phi], [0.0], [1], a_dx, box, 0.02, 0.5)
+            pm, ps = (plan(load_scene(*overrides(q)), 2, 1) for q in (m, p))
+            core += pm["predicted_core_hours"] + ps["predicted_core_hours"]
+            counts.append(f"{ps['n_particles']:,}")
         total += core
-        lines.append(f"| {a_dx} | {ps['n_particles']:,} | {ps['steps']:,} | {core:.2f} |")
+        lines.append(f"| {a_dx} | {', '.join(counts)} | {ps['steps']:,} | {core:.2f} |")
     lines.append(f"| all | | | {total:.2f} |")
     return lines
 
@@ -276,7 +336,7 @@ def figures(sus, mat, out):
         ax.plot(ph, v[:, 0], lw=1, label=name)
         ax.fill_between(ph, v[:, 1], v[:, 2], alpha=0.15)
     for key, rows in sus.items():
-        if key[0] != 0:
+        if key[0] != 0 or one_sphere(rows):
             continue
         e = combine(rows, "eta_r")
         pa = float(np.mean([r["phi_actual"] for r in rows]))
@@ -368,6 +428,7 @@ def main(argv=None):
     page = template.format(newtonian="\n".join(newtonian_table(sus)), normal="\n".join(normal_table(sus)),
                            oldroyd="\n".join(oldroyd_table(sus, mat)), trend="\n".join(wi_trend(sus)),
                            dilute="\n".join(dilute_plan()), dilute_rows="\n".join(dilute_rows(sus)),
+                           dilute_limit="\n".join(dilute_limit(sus)),
                            plan_ratio=f"{lo:.2f}-{hi:.2f} over the {n} rows on this page",
                            pairs="![g(r) and the near pairs' angles](rheology-pairs.png)" if pairs else
                            "(no row with pair statistics yet)")
