@@ -26,6 +26,7 @@ import h5py
 from sphve.analysis import digest
 from sphve.analysis.paper_figures import (
     BENCHMARKS,
+    DRIFT_WINDOW,
     benchmark_figure,
     extrapolate_in_re,
     haberman_sayre,
@@ -175,18 +176,21 @@ def main(argv=None):
                       f"{x['highway']:.3g} | {x['settled']} |")
             print()
         fits = extrapolate_in_re(rows) if bench == "migration" else []
-        if fits:  # benchmark B's deciding runs: the drift at two Re, extrapolated linearly to Re = 0
-            print("The drift per strain of the last fifth at each Re, extrapolated linearly in Re to 0 "
-                  "through the two lowest (same start, strain window and box):\n")
-            print("| start | gamma t | runs | Re | drift per strain | extrapolated to Re = 0 | "
-                  "d(drift)/d(Re) |")
-            print("|---|---|---|---|---|---|---|")
+        if fits:  # benchmark B's deciding runs: the drift at several Re, a line in Re to Re = 0
+            lo, hi = DRIFT_WINDOW
+            print(f"The drift per strain over gamma t = {lo:g}-{hi:g} (least squares) at each Re, and a "
+                  "least-squares line in Re through them extrapolated to Re = 0 (same start, strain and "
+                  "box; the residual is the largest distance of a run from the line):\n")
+            print("| start | gamma t | runs | Re | drift per strain | line at Re = 0 | d(drift)/d(Re) | "
+                  "largest residual |")
+            print("|---|---|---|---|---|---|---|---|")
             for f in fits:
                 res = ", ".join(f"{x:.3g}" for x in f["Re"])
                 drifts = ", ".join(f"{x:.3g}" for x in f["drift"])
                 runs = ", ".join(f["runs"])
-                print(f"| {f['start']:g} | {f['strain_end']:.3g} | {runs} | {res} | {drifts} | "
-                      f"{f['drift_at_re0']:.3g} | {f['slope_per_re']:.3g} |")
+                note = "" if f["measure"] == "drift_per_strain_window" else " (last fifth)"
+                print(f"| {f['start']:g} | {f['strain_end']:.3g} | {runs} | {res} | {drifts}{note} | "
+                      f"{f['drift_at_re0']:.3g} | {f['slope_per_re']:.3g} | {f['max_residual']:.2g} |")
             print()
         ones = [r for r in rows if r.get("n_spheres") == 1]
         if ones:  # benchmark D's deciding runs: one sphere in the small box, with and without side walls

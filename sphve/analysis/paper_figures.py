@@ -159,6 +159,11 @@ def rotation_point(path):
             "omega_ratio": value, "earlier": earlier}
 
 
+#: benchmark B's common strain window (gamma t) for the drift of runs at different Re: after the start-up
+#: transient (gamma t < 2-5), to the end of the small runs
+DRIFT_WINDOW = (10.0, 60.0)
+
+
 def migration_curve(path):
     """(gamma t, (z - z_c)/a) of the first sphere of one run, with the start and the drift summary."""
     scene, obs = run_bodies(path)
@@ -169,19 +174,26 @@ def migration_curve(path):
     strain = gamma * obs["time"]
     k = max(1, len(z) // 5)
     rate = float((z[-1] - z[-k - 1]) / (strain[-1] - strain[-k - 1])) if len(z) > k else math.nan
+    lo, hi = DRIFT_WINDOW
+    inside = (strain >= lo) & (strain <= hi)
+    window = (float(np.polyfit(strain[inside], z[inside], 1)[0])
+              if strain[-1] >= hi - 1e-6 and inside.sum() >= 3 else None)
     fluid = scene["fluid"]
     return {"run": run_name(path), "start": float(z[0]), "end": float(z[-1]),
             "strain_end": float(strain[-1]), "drift_per_strain_last_fifth": rate,
+            "drift_per_strain_window": window,
             "De": fluid.get("relaxation_time", 0.0) * gamma,
             "Re": fluid.get("rho", 1.0) * gamma * a * a / fluid["eta"],
             "period": [float(v) / a for v in scene["domain"]["size"][:2]]}, strain, z
 
 
 def extrapolate_in_re(rows):
-    """Benchmark B's deciding fit: for each start run at two or more Re over the same strain window, the
-    drift per strain of the last fifth extrapolated linearly in Re to 0 (through the two lowest Re; inertial
-    migration, Ho & Leal 1974, is O(Re) against the elastic one), in one box (the same periods in units of
-    a). One dict per such start."""
+    """Benchmark B's deciding fit: for each start run at two or more Re in one box (the same periods in units
+    of a) to the same strain, the drift per strain over `DRIFT_WINDOW` (a least-squares slope, the same
+    strains for every run; the last fifth where a run lacks it) against Re, and a least-squares line in Re
+    through all of them extrapolated to Re = 0 (inertial migration, Ho & Leal 1974, is O(Re) against the
+    elastic one), with its largest residual: a residual above the drifts' differences says the runs do not
+    follow the line. One dict per such start."""
     out = []
     by_start = {}
     for r in rows:
@@ -189,14 +201,17 @@ def extrapolate_in_re(rows):
         by_start.setdefault(key, []).append(r)
     for (start, strain_end, _, _), group in sorted(by_start.items()):
         group = sorted(group, key=lambda r: r["Re"])
-        if len(group) < 2 or math.isclose(group[0]["Re"], group[1]["Re"], rel_tol=1e-6):
+        re = np.array([g["Re"] for g in group])
+        if len(group) < 2 or np.ptp(re) <= 1e-6 * re.max():
             continue
-        (r0, v0), (r1, v1) = [(g["Re"], g["drift_per_strain_last_fifth"]) for g in group[:2]]
-        slope = (v1 - v0) / (r1 - r0)
+        field = ("drift_per_strain_window" if all(g.get("drift_per_strain_window") is not None for g in group)
+                 else "drift_per_strain_last_fifth")
+        drift = np.array([g[field] for g in group])
+        slope, icpt = np.polyfit(re, drift, 1)
         out.append({"start": start, "strain_end": strain_end, "runs": [g["run"] for g in group],
-                    "Re": [g["Re"] for g in group],
-                    "drift": [g["drift_per_strain_last_fifth"] for g in group],
-                    "drift_at_re0": v0 - slope * r0, "slope_per_re": slope})
+                    "Re": list(re), "drift": list(drift), "measure": field,
+                    "drift_at_re0": float(icpt), "slope_per_re": float(slope),
+                    "max_residual": float(np.abs(drift - (icpt + slope * re)).max())})
     return out
 
 

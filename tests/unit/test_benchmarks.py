@@ -166,22 +166,25 @@ def test_wall_list_takes_a_table_or_a_list():
 
 
 def test_extrapolate_in_re_recovers_a_linear_law():
-    """Benchmark B's Re -> 0 fit: drifts made from a known line in Re give its intercept back, through the
-    two lowest Re; a run in another box (other periods) or at another start is not mixed in, and one Re
-    alone gives no fit."""
+    """Benchmark B's Re -> 0 fit: drifts made from a known line in Re give its intercept back, with no
+    residual, from the window's drift (the last fifth's only where a run lacks the window); a drift off the
+    line shows as the residual; a run in another box (other periods) or at another start is not mixed in,
+    and one Re alone gives no fit."""
     from sphve.analysis.paper_figures import extrapolate_in_re
 
-    def row(run, re, start=2.3, period=(12.0, 6.0)):
+    def row(run, re, start=2.3, period=(12.0, 6.0), off=0.0):
         return {"run": run, "start": start, "strain_end": 60.0, "De": 1.0, "Re": re, "period": list(period),
-                "drift_per_strain_last_fifth": 0.004 - 0.02 * re}
+                "drift_per_strain_window": 0.004 - 0.02 * re + off, "drift_per_strain_last_fifth": 1.0}
 
     rows = [row("a", 0.1), row("b", 0.03), row("c", 0.01), row("p", 0.1, period=(20.0, 10.0)),
             row("s", 0.1, start=3.0)]
     fits = extrapolate_in_re(rows)
-    assert len(fits) == 1
-    assert fits[0]["runs"] == ["c", "b", "a"]
-    assert fits[0]["drift_at_re0"] == pytest.approx(0.004, rel=1e-12)
-    assert fits[0]["slope_per_re"] == pytest.approx(-0.02, rel=1e-12)
+    assert len(fits) == 1 and fits[0]["runs"] == ["c", "b", "a"]
+    assert fits[0]["measure"] == "drift_per_strain_window"
+    assert fits[0]["drift_at_re0"] == pytest.approx(0.004, rel=1e-9)
+    assert fits[0]["slope_per_re"] == pytest.approx(-0.02, rel=1e-9) and fits[0]["max_residual"] < 1e-12
+    bent = extrapolate_in_re([row("a", 0.1), row("b", 0.03), row("c", 0.01, off=-0.001)])[0]
+    assert bent["max_residual"] > 3e-4  # 0.47 of the offset: the line takes up the rest
     assert extrapolate_in_re([row("a", 0.1), row("a2", 0.1)]) == []
 
 
