@@ -356,7 +356,7 @@ def figures(sus, mat, out):
     for key, rows in sus.items():
         wi, phi, a_dx, box, re, beta = key
         m = mat.get((wi, a_dx, box, re, beta))
-        if m is None:
+        if m is None or one_sphere(rows):  # the dilute series: its own section
             continue
         ob.setdefault(phi, []).append((wi, combine(rows, "eta_r"), combine(rows, "pi_zx")))
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
@@ -389,7 +389,7 @@ def pair_figure(sus, out):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    got = [(key, r) for key, rows in sus.items() for r in rows if "pairs" in r]
+    got = [(key, r) for key, rows in sus.items() if not one_sphere(rows) for r in rows if "pairs" in r]
     if not got:
         return False
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
