@@ -8,8 +8,8 @@ stress tensor (`Simulation.stress`, by parts) over a strain window after a start
 of 5 block averages. One row per run, appended to a JSON-lines file as soon as the run ends: a rerun of the
 same command skips the points whose rows are there (a smoke run's rows, ``"result": "smoke"``, are run
 again). With a state folder (`Pieces`, ``--state``) a point is also restartable within itself: on a signal,
-after a wall-time piece or every few minutes of wall time its simulation and its samples so far are saved,
-and the next run of the same point continues from them, to the same row as a run in one go.
+after a wall-time piece or every ``--checkpoint-wall`` seconds its simulation and its samples so far are
+saved, and the next run of the same point continues from them, to the same row as a run in one go.
 
 Conventions: 1 = flow (x), 2 = gradient (z), 3 = vorticity (y): Sigma_11 = sigma_xx, Sigma_22 = sigma_zz,
 Sigma_33 = sigma_yy, N1 = Sigma_11 - Sigma_22, N2 = Sigma_22 - Sigma_33. A suspension row divides by its
