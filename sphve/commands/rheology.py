@@ -2,7 +2,6 @@
 
 import argparse
 import math
-import os
 import sys
 
 from ._common import fail, float_list, int_list, number
@@ -84,12 +83,7 @@ def run(args, comm):
 
     done = done_rows(args.out)
     with StopSignals() if args.state else contextlib.nullcontext() as signals:
-        pieces = None
-        if args.state:
-            if comm.Get_rank() == 0:
-                os.makedirs(args.state, exist_ok=True)
-            comm.Barrier()
-            pieces = Pieces(args.state, signals, args.piece, args.checkpoint_wall)
+        pieces = Pieces(args.state, signals, args.piece, args.checkpoint_wall) if args.state else None
         return _run_points(comm, args, points, done, pieces)
 
 
