@@ -192,10 +192,9 @@ def extrapolate_in_re(rows):
     """Benchmark B's deciding fit: for each start run at two or more Re in one box (the same periods in units
     of a) at one resolution (a/dx) to the same strain, the drift per strain over `DRIFT_WINDOW` (a
     least-squares slope, the same strains for every run; the last fifth where a run lacks it) against Re,
-    and a least-squares line in Re
-    through all of them extrapolated to Re = 0 (inertial migration, Ho & Leal 1974, is O(Re) against the
-    elastic one), with its largest residual: a residual above the drifts' differences says the runs do not
-    follow the line. One dict per such start."""
+    and a least-squares line in Re through all of them extrapolated to Re = 0 (inertial migration, Ho &
+    Leal 1974, is O(Re) against the elastic one), with its largest residual: a residual above the drifts'
+    differences says the runs do not follow the line. One dict per such start."""
     out = []
     by_start = {}
     for r in rows:

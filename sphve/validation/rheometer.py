@@ -31,7 +31,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..analysis.statistics import block_average
+from ..analysis.statistics import block_average, block_means
 from ..core.simulation import Simulation
 from ..scene import load_scene
 from .suspension_cases import BLOCKS, PARTS, SampleProgress, sample_stress
@@ -370,8 +370,8 @@ def paired_ratio_error(sus, mat, blocks=BLOCKS):
     have the same length of at least ``blocks``."""
     if sus is None or mat is None or len(sus) != len(mat) or len(sus) < blocks:
         return None
-    s = np.array([b.mean() for b in np.array_split(np.asarray(sus, float), blocks)])
-    m = np.array([b.mean() for b in np.array_split(np.asarray(mat, float), blocks)])
+    s = block_means(sus, blocks)
+    m = block_means(mat, blocks)
     r = s.mean() / m.mean()
     d = (s - r * m) / m.mean()
     return float(d.std(ddof=1) / np.sqrt(blocks))
