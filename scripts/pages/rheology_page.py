@@ -266,7 +266,7 @@ def dilute_limit(sus):
         b0, b0e, b1, chi2 = line_fit(*zip(*[p[:3] for p in pts], strict=True))
         spins = [p[3] for p in pts if p[3] is not None]
         sp = (float(np.mean([c[0] for c in spins])), max(c[1] for c in spins)) if spins else None
-        by_re.setdefault(re, []).append((1.0 / a_dx, b0, b0e))
+        by_re.setdefault(re, []).append((1.0 / a_dx, b0, b0e, sp))
         spin = (f"; spin / (rate/2) {fmt(sp, 4)} (mean over the boxes; {100 * (sp[0] - 1):+.1f}%, target "
                 f"within 1%)" if sp else "")
         fit = f"slope {b1:.2f}" + (f", chi^2/dof {chi2:.2f}" if chi2 is not None else "")
@@ -280,13 +280,18 @@ def dilute_limit(sus):
     for re, pts in sorted(by_re.items()):
         if len(pts) < 2:
             continue
-        c0, c0e, c1, chi2 = line_fit(*zip(*pts, strict=True))
+        c0, c0e, c1, chi2 = line_fit(*zip(*[p[:3] for p in pts], strict=True))
         meets = abs(c0 - 2.5) <= 0.03 * 2.5
         res = ", ".join(f"{1 / p[0]:g}" for p in pts)
+        spin = ""
+        if all(p[3] for p in pts):  # the spin's box mean, the same line in dx/a, against the 1% target
+            w0, w0e, _, _ = line_fit([p[0] for p in pts], [p[3][0] for p in pts], [p[3][1] for p in pts])
+            spin = (f"; spin / (rate/2) at dx -> 0 **{w0:.4f} ± {w0e:.4f}** ({100 * (w0 - 1):+.1f}%: "
+                    f"{'within' if abs(w0 - 1) <= 0.01 else 'outside'} the 1% target)")
         lines.append(f"* Re_a {re:g}, a/dx {res}, extrapolated linearly in dx/a to dx -> 0: [eta] = "
                      f"**{c0:.3f} ± {c0e:.3f}** ({100 * (c0 / 2.5 - 1):+.1f}% on 2.5: "
                      f"{'within' if meets else 'outside'} the 3% target; its 2 sigma span "
-                     f"{c0 - 2 * c0e:.2f}-{c0 + 2 * c0e:.2f}).")
+                     f"{c0 - 2 * c0e:.2f}-{c0 + 2 * c0e:.2f}){spin}.")
     return lines or ["(no a/dx with two boxes yet: no extrapolation in phi)"]
 
 

@@ -63,7 +63,7 @@ def test_line_fit_and_the_dilute_extrapolation():
     """Reference: points on an exact line give back its intercept and slope (chi^2 0); two points with equal
     errors e at x1, x2 give the intercept error e sqrt(x1^2 + x2^2) / |x2 - x1| (the propagated error of
     the line through them). The dilute extrapolation of made-up one-sphere rows on (eta_r - 1)/phi =
-    2.5 + 3 phi + 1.2 dx/a returns 2.5 at phi -> 0 and dx -> 0."""
+    2.5 + 3 phi + 1.2 dx/a returns 2.5 at phi -> 0 and dx -> 0, and their spin 1 - 0.06 dx/a returns 1."""
     b0, b0e, b1, chi2 = page.line_fit([0.02, 0.03, 0.06], [2.56, 2.59, 2.68], [0.1, 0.1, 0.1])
     assert (b0, b1, chi2) == (pytest.approx(2.5), pytest.approx(3.0), pytest.approx(0.0, abs=1e-20))
     _, e2, _, none = page.line_fit([1.0, 3.0], [0.0, 1.0], [0.2, 0.2])
@@ -72,12 +72,13 @@ def test_line_fit_and_the_dilute_extrapolation():
     def row(a_dx, box, phi):
         eta = 1 + phi * (2.5 + 3 * phi + 1.2 / a_dx)
         return {"spheres": 1, "phi_actual": phi, "eta_r": eta, "eta_r_error": 1e-4, "core_h": 0.1,
-                "spin": 0.99, "spin_error": 0.002}
+                "spin": 1 - 0.06 / a_dx, "spin_error": 0.002}
 
     sus = {(0.0, phi, a, box, 0.02, 0.5): [row(a, box, phi)] for a in (4.0, 5.0, 6.0)
            for box, phi in ((4.0, 0.065), (6.0, 0.019))}
     lines = page.dilute_limit(sus)
     assert len(lines) == 4 and "[eta] = **2.500 ±" in lines[-1] and "within the 3% target" in lines[-1]
+    assert "spin / (rate/2) at dx -> 0 **1.0000 ±" in lines[-1] and "within the 1% target" in lines[-1]
     assert "[eta] at phi -> 0 = **2.800 ±" in lines[0]  # a/dx 4: 2.5 + 1.2 / 4
     assert "paired" not in lines[0] and "(not in the rows)" in page.dilute_rows(sus)[2]
     for rows in sus.values():  # paired errors 10x smaller: the same intercept, its error 10x smaller
